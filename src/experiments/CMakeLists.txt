@@ -1,0 +1,1 @@
+maglev_layer(experiments DEPS maglev::sim EXTERNAL PkgConfig::PLPLOT)

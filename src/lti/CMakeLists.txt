@@ -1,0 +1,1 @@
+maglev_layer(lti DEPS maglev::core)

@@ -1,0 +1,1 @@
+maglev_layer(manipulator DEPS maglev::realtime EXTERNAL tomlplusplus::tomlplusplus)

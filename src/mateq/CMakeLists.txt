@@ -1,0 +1,1 @@
+maglev_layer(mateq DEPS maglev::lti EXTERNAL LAPACK::LAPACK)

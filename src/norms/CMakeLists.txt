@@ -1,0 +1,1 @@
+maglev_layer(norms DEPS maglev::mateq)

@@ -1,0 +1,1 @@
+maglev_layer(realtime DEPS maglev::synthesis EXTERNAL Threads::Threads)

@@ -1,0 +1,1 @@
+maglev_layer(sim DEPS maglev::manipulator)

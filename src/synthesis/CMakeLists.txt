@@ -1,0 +1,1 @@
+maglev_layer(synthesis DEPS maglev::norms)
