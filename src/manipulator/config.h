@@ -1,0 +1,215 @@
+#pragma once
+/// @file Configuration of the manipulator model and of its controllers: plain structs with
+/// defaults (STYLE.md, "Configuration is plain structs"), read from and written to TOML through
+/// toml++. The sections this layer owns are `[model]` (ManipulatorModel) and `[controller]`
+/// (ControllerConfig); other layers compose them into the whole configuration file.
+///
+/// Every reader refuses unknown keys, wrong types and out-of-range values with InvalidInput whose
+/// message names the file and the dotted key, e.g.
+///   "config.toml: controller.sample_rate_hz: must be in [1000, 20000]".
+/// A key that is absent keeps its default. Writers emit every key, so that the written file is
+/// the full configuration used and reads back to the same structs.
+///
+/// Units: SI (m, rad, s, A, V, Hz where the key says _hz). Axis order q = [x y z ψ φ θ]
+/// (PAPER.md), TOML axis names "x", "y", "z", "psi", "phi", "theta".
+#include <toml++/toml.h>
+#include <array>
+#include <string>
+#include <string_view>
+
+#include "realtime/controller.h"
+
+namespace maglev::manipulator {
+
+inline constexpr int kAxes = rt::kAxes;
+using AxisArray = std::array<double, kAxes>;
+
+/// "x", "y", "z", "psi", "phi", "theta".
+std::string_view axis_name(int axis);
+/// x, y, θ: push-pull actuated, open-loop unstable, tracked (PAPER.md "The machine").
+/// z, ψ, φ: antagonistic levitation, stable but lightly damped, regulated at 0.
+bool is_planar(int axis);
+/// x, y, z are translations (m), ψ, φ, θ rotations (rad).
+bool is_translation(int axis);
+
+/// One axis of eq. 1–2: q̈ + a1 q̇ + a0 q = b K_a K_s u with a1 = C_M, a0 = K_M, b = K_F.
+/// Only the product g = b·K_a·K_s enters the linear model of an axis when the state is taken in
+/// sensor units (y = K_s q, volts): ÿ + a1 ẏ + a0 y = g u (eq. 2–3). K_a and K_s separately give
+/// currents, noise, quantisation and saturation their units.
+struct AxisModel {
+  double c_m = 0.0;  ///< a1, damping entry of C_M, 1/s (negative on the planar axes)
+  double k_m = 0.0;  ///< a0, stiffness entry of K_M, 1/s² (negative on the planar axes)
+  double k_f = 0.0;  ///< b, force entry of K_F, (m/s²)/A or (rad/s²)/A, > 0
+  double k_a = 0.0;  ///< current-amplifier gain, A/V, > 0
+  double k_s = 0.0;  ///< sensor gain, V/m or V/rad, > 0
+
+  double ka_ks() const { return k_a * k_s; }       ///< K_a·K_s, the open product of SYSTEM.md
+  double gain() const { return k_f * k_a * k_s; }  ///< g = b·K_a·K_s, 1/s² per volt
+};
+
+/// The manipulator of eq. 1 (PAPER.md), all six axes, decoupled.
+///
+/// Defaults and reasoning (docs/manipulator.md has the long form):
+///  - C_M: x −6.4, y −5.1, θ −3.3 as printed; z 2.6, ψ 2.5 (the printed list in axis order);
+///    φ's entry is lost in print and set to 2.5, ψ's value, because ψ and φ are the
+///    mechanically symmetric roll/pitch pair (K_M 539.3 vs 548.5, K_F 84.2 vs 79.3).
+///  - K_M, K_F as printed.
+///  - K_a = 0.08 A/V on every axis (one amplifier type), K_s = 1e4 V/m on x, y, z (±1 mm →
+///    ±10 V, SYSTEM.md's split suggestion) and 525 V/rad on ψ, φ, θ (an effective PSD lever arm
+///    of 52.5 mm). Then K_a·K_s = 800 on x, y (geometric middle of the admissible [342, 1869])
+///    and 42 on θ (middle of [17, 105]); z uses the translational sensor (800) and ψ, φ the
+///    angular one (42), which the designed levitation controllers of this layer stabilise.
+struct ManipulatorModel {
+  std::array<AxisModel, kAxes> axes = default_axes();
+
+  static std::array<AxisModel, kAxes> default_axes();
+};
+
+/// Which controller the factory builds (names as in INTERFACES.md's results.json).
+enum class ControllerKind {
+  kPid,              ///< "pid": Table 1 on x, y, θ; designed gains on z, ψ, φ
+  kMrHinf,           ///< "mrhinf": MRC (eq. 8) + published eq. 16 on x, y, θ
+  kMrHinfPreshaped,  ///< "mrhinf_preshaped": the same, reference pre-shaped (SYSTEM.md)
+  kMrHinfSynth,      ///< "mrhinf_synth": MRC + H∞ synthesised from eq. 15's weights
+};
+std::string_view to_string(ControllerKind k);
+
+/// How the continuous controller parts K(s) are discretised (docs/manipulator.md, item 5).
+enum class Discretisation {
+  kTustin,           ///< bilinear, prewarped at each loop's crossover (default)
+  kTustinNoPrewarp,  ///< bilinear without prewarping
+  kZoh,              ///< zero-order hold
+};
+std::string_view to_string(Discretisation d);
+
+enum class AntiWindup { kNone, kBackCalculation, kConditional };
+std::string_view to_string(AntiWindup a);
+
+/// The velocity estimator MRC (eq. 8) needs for q̇ (no sensor gives it, SYSTEM.md).
+enum class VelocityEstimatorKind {
+  kObserver,            ///< Luenberger observer on the axis model of eq. 3 (default)
+  kFilteredDifference,  ///< backward difference through a first-order low-pass
+  kExact,               ///< uses the true velocity supplied by a simulator (analysis only)
+};
+std::string_view to_string(VelocityEstimatorKind k);
+
+/// Reference model of eq. 4 per axis: A_m = [0 1; −ωn² −2ζωn], B_m = [0; ωn²].
+/// The paper's planar choice ωn = 90 rad/s, ζ = 0.9; the levitation axes use the same model
+/// with r ≡ 0 (regulated), which places their MRC closed loop at the same poles.
+struct ReferenceModelConfig {
+  AxisArray omega_n = {90.0, 90.0, 90.0, 90.0, 90.0, 90.0};  ///< rad/s, (0, 1e4]
+  AxisArray zeta = {0.9, 0.9, 0.9, 0.9, 0.9, 0.9};           ///< (0, 10]
+};
+
+/// The weights of eq. 15 (the same on every axis in the paper):
+///   W_d = w_d·I₂, W_n = w_n, W_1(s) = w1_gain (s + w1_zero)/(s + w1_pole),
+///   W_2(s) = w2_gain (s + w2_zero)/(s + w2_pole).
+struct HinfWeights {
+  double w_d = 1e-3;
+  double w_n = 1e-3;
+  double w1_gain = 0.05;
+  double w1_zero = 1000.0;  ///< rad/s
+  double w1_pole = 0.01;    ///< rad/s
+  double w2_gain = 5.0;
+  double w2_zero = 500.0;    ///< rad/s
+  double w2_pole = 50000.0;  ///< rad/s
+};
+
+/// γ-iteration of the synthesis (eq. 14).
+struct SynthesisConfig {
+  double gamma_tolerance = 1e-4;  ///< relative, (0, 0.1]
+  double gamma_max = 1e6;         ///< upper bound searched, > 0
+};
+
+/// One axis of the PID (parallel form, Table 1):
+///   u = kp (b·r − y) + ki ∫(r − y) dt + kd·D,  D = s/(1 + s/ω_f)·(c·r − y),  ω_f = 2π·filter_hz.
+/// Table 1 gives kp, ki, kd on x, y, θ; z, ψ, φ are designed (docs/manipulator.md: pole placement
+/// of the second-order axis plus integral at the default model, rounded to three digits).
+struct PidAxisConfig {
+  double kp = 0.0;                       ///< V/V, ≥ 0
+  double ki = 0.0;                       ///< V/(V·s), ≥ 0
+  double kd = 0.0;                       ///< V·s/V, ≥ 0
+  double derivative_filter_hz = 2000.0;  ///< first-order derivative filter, (0, fs/2)
+  double setpoint_weight_p = 1.0;        ///< b ∈ [0, 1]
+  double setpoint_weight_d = 0.0;        ///< c ∈ [0, 1]; 0 = derivative on measurement
+};
+
+struct PidConfig {
+  std::array<PidAxisConfig, kAxes> axes = default_axes();
+  AntiWindup anti_windup = AntiWindup::kBackCalculation;
+  /// Back-calculation tracking time constant T_t, s; 0 selects √(T_i·T_d) per axis (Åström &
+  /// Hägglund, "Advanced PID Control", 2006, §3.5), [0, 10].
+  double tracking_time_s = 0.0;
+  /// Model-inverse feedforward u_ff = (p̈ + a1 ṗ + a0 p)·K_s/g from the known reference.
+  /// Off by default: the paper's PID has none.
+  bool feedforward = false;
+
+  static std::array<PidAxisConfig, kAxes> default_axes();
+};
+
+struct VelocityEstimatorConfig {
+  VelocityEstimatorKind kind = VelocityEstimatorKind::kObserver;
+  /// Observer: both observer poles at −2π·bandwidth; filtered difference: low-pass corner.
+  /// Default 500 Hz: ≈ 35× the reference model's 90 rad/s, well under the 5 kHz Nyquist.
+  double bandwidth_hz = 500.0;
+};
+
+/// Safety trips (latched until reset): measurement outside ±range (SI, per axis), NaN/Inf, or a
+/// missed deadline → zero command (zero current).
+struct SafetyConfig {
+  /// ±1 mm on x, y, z; on ψ, φ, θ the angle that moves a PSD spot 1 mm at the 52.5 mm lever arm
+  /// of the default K_s (1 mm / 52.5 mm ≈ 0.019 rad), i.e. the sensor's ±10 V span on every axis.
+  AxisArray range = {1e-3, 1e-3, 1e-3, 1.9e-2, 1.9e-2, 1.9e-2};
+};
+
+struct ControllerConfig {
+  ControllerKind kind = ControllerKind::kMrHinf;
+  double sample_rate_hz = 10000.0;  ///< [1000, 20000]
+  Discretisation discretisation = Discretisation::kTustin;
+  /// Samples of delay inside step(): 0 when the loop applies u[k] at the next sample (the
+  /// default: sensor at tick k, actuator at tick k+1, as the loop runner and simulator do); 1
+  /// to hold the command one sample inside the controller for a loop that applies immediately.
+  /// The design analysis always models exactly one sample of delay in total. {0, 1}.
+  int internal_delay_samples = 0;
+  double output_limit_v = 10.0;  ///< |u| ≤ limit, V, (0, 100]
+  ReferenceModelConfig reference_model;
+  HinfWeights weights;
+  SynthesisConfig synthesis;
+  PidConfig pid;
+  VelocityEstimatorConfig estimator;
+  SafetyConfig safety;
+
+  double sample_time() const { return 1.0 / sample_rate_hz; }
+};
+
+/// Reads the `[model]` section (the table under key "model"); `source` (the file name) prefixes
+/// messages. `out` keeps its values for absent keys. InvalidInput on unknown keys, wrong types,
+/// out-of-range values.
+void from_toml(const toml::table& model_section, std::string_view source, ManipulatorModel& out);
+/// Reads the `[controller]` section; as above, plus cross-checks against the sample rate.
+void from_toml(const toml::table& controller_section, std::string_view source,
+               ControllerConfig& out);
+
+/// The full `[model]` / `[controller]` tables (every key).
+toml::table to_toml(const ManipulatorModel& model);
+toml::table to_toml(const ControllerConfig& config);
+
+/// Validates a configuration built in code (the same checks as from_toml), `where` prefixes the
+/// message. Used by configure() and make_controller().
+void validate(const ManipulatorModel& model, std::string_view where);
+void validate(const ControllerConfig& config, std::string_view where);
+
+/// The configuration `maglev design` uses: [model] and [controller]; sections owned by other
+/// layers ("sim", "experiment") are accepted and ignored here.
+struct DesignConfig {
+  ManipulatorModel model;
+  ControllerConfig controller;
+};
+DesignConfig design_config_from_toml(const toml::table& root, std::string_view source);
+/// Parses a TOML file (InvalidInput naming the file and line on a syntax error).
+DesignConfig read_design_config(const std::string& path);
+toml::table to_toml(const DesignConfig& config);
+/// TOML text of a table (toml++'s formatter).
+std::string toml_text(const toml::table& table);
+
+}  // namespace maglev::manipulator
