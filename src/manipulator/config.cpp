@@ -149,8 +149,9 @@ constexpr std::array<std::string_view, 4> kKindNames = {"pid", "mrhinf", "mrhinf
 constexpr std::array<std::string_view, 3> kDiscNames = {"tustin", "tustin_no_prewarp", "zoh"};
 constexpr std::array<std::string_view, 3> kAntiWindupNames = {"none", "back_calculation",
                                                               "conditional"};
-constexpr std::array<std::string_view, 3> kEstimatorNames = {"observer", "filtered_difference",
-                                                             "exact"};
+constexpr std::array<std::string_view, 2> kDerivativeNames = {"backward_difference", "tustin"};
+constexpr std::array<std::string_view, 3> kEstimatorNames = {"kalman", "filtered_difference",
+                                                             "alpha_beta"};
 
 // Ranges, shared by from_toml and validate().
 constexpr double kMinRate = 1000.0, kMaxRate = 20000.0;
@@ -188,8 +189,11 @@ void cross_check(const ControllerConfig& c, std::string_view source) {
       fail("reference_model.omega_n[" + std::to_string(i) + "]",
            "must be below a tenth of the Nyquist frequency (pi*sample_rate_hz/10 rad/s)");
   }
-  if (!(c.estimator.bandwidth_hz < nyquist / 2.0))
-    fail("estimator.bandwidth_hz",
+  if (!(c.estimator.cutoff_hz < nyquist / 2.0))
+    fail("estimator.cutoff_hz",
+         "must be below a quarter of the sample rate (" + format_number(nyquist / 2.0) + ")");
+  if (!(c.estimator.alpha_beta_bandwidth_hz < nyquist / 2.0))
+    fail("estimator.alpha_beta_bandwidth_hz",
          "must be below a quarter of the sample rate (" + format_number(nyquist / 2.0) + ")");
 }
 
@@ -204,6 +208,9 @@ bool is_translation(int axis) { return axis == rt::kX || axis == rt::kY || axis 
 std::string_view to_string(ControllerKind k) { return kKindNames[static_cast<std::size_t>(k)]; }
 std::string_view to_string(Discretisation d) { return kDiscNames[static_cast<std::size_t>(d)]; }
 std::string_view to_string(AntiWindup a) { return kAntiWindupNames[static_cast<std::size_t>(a)]; }
+std::string_view to_string(DerivativeMethod m) {
+  return kDerivativeNames[static_cast<std::size_t>(m)];
+}
 std::string_view to_string(VelocityEstimatorKind k) {
   return kEstimatorNames[static_cast<std::size_t>(k)];
 }
@@ -287,6 +294,8 @@ void from_toml(const toml::table& section, std::string_view source, ControllerCo
     TableReader s(*t, source, r.child_prefix("pid"));
     out.pid.anti_windup = static_cast<AntiWindup>(
         s.choice("anti_windup", kAntiWindupNames, static_cast<int>(out.pid.anti_windup)));
+    out.pid.derivative_method = static_cast<DerivativeMethod>(s.choice(
+        "derivative_method", kDerivativeNames, static_cast<int>(out.pid.derivative_method)));
     s.number("tracking_time_s", out.pid.tracking_time_s, 0.0, 10.0);
     s.boolean("feedforward", out.pid.feedforward);
     for (int i = 0; i < kAxes; ++i) {
@@ -302,7 +311,11 @@ void from_toml(const toml::table& section, std::string_view source, ControllerCo
     TableReader s(*t, source, r.child_prefix("estimator"));
     out.estimator.kind = static_cast<VelocityEstimatorKind>(
         s.choice("kind", kEstimatorNames, static_cast<int>(out.estimator.kind)));
-    s.number("bandwidth_hz", out.estimator.bandwidth_hz, 0.0, kMaxRate / 4, true);
+    s.axis_numbers("measurement_sigma", out.estimator.measurement_sigma, 0.0, 1.0, true, false);
+    s.axis_numbers("accel_noise_sigma", out.estimator.accel_noise_sigma, 0.0, 1e6, true, false);
+    s.number("cutoff_hz", out.estimator.cutoff_hz, 0.0, kMaxRate / 4, true);
+    s.number("alpha_beta_bandwidth_hz", out.estimator.alpha_beta_bandwidth_hz, 0.0, kMaxRate / 4,
+             true);
     s.finish();
   }
   if (const toml::table* t = r.subtable("safety")) {
@@ -356,6 +369,7 @@ toml::table to_toml(const ControllerConfig& c) {
   t.insert("synthesis", toml::table{{"gamma_tolerance", c.synthesis.gamma_tolerance},
                                     {"gamma_max", c.synthesis.gamma_max}});
   toml::table pid{{"anti_windup", std::string(to_string(c.pid.anti_windup))},
+                  {"derivative_method", std::string(to_string(c.pid.derivative_method))},
                   {"tracking_time_s", c.pid.tracking_time_s},
                   {"feedforward", c.pid.feedforward}};
   for (int i = 0; i < kAxes; ++i) {
@@ -368,8 +382,12 @@ toml::table to_toml(const ControllerConfig& c) {
                                          {"setpoint_weight_d", p.setpoint_weight_d}});
   }
   t.insert("pid", std::move(pid));
-  t.insert("estimator", toml::table{{"kind", std::string(to_string(c.estimator.kind))},
-                                    {"bandwidth_hz", c.estimator.bandwidth_hz}});
+  t.insert("estimator",
+           toml::table{{"kind", std::string(to_string(c.estimator.kind))},
+                       {"measurement_sigma", axis_array(c.estimator.measurement_sigma)},
+                       {"accel_noise_sigma", axis_array(c.estimator.accel_noise_sigma)},
+                       {"cutoff_hz", c.estimator.cutoff_hz},
+                       {"alpha_beta_bandwidth_hz", c.estimator.alpha_beta_bandwidth_hz}});
   t.insert("safety", toml::table{{"range", axis_array(c.safety.range)}});
   return t;
 }

@@ -82,14 +82,22 @@ enum class Discretisation {
 };
 std::string_view to_string(Discretisation d);
 
+/// realtime/pid.h's strategies: none, back-calculation (tracking time T_t), conditional
+/// integration (clamping).
 enum class AntiWindup { kNone, kBackCalculation, kConditional };
 std::string_view to_string(AntiWindup a);
 
-/// The velocity estimator MRC (eq. 8) needs for q̇ (no sensor gives it, SYSTEM.md).
+/// Discretisation of the PID's derivative filter (realtime/pid.h: backward difference is free of
+/// ringing for every filter constant, Åström & Hägglund §3.7).
+enum class DerivativeMethod { kBackwardDifference, kTustin };
+std::string_view to_string(DerivativeMethod m);
+
+/// The velocity estimator MRC (eq. 8) needs for q̇ (no sensor gives it, SYSTEM.md); the three
+/// of realtime/velocity_estimator.h.
 enum class VelocityEstimatorKind {
-  kObserver,            ///< Luenberger observer on the axis model of eq. 3 (default)
+  kKalman,              ///< steady-state Kalman filter on the axis model of eq. 3 (default)
   kFilteredDifference,  ///< backward difference through a first-order low-pass
-  kExact,               ///< uses the true velocity supplied by a simulator (analysis only)
+  kAlphaBeta,           ///< α-β tracker (constant-velocity model, no input)
 };
 std::string_view to_string(VelocityEstimatorKind k);
 
@@ -137,6 +145,7 @@ struct PidAxisConfig {
 struct PidConfig {
   std::array<PidAxisConfig, kAxes> axes = default_axes();
   AntiWindup anti_windup = AntiWindup::kBackCalculation;
+  DerivativeMethod derivative_method = DerivativeMethod::kBackwardDifference;
   /// Back-calculation tracking time constant T_t, s; 0 selects √(T_i·T_d) per axis (Åström &
   /// Hägglund, "Advanced PID Control", 2006, §3.5), [0, 10].
   double tracking_time_s = 0.0;
@@ -147,11 +156,21 @@ struct PidConfig {
   static std::array<PidAxisConfig, kAxes> default_axes();
 };
 
+/// Velocity estimator per axis (docs/manipulator.md, "Velocity estimator"). The Kalman filter is
+/// the default because it uses the model and the known input u: on the nominal plant it has no
+/// lag, so MRC's u_r (eq. 8) is what the equation asks for; the filtered difference lags by
+/// ≈ 1/(2π f_c) and the α-β tracker ignores the unstable dynamics of x, y, θ.
 struct VelocityEstimatorConfig {
-  VelocityEstimatorKind kind = VelocityEstimatorKind::kObserver;
-  /// Observer: both observer poles at −2π·bandwidth; filtered difference: low-pass corner.
-  /// Default 500 Hz: ≈ 35× the reference model's 90 rad/s, well under the 5 kHz Nyquist.
-  double bandwidth_hz = 500.0;
+  VelocityEstimatorKind kind = VelocityEstimatorKind::kKalman;
+  /// Kalman: σ of the PSD noise per axis, SI (0.1 µm on x, y, z — SYSTEM.md's 0.05–0.5 µm —
+  /// and 0.1 µm / 52.5 mm ≈ 1.9 µrad on ψ, φ, θ).
+  AxisArray measurement_sigma = {1e-7, 1e-7, 1e-7, 1.9e-6, 1.9e-6, 1.9e-6};
+  /// Kalman: σ of the white acceleration disturbance per axis, SI/s² (what the model leaves
+  /// out: 10 % of the stiffness force at the 0.3 mm circle radius is ≈ 0.016 m/s² on x; 0.1 m/s²
+  /// covers that with margin; angular axes scaled by the 52.5 mm lever arm).
+  AxisArray accel_noise_sigma = {0.1, 0.1, 0.1, 1.9, 1.9, 1.9};
+  double cutoff_hz = 1000.0;               ///< filtered difference: low-pass corner, (0, fs/4)
+  double alpha_beta_bandwidth_hz = 200.0;  ///< α-β: both poles at exp(−2π f h), (0, fs/4)
 };
 
 /// Safety trips (latched until reset): measurement outside ±range (SI, per axis), NaN/Inf, or a

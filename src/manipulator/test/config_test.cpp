@@ -101,8 +101,8 @@ TEST(Config, OutOfRangeNamesTheKey) {
 TEST(Config, CrossChecksAgainstTheSampleRate) {
   EXPECT_THAT(controller_error("sample_rate_hz = 2000\n"),
               HasSubstr("controller.pid.x.derivative_filter_hz: must be below the Nyquist"));
-  EXPECT_THAT(controller_error("[estimator]\nbandwidth_hz = 4000\n"),
-              HasSubstr("controller.estimator.bandwidth_hz"));
+  EXPECT_THAT(controller_error("[estimator]\ncutoff_hz = 4000\n"),
+              HasSubstr("controller.estimator.cutoff_hz"));
 }
 
 TEST(Config, WrongTypesNameTheKey) {
