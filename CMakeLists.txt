@@ -31,6 +31,11 @@ target_compile_options(maglev_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshad
 if(MAGLEV_WERROR)
   target_compile_options(maglev_warnings INTERFACE -Werror)
 endif()
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  # GCC 12 reports false -Wrestrict/-Wstringop-overflow inside libstdc++'s std::string at -O2+
+  # (GCC bugs 105329, 105651), which -Werror would turn into build failures.
+  target_compile_options(maglev_warnings INTERFACE -Wno-restrict -Wno-stringop-overflow)
+endif()
 if(MAGLEV_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
