@@ -1,0 +1,67 @@
+#pragma once
+/// @file The stabilising solution of an algebraic Riccati equation from the stable invariant
+/// subspace of its Hamiltonian matrix (continuous time) or the stable deflating subspace of its
+/// symplectic / extended pencil (either time domain).
+///
+/// If the columns of [U11; U21] (each block n×n) span the n-dimensional stable subspace and U11
+/// is invertible, X = U21·U11⁻¹ is the stabilising solution: for the Hamiltonian
+/// H = [A, −G; −Q, −Aᵀ] of AᵀX + XA − XGX + Q = 0 the closed loop A − GX has exactly the stable
+/// eigenvalues of H. Laub, IEEE TAC 24 (1979) 913–921; Van Dooren, SIAM J. Sci. Stat. Comput. 2
+/// (1981) 121–135; Arnold & Laub, Proc. IEEE 72 (1984) 1746–1754.
+///
+/// Numerical outcomes are a Status, never an exception: an eigenvalue on the imaginary axis
+/// (unit circle), a stable subspace of the wrong dimension, or a singular U11 (the subspace is
+/// not a graph, e.g. an unstable mode that the input cannot reach) give kNoStabilizingSolution
+/// with a message that names which.
+#include <limits>
+#include <string>
+
+#include "core/status.h"
+#include "core/types.h"
+#include "mateq/schur.h"
+
+namespace maglev::mateq {
+
+/// Distance to the imaginary axis (continuous: |Re λ|/‖H‖₁; discrete: ||λ| − 1|) at or below
+/// which an eigenvalue counts as on it. 1e-11 ≈ 5·10⁴·ε: eigenvalues of a Hamiltonian that lie on
+/// the axis and are semisimple come out within a few ε·cond(λ) of it; larger defaults would
+/// reject stable problems whose slowest closed-loop pole is merely slow.
+inline constexpr double kDefaultAxisTolerance = 1e-11;
+
+/// Reciprocal condition of U11 at or below which X = U21·U11⁻¹ is refused: below n·ε the
+/// inverse carries no correct digit.
+inline constexpr double kDefaultMinRcondU11 = 4.0 * std::numeric_limits<double>::epsilon();
+
+struct SubspaceOptions {
+  double axis_tolerance = kDefaultAxisTolerance;  ///< see kDefaultAxisTolerance
+  double min_rcond_u11 = kDefaultMinRcondU11;     ///< multiplied by n
+};
+
+/// What riccati_from_hamiltonian / riccati_from_pencil return.
+struct SubspaceSolution {
+  Status status = Status::kNumericalFailure;
+  std::string message;
+  Matrix X;                   ///< the stabilising solution, symmetrised (X + Xᵀ)/2
+  ComplexVector eigenvalues;  ///< all 2n eigenvalues, the n stable (closed-loop) ones first
+  /// Smallest distance of an eigenvalue to the stability boundary: continuous min |Re λ|/‖H‖₁
+  /// (pencil: scaled by ‖M‖₁/‖L‖₁); discrete min ||λ| − 1| (infinite eigenvalues skipped).
+  double stability_margin = 0.0;
+  double cond_u11 = std::numeric_limits<double>::infinity();  ///< 1-norm estimate of cond(U11)
+  double asymmetry = 0.0;  ///< ‖X − Xᵀ‖_F / ‖X‖_F before symmetrising (a cheap sanity check)
+};
+
+/// Stabilising X of AᵀX + XA − XGX + Q = 0 from its 2n×2n Hamiltonian H = [A, −G; −Q, −Aᵀ]
+/// (G and Q symmetric, G may be indefinite as in H∞). Ordered real Schur form (dgees + dtrsen),
+/// Laub 1979. InvalidInput when H is not square of even order or not finite.
+SubspaceSolution riccati_from_hamiltonian(const Eigen::Ref<const Matrix>& H,
+                                          const SubspaceOptions& options = {});
+
+/// Stabilising X from the stable right deflating subspace of the 2n×2n pencil L − λM:
+/// the columns Z(:, 0:n) = [Z11; Z21] give X = Z21·Z11⁻¹. Used for the compressed extended pencil
+/// of CARE when R is ill-conditioned and for the symplectic pencil of DARE (Van Dooren 1981;
+/// SLICOT SB02OD). Continuous: Re λ < 0; discrete: |λ| < 1.
+SubspaceSolution riccati_from_pencil(const Eigen::Ref<const Matrix>& L,
+                                     const Eigen::Ref<const Matrix>& M, TimeDomain domain,
+                                     const SubspaceOptions& options = {});
+
+}  // namespace maglev::mateq

@@ -1,0 +1,155 @@
+#include "mateq/schur.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "core/checks.h"
+#include "mateq/lapack.h"
+
+namespace maglev::mateq {
+
+namespace {
+
+int to_int(Eigen::Index n) { return static_cast<int>(n); }
+
+// LAPACK's workspace query returns the optimal size as a double.
+int query_size(double w) { return std::max(1, static_cast<int>(w)); }
+
+}  // namespace
+
+bool is_stable_eigenvalue(Complex lambda, TimeDomain domain) {
+  return domain == TimeDomain::kContinuous ? lambda.real() < 0.0 : std::abs(lambda) < 1.0;
+}
+
+PencilEigenvalueSelector stable_pencil_selector(TimeDomain domain) {
+  if (domain == TimeDomain::kContinuous) {
+    // Re(α/β) < 0 ⇔ αr·β < 0 for β ≠ 0 (works whatever the sign LAPACK gives β).
+    return [](double ar, double, double b) { return b != 0.0 && ar * b < 0.0; };
+  }
+  return [](double ar, double ai, double b) { return std::hypot(ar, ai) < std::abs(b); };
+}
+
+OrderedSchur ordered_schur(const Eigen::Ref<const Matrix>& A, TimeDomain domain) {
+  return ordered_schur(A, [domain](Complex l) { return is_stable_eigenvalue(l, domain); });
+}
+
+OrderedSchur ordered_schur(const Eigen::Ref<const Matrix>& A, const EigenvalueSelector& select) {
+  constexpr const char* kWhere = "ordered_schur";
+  demand_square(A, kWhere, "A");
+  demand_finite(A, kWhere, "A");
+  OrderedSchur r;
+  const int n = to_int(A.rows());
+  r.T = A;
+  r.U.resize(n, n);
+  r.eigenvalues.resize(n);
+  if (n == 0) {
+    r.status = Status::kSolved;
+    return r;
+  }
+  std::vector<double> wr(n), wi(n);
+  int sdim = 0, info = 0, lwork = -1;
+  double wq = 0;
+  const int ld = n;
+  lapack::dgees_("V", "N", nullptr, &n, r.T.data(), &ld, &sdim, wr.data(), wi.data(), r.U.data(),
+                 &ld, &wq, &lwork, nullptr, &info, 1, 1);
+  lwork = std::max(query_size(wq), 3 * n);
+  std::vector<double> work(static_cast<std::size_t>(lwork));
+  lapack::dgees_("V", "N", nullptr, &n, r.T.data(), &ld, &sdim, wr.data(), wi.data(), r.U.data(),
+                 &ld, work.data(), &lwork, nullptr, &info, 1, 1);
+  if (info != 0) {
+    r.message =
+        "ordered_schur: QR algorithm (dgees) did not converge, info " + std::to_string(info);
+    return r;
+  }
+  std::vector<lapack::Logical> sel(n, 0);
+  for (int j = 0; j < n; ++j) sel[j] = select(Complex(wr[j], wi[j])) ? 1 : 0;
+  // A complex pair moves as one 2×2 block: select both members when either is chosen.
+  for (int j = 0; j + 1 < n; ++j) {
+    if (wi[j] > 0.0 && (sel[j] || sel[j + 1])) sel[j] = sel[j + 1] = 1;
+  }
+  int m = 0, liwork = 1, iwork = 0;
+  double s = 0, sep = 0;
+  lapack::dtrsen_("N", "V", sel.data(), &n, r.T.data(), &ld, r.U.data(), &ld, wr.data(), wi.data(),
+                  &m, &s, &sep, work.data(), &lwork, &iwork, &liwork, &info, 1, 1);
+  if (info != 0) {
+    r.message = "ordered_schur: reordering (dtrsen) failed: eigenvalues too close to swap, info " +
+                std::to_string(info);
+    return r;
+  }
+  for (int j = 0; j < n; ++j) r.eigenvalues[j] = Complex(wr[j], wi[j]);
+  r.selected = m;
+  r.status = Status::kSolved;
+  return r;
+}
+
+OrderedQZ ordered_qz(const Eigen::Ref<const Matrix>& A, const Eigen::Ref<const Matrix>& E,
+                     TimeDomain domain) {
+  return ordered_qz(A, E, stable_pencil_selector(domain));
+}
+
+OrderedQZ ordered_qz(const Eigen::Ref<const Matrix>& A, const Eigen::Ref<const Matrix>& E,
+                     const PencilEigenvalueSelector& select) {
+  constexpr const char* kWhere = "ordered_qz";
+  demand_square(A, kWhere, "A");
+  demand_shape(E, A.rows(), A.cols(), kWhere, "E");
+  demand_finite(A, kWhere, "A");
+  demand_finite(E, kWhere, "E");
+  OrderedQZ r;
+  const int n = to_int(A.rows());
+  r.S = A;
+  r.T = E;
+  r.Q.resize(n, n);
+  r.Z.resize(n, n);
+  r.alphar.resize(n);
+  r.alphai.resize(n);
+  r.beta.resize(n);
+  r.eigenvalues.resize(n);
+  if (n == 0) {
+    r.status = Status::kSolved;
+    return r;
+  }
+  int sdim = 0, info = 0, lwork = -1;
+  double wq = 0;
+  const int ld = n;
+  lapack::dgges_("V", "V", "N", nullptr, &n, r.S.data(), &ld, r.T.data(), &ld, &sdim,
+                 r.alphar.data(), r.alphai.data(), r.beta.data(), r.Q.data(), &ld, r.Z.data(), &ld,
+                 &wq, &lwork, nullptr, &info, 1, 1, 1);
+  lwork = std::max({query_size(wq), 8 * n + 16, 4 * n + 16});
+  std::vector<double> work(static_cast<std::size_t>(lwork));
+  lapack::dgges_("V", "V", "N", nullptr, &n, r.S.data(), &ld, r.T.data(), &ld, &sdim,
+                 r.alphar.data(), r.alphai.data(), r.beta.data(), r.Q.data(), &ld, r.Z.data(), &ld,
+                 work.data(), &lwork, nullptr, &info, 1, 1, 1);
+  if (info != 0) {
+    r.message = "ordered_qz: QZ algorithm (dgges) failed, info " + std::to_string(info);
+    return r;
+  }
+  std::vector<lapack::Logical> sel(n, 0);
+  for (int j = 0; j < n; ++j) sel[j] = select(r.alphar[j], r.alphai[j], r.beta[j]) ? 1 : 0;
+  for (int j = 0; j + 1 < n; ++j) {
+    if (r.alphai[j] > 0.0 && (sel[j] || sel[j + 1])) sel[j] = sel[j + 1] = 1;
+  }
+  const int ijob = 0;
+  const lapack::Logical want = 1;
+  int m = 0, liwork = 1, iwork = 0;
+  double pl = 0, pr = 0, dif[2] = {0, 0};
+  lapack::dtgsen_(&ijob, &want, &want, sel.data(), &n, r.S.data(), &ld, r.T.data(), &ld,
+                  r.alphar.data(), r.alphai.data(), r.beta.data(), r.Q.data(), &ld, r.Z.data(), &ld,
+                  &m, &pl, &pr, dif, work.data(), &lwork, &iwork, &liwork, &info);
+  if (info != 0) {
+    r.message = "ordered_qz: reordering (dtgsen) failed: eigenvalues too close to swap, info " +
+                std::to_string(info);
+    return r;
+  }
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  for (int j = 0; j < n; ++j) {
+    r.eigenvalues[j] = r.beta[j] != 0.0 ? Complex(r.alphar[j] / r.beta[j], r.alphai[j] / r.beta[j])
+                                        : Complex(kInf, 0.0);
+  }
+  r.selected = m;
+  r.status = Status::kSolved;
+  return r;
+}
+
+}  // namespace maglev::mateq

@@ -1,0 +1,99 @@
+// Ordered real and generalised Schur forms: invariants (orthogonality, reconstruction, the
+// selected eigenvalues leading) checked independently against Eigen's eigenvalue solvers.
+#include "mateq/schur.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <random>
+
+#include "core/errors.h"
+
+namespace maglev::mateq {
+namespace {
+
+// Backward-stable QR/QZ reconstruct their input to a modest multiple of n·ε·‖A‖.
+constexpr double kReconstructionTol = 1e-12;
+
+Matrix random_matrix(int n, unsigned seed) {
+  std::mt19937 gen(seed);
+  std::normal_distribution<double> d;
+  Matrix A(n, n);
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) A(i, j) = d(gen);
+  return A;
+}
+
+int count_stable(const Eigen::VectorXcd& ev, TimeDomain domain) {
+  return static_cast<int>(std::count_if(
+      ev.begin(), ev.end(), [&](const Complex& l) { return is_stable_eigenvalue(l, domain); }));
+}
+
+TEST(OrderedSchur, ContinuousStableEigenvaluesLead) {
+  const Matrix A = random_matrix(9, 1);
+  const OrderedSchur s = ordered_schur(A, TimeDomain::kContinuous);
+  ASSERT_EQ(s.status, Status::kSolved) << s.message;
+  const Eigen::Index n = A.rows();
+  EXPECT_LT((s.U.transpose() * s.U - Matrix::Identity(n, n)).norm(), kReconstructionTol);
+  EXPECT_LT((s.U * s.T * s.U.transpose() - A).norm(), kReconstructionTol * A.norm());
+  for (Eigen::Index i = 0; i < n; ++i)
+    for (Eigen::Index j = 0; j + 1 < i; ++j) EXPECT_EQ(s.T(i, j), 0.0);
+  const Eigen::VectorXcd ev = Eigen::EigenSolver<Matrix>(A).eigenvalues();
+  EXPECT_EQ(s.selected, count_stable(ev, TimeDomain::kContinuous));
+  for (Eigen::Index j = 0; j < n; ++j)
+    EXPECT_EQ(s.eigenvalues[j].real() < 0.0, j < s.selected) << "eigenvalue " << j;
+}
+
+TEST(OrderedSchur, CustomSelectorOutsideUnitCircle) {
+  const Matrix A = 0.5 * random_matrix(8, 2);
+  const OrderedSchur s = ordered_schur(A, [](Complex l) { return std::abs(l) > 1.0; });
+  ASSERT_EQ(s.status, Status::kSolved);
+  const Eigen::VectorXcd ev = Eigen::EigenSolver<Matrix>(A).eigenvalues();
+  const int outside = static_cast<int>(
+      std::count_if(ev.begin(), ev.end(), [](const Complex& l) { return std::abs(l) > 1.0; }));
+  EXPECT_EQ(s.selected, outside);
+  for (Eigen::Index j = 0; j < s.selected; ++j) EXPECT_GT(std::abs(s.eigenvalues[j]), 1.0);
+  // The leading columns of U span an invariant subspace: A·U1 = U1·T11.
+  const Eigen::Index k = s.selected;
+  EXPECT_LT((A * s.U.leftCols(k) - s.U.leftCols(k) * s.T.topLeftCorner(k, k)).norm(),
+            kReconstructionTol * A.norm());
+}
+
+TEST(OrderedSchur, EmptyAndInvalid) {
+  EXPECT_EQ(ordered_schur(Matrix(0, 0), TimeDomain::kContinuous).status, Status::kSolved);
+  EXPECT_THROW(ordered_schur(Matrix(2, 3), TimeDomain::kContinuous), InvalidInput);
+  Matrix bad = Matrix::Identity(2, 2);
+  bad(1, 0) = std::nan("");
+  EXPECT_THROW(ordered_schur(bad, TimeDomain::kContinuous), InvalidInput);
+}
+
+TEST(OrderedQz, DiscreteStableEigenvaluesLeadWithInfiniteOnes) {
+  const Matrix A = random_matrix(7, 3);
+  Matrix E = random_matrix(7, 4);
+  E.col(2).setZero();  // singular E: at least one infinite eigenvalue
+  const OrderedQZ s = ordered_qz(A, E, TimeDomain::kDiscrete);
+  ASSERT_EQ(s.status, Status::kSolved) << s.message;
+  const Eigen::Index n = A.rows();
+  EXPECT_LT((s.Q * s.S * s.Z.transpose() - A).norm(), kReconstructionTol * A.norm());
+  EXPECT_LT((s.Q * s.T * s.Z.transpose() - E).norm(), kReconstructionTol * E.norm());
+  EXPECT_LT((s.Z.transpose() * s.Z - Matrix::Identity(n, n)).norm(), kReconstructionTol);
+  int infinite = 0;
+  for (Eigen::Index j = 0; j < n; ++j) {
+    const bool stable = std::isfinite(s.eigenvalues[j].real()) && std::abs(s.eigenvalues[j]) < 1;
+    EXPECT_EQ(stable, j < s.selected) << "eigenvalue " << j;
+    infinite += std::isfinite(s.eigenvalues[j].real()) ? 0 : 1;
+  }
+  EXPECT_GE(infinite, 1);
+  // Finite eigenvalues agree with det(A − λE) = 0 checked by Eigen's generalised solver.
+  Eigen::GeneralizedEigenSolver<Matrix> ges(A, E);
+  int stable_eigen = 0;
+  for (Eigen::Index j = 0; j < n; ++j) {
+    const Complex a(ges.alphas()[j]);
+    const double b = ges.betas()[j];
+    if (std::abs(b) > 1e-12 * std::abs(a) && std::abs(a / b) < 1.0) ++stable_eigen;
+  }
+  EXPECT_EQ(s.selected, stable_eigen);
+}
+
+}  // namespace
+}  // namespace maglev::mateq
