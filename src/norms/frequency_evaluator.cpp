@@ -1,0 +1,77 @@
+#include "norms/frequency_evaluator.h"
+
+#include <cmath>
+#include <limits>
+
+namespace maglev::norms::detail {
+
+double sigma_max(const ComplexMatrix& G) {
+  if (G.size() == 0) return 0.0;
+  if (G.rows() == 1 || G.cols() == 1) return G.norm();
+  if (G.rows() <= G.cols()) {
+    // σ̄² = λ_max(G Gᴴ): a small Hermitian eigenproblem is cheaper than an SVD.
+    const ComplexMatrix W = G * G.adjoint();
+    Eigen::SelfAdjointEigenSolver<ComplexMatrix> es(W, Eigen::EigenvaluesOnly);
+    return std::sqrt(std::max(0.0, es.eigenvalues().maxCoeff()));
+  }
+  const ComplexMatrix W = G.adjoint() * G;
+  Eigen::SelfAdjointEigenSolver<ComplexMatrix> es(W, Eigen::EigenvaluesOnly);
+  return std::sqrt(std::max(0.0, es.eigenvalues().maxCoeff()));
+}
+
+FrequencyEvaluator::FrequencyEvaluator(const Matrix& A, const Matrix& B, const Matrix& C,
+                                       const Matrix& D, bool discrete)
+    : discrete_(discrete), D_(D) {
+  const auto n = A.rows();
+  if (n > 0) {
+    Eigen::HessenbergDecomposition<Matrix> hd(A);
+    H_ = hd.matrixH();
+    const Matrix Q = hd.matrixQ();
+    Bq_ = (Q.transpose() * B).cast<Complex>();
+    Cq_ = (C * Q).cast<Complex>();
+  } else {
+    H_.resize(0, 0);
+    Bq_.resize(0, D.cols());
+    Cq_.resize(D.rows(), 0);
+  }
+  Hc_ = H_.cast<Complex>();
+  Dc_ = D.cast<Complex>();
+  M_.resize(n, n);
+  X_.resize(n, D.cols());
+  G_.resize(D.rows(), D.cols());
+}
+
+double FrequencyEvaluator::sigma_max(double w) {
+  const auto n = H_.rows(), m = D_.cols();
+  if ((!discrete_ && std::isinf(w)) || n == 0) return detail::sigma_max(Dc_);
+  const Complex z = discrete_ ? std::polar(1.0, w) : Complex(0.0, w);
+  M_ = -Hc_;
+  M_.diagonal().array() += z;
+  X_ = Bq_;
+  // Elimination on the upper Hessenberg zI − H: only row k+1 has an entry below the diagonal
+  // in column k, so partial pivoting compares two rows.
+  for (Eigen::Index k = 0; k + 1 < n; ++k) {
+    if (std::abs(M_(k + 1, k)) > std::abs(M_(k, k))) {
+      for (Eigen::Index j = k; j < n; ++j) std::swap(M_(k, j), M_(k + 1, j));
+      X_.row(k).swap(X_.row(k + 1));
+    }
+    if (M_(k + 1, k) == Complex(0.0)) continue;
+    const Complex l = M_(k + 1, k) / M_(k, k);
+    for (Eigen::Index j = k + 1; j < n; ++j) M_(k + 1, j) -= l * M_(k, j);
+    for (Eigen::Index j = 0; j < m; ++j) X_(k + 1, j) -= l * X_(k, j);
+  }
+  for (Eigen::Index k = n - 1; k >= 0; --k) {
+    const Complex piv = M_(k, k);
+    if (piv == Complex(0.0)) return std::numeric_limits<double>::infinity();
+    for (Eigen::Index j = 0; j < m; ++j) {
+      Complex s = X_(k, j);
+      for (Eigen::Index i = k + 1; i < n; ++i) s -= M_(k, i) * X_(i, j);
+      X_(k, j) = s / piv;
+    }
+  }
+  G_.noalias() = Cq_ * X_;
+  G_ += Dc_;
+  return detail::sigma_max(G_);
+}
+
+}  // namespace maglev::norms::detail

@@ -1,0 +1,34 @@
+#pragma once
+/// @file σ̄(G) on the imaginary axis or the unit circle from a Hessenberg form of A, computed
+/// once, so that each frequency costs O(n²·m) (internal to the norms layer).
+#include "core/types.h"
+
+namespace maglev::norms::detail {
+
+/// Largest singular value of a complex matrix (0 for an empty one).
+double sigma_max(const ComplexMatrix& G);
+
+/// Evaluates σ̄(D + C(zI − A)⁻¹B) with z = jω (continuous) or z = e^{jθ} (discrete).
+/// A = Q H Qᵀ (H upper Hessenberg, Q orthogonal) is computed once (Golub & Van Loan, §7.4.3;
+/// Laub, IEEE TAC 26 (1981) 407–408, for frequency responses from a Hessenberg form), then
+/// (zI − H) X = QᵀB is solved by Gaussian elimination with adjacent-row pivoting (O(n²) per
+/// column) and G = D + (CQ) X.
+class FrequencyEvaluator {
+ public:
+  FrequencyEvaluator(const Matrix& A, const Matrix& B, const Matrix& C, const Matrix& D,
+                     bool discrete);
+
+  /// The upper Hessenberg H (exact zeros below the subdiagonal).
+  const Matrix& hessenberg() const { return H_; }
+
+  /// σ̄(G(jω)) for continuous systems (ω = +inf: σ̄(D)); σ̄(G(e^{jθ})) for discrete ones (the
+  /// argument is θ = ωTs). +inf when zI − H is exactly singular (z a pole).
+  double sigma_max(double w);
+
+ private:
+  bool discrete_;
+  Matrix H_, D_;
+  ComplexMatrix Hc_, Bq_, Cq_, Dc_, M_, X_, G_;
+};
+
+}  // namespace maglev::norms::detail

@@ -1,0 +1,376 @@
+#include "norms/hinf_norm.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <utility>
+#include <vector>
+
+#include "core/checks.h"
+#include "norms/frequency_evaluator.h"
+#include "norms/lapack_eigen.h"
+#include "norms/state_balancing.h"
+
+namespace maglev::norms {
+namespace {
+
+constexpr double kEps = std::numeric_limits<double>::epsilon();
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kPi = std::numbers::pi;
+
+// A pole closer to the axis (circle) than this multiple of ε·‖A‖ is taken to be on it: the
+// backward error of a balanced QR iteration is a small multiple of ε‖A‖ (Golub & Van Loan,
+// §7.5.6), so such a pole cannot be told from one on the axis.
+constexpr double kPoleOnAxisFactor = 100.0;
+
+// Eigenvalues of H(γ) (pencil) accepted as lying on the axis (circle): |Re μ| ≤ kAxisRelTol·|μ|
+// + kAxisAbsFactor·ε·‖H‖. A simple imaginary eigenvalue moves off the axis by O(ε‖H‖κ) under
+// the unstructured QR iteration, a nearly double one (two crossings close together, as near a
+// sharp peak) by O(√ε‖H‖) ≈ 1e-8‖H‖. Missing either would stop the iteration below the peak,
+// while accepting a spurious one only costs one σ̄ evaluation (its midpoints cannot lower γ_lb),
+// so the test is deliberately loose.
+constexpr double kAxisRelTol = 1e-5;
+constexpr double kAxisAbsFactor = 1e3;
+
+// Without a crossing interval, the polish searches ±1 % around the peak (at least ±1e-3 rad/s
+// near ω = 0): the initial candidate was already within 2·tol of the norm, so the maximum is near.
+constexpr double kPolishHalfWidth = 1e-2;
+constexpr double kPolishMinWidth = 1e-1;
+// Golden-section steps: 0.618⁸⁰ ≈ 2e-17, below the resolution of any bracket.
+constexpr int kPolishSteps = 80;
+// σ̄ is evaluated with a relative error of a few ε·cond; improvements below 64 ε are noise.
+constexpr double kPolishGain = 64.0 * kEps;
+
+// Maximises σ̄ on [lo, hi] by golden-section search (Kiefer 1953); returns (ω, σ̄) of the best
+// point seen, which is exact for a unimodal σ̄ and a valid lower bound otherwise.
+std::pair<double, double> golden_section_max(detail::FrequencyEvaluator& eval, double lo,
+                                             double hi) {
+  const double phi = 0.5 * (std::sqrt(5.0) - 1.0);
+  double a = lo, b = hi;
+  double x1 = b - phi * (b - a), x2 = a + phi * (b - a);
+  double f1 = eval.sigma_max(x1), f2 = eval.sigma_max(x2);
+  double w_best = x1, g_best = f1;
+  for (int k = 0; k < kPolishSteps && b - a > 4.0 * kEps * std::max(1.0, std::abs(b)); ++k) {
+    if (f1 >= f2) {
+      b = x2;
+      x2 = x1;
+      f2 = f1;
+      x1 = b - phi * (b - a);
+      f1 = eval.sigma_max(x1);
+    } else {
+      a = x1;
+      x1 = x2;
+      f1 = f2;
+      x2 = a + phi * (b - a);
+      f2 = eval.sigma_max(x2);
+    }
+    if (f1 > g_best) {
+      g_best = f1;
+      w_best = x1;
+    }
+    if (f2 > g_best) {
+      g_best = f2;
+      w_best = x2;
+    }
+  }
+  return {w_best, g_best};
+}
+
+double matrix_norm1(const Matrix& M) {
+  return M.size() == 0 ? 0.0 : M.cwiseAbs().colwise().sum().maxCoeff();
+}
+
+// The static part of the test matrices that does not depend on γ.
+struct LevelSetData {
+  Matrix A, B, C, D;
+  Matrix DtD, DDt, DtC, BDt;
+};
+
+// Fills H(γ) (continuous) as in the header: the blocks use R = DᵀD − γ²I and S = DDᵀ − γ²I,
+// both negative definite because γ > σ̄(D).
+void hamiltonian_blocks(const LevelSetData& d, double gamma, Matrix& F, Matrix& G12,
+                        Matrix& G21) {
+  const auto m = d.D.cols(), p = d.D.rows();
+  const Matrix minusR = gamma * gamma * Matrix::Identity(m, m) - d.DtD;
+  const Matrix minusS = gamma * gamma * Matrix::Identity(p, p) - d.DDt;
+  Eigen::LLT<Matrix> llt_r(minusR), llt_s(minusS);
+  // F = A − B R⁻¹ DᵀC = A + B (−R)⁻¹ DᵀC
+  F = d.A + d.B * llt_r.solve(d.DtC);
+  // −γ B R⁻¹ Bᵀ = γ B (−R)⁻¹ Bᵀ
+  G12 = gamma * d.B * llt_r.solve(d.B.transpose());
+  // γ Cᵀ S⁻¹ C = −γ Cᵀ (−S)⁻¹ C
+  G21 = -gamma * d.C.transpose() * llt_s.solve(d.C);
+}
+
+}  // namespace
+
+double sigma_max_at(const lti::StateSpace& sys, double omega) {
+  demand(!std::isnan(omega), "sigma_max_at", "the frequency is NaN");
+  const auto n = sys.nx();
+  if (sys.nu() == 0 || sys.ny() == 0) return 0.0;
+  if (!sys.is_discrete() && std::isinf(omega)) return detail::sigma_max(sys.D().cast<Complex>());
+  const Complex z = sys.is_discrete() ? std::polar(1.0, omega * sys.Ts()) : Complex(0.0, omega);
+  if (n == 0) return detail::sigma_max(sys.D().cast<Complex>());
+  ComplexMatrix M = -sys.A().cast<Complex>();
+  M.diagonal().array() += z;
+  Eigen::PartialPivLU<ComplexMatrix> lu(M);
+  const double rcond = lu.rcond();
+  if (!(rcond > kEps)) return kInf;
+  const ComplexMatrix G = sys.D().cast<Complex>() + sys.C().cast<Complex>() *
+                                                        lu.solve(sys.B().cast<Complex>());
+  return detail::sigma_max(G);
+}
+
+HinfNormResult hinf_norm(const lti::StateSpace& sys, const HinfNormOptions& options) {
+  constexpr std::string_view where = "hinf_norm";
+  demand(options.tol > 0.0 && options.tol <= 0.1, where,
+         "tol must lie in (0, 0.1], got " + std::to_string(options.tol));
+  demand(options.max_iterations >= 1, where, "max_iterations must be >= 1");
+
+  HinfNormResult r;
+  const bool discrete = sys.is_discrete();
+  const double Ts = sys.Ts();
+  const auto n = sys.nx(), m = sys.nu(), p = sys.ny();
+  const double sigma_d = detail::sigma_max(sys.D().cast<Complex>());
+
+  if (m == 0 || p == 0) {
+    r.status = Status::kSolved;
+    r.message = "empty system: no inputs or no outputs";
+    r.norm = 0.0;
+    r.frequency = 0.0;
+    return r;
+  }
+  if (n == 0) {
+    r.status = Status::kSolved;
+    r.message = "static gain";
+    r.norm = sigma_d;
+    r.frequency = 0.0;
+    return r;
+  }
+
+  // Balance the state coordinates (does not change G), then reduce A to Hessenberg form once.
+  const detail::BalancedStates bal = detail::balance_states(sys.A(), sys.B(), sys.C());
+  detail::FrequencyEvaluator eval(bal.A, bal.B, bal.C, sys.D(), discrete);
+
+  // Poles from the Hessenberg form.
+  const ComplexVector poles = detail::hessenberg_eigenvalues(eval.hessenberg());
+  if (poles.size() != n) {
+    r.status = Status::kNumericalFailure;
+    r.message = "the QR iteration for the poles did not converge";
+    return r;
+  }
+  const double a_norm = std::max(matrix_norm1(bal.A), std::numeric_limits<double>::min());
+  const double pole_tol = kPoleOnAxisFactor * kEps * a_norm;
+  r.stable = true;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const Complex lam = poles(i);
+    const double margin = discrete ? 1.0 - std::abs(lam) : -lam.real();
+    if (!(margin > 0.0)) r.stable = false;
+    if (std::abs(margin) <= (discrete ? kPoleOnAxisFactor * kEps * std::max(1.0, a_norm)
+                                      : pole_tol)) {
+      r.status = Status::kSolved;
+      r.stable = false;
+      r.norm = kInf;
+      const double theta = std::abs(std::arg(lam));
+      r.frequency = discrete ? theta / Ts : std::abs(lam.imag());
+      r.message = std::string("a pole on the ") + (discrete ? "unit circle" : "imaginary axis") +
+                  ": the peak gain is infinite";
+      return r;
+    }
+  }
+
+  // Initial lower bound from the Bruinsma–Steinbuch candidate set.
+  std::vector<double> cand{0.0};
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const Complex lam = poles(i);
+    if (lam.imag() < 0.0) continue;  // its conjugate gives the same frequencies
+    if (discrete) {
+      if (std::abs(lam) == 0.0) continue;
+      const Complex s = std::log(lam);
+      cand.push_back(std::abs(s.imag()));
+      cand.push_back(std::min(std::abs(s), kPi));
+    } else {
+      cand.push_back(std::abs(lam.imag()));
+      cand.push_back(std::abs(lam));
+    }
+  }
+  if (discrete) cand.push_back(kPi);
+  std::sort(cand.begin(), cand.end());
+  cand.erase(std::unique(cand.begin(), cand.end()), cand.end());
+
+  double gamma_lb = -1.0, w_peak = 0.0;
+  for (double w : cand) {
+    const double g = eval.sigma_max(w);
+    if (g > gamma_lb) {
+      gamma_lb = g;
+      w_peak = w;
+    }
+  }
+  if (!discrete && sigma_d > gamma_lb) {
+    gamma_lb = sigma_d;
+    w_peak = kInf;
+  }
+  if (!std::isfinite(gamma_lb)) {
+    // A candidate hit a pole within the evaluator's singularity test though no pole is on the
+    // axis by the test above: report what was found.
+    r.status = Status::kSolved;
+    r.stable = false;
+    r.norm = kInf;
+    r.frequency = discrete ? w_peak / Ts : w_peak;
+    r.message = "σ̄ is unbounded at a pole next to the axis";
+    return r;
+  }
+  if (gamma_lb <= 0.0) {
+    // G vanishes at every candidate: try a few more frequencies spread over the poles' range
+    // before calling G identically zero.
+    const double wmax = discrete ? kPi : std::max(1.0, poles.cwiseAbs().maxCoeff());
+    for (int k = 1; k <= 16 && gamma_lb <= 0.0; ++k) {
+      const double w = std::min(wmax * std::pow(10.0, -8.0 + 0.5 * k), discrete ? kPi : kInf);
+      const double g = eval.sigma_max(w);
+      if (g > gamma_lb) {
+        gamma_lb = g;
+        w_peak = w;
+      }
+    }
+    if (gamma_lb <= 0.0) {
+      r.status = Status::kSolved;
+      r.message = "G is zero at every test frequency: the norm is 0";
+      r.norm = 0.0;
+      r.frequency = 0.0;
+      return r;
+    }
+  }
+
+  LevelSetData d;
+  d.A = bal.A;
+  d.B = bal.B;
+  d.C = bal.C;
+  d.D = sys.D();
+  d.DtD = d.D.transpose() * d.D;
+  d.DDt = d.D * d.D.transpose();
+  d.DtC = d.D.transpose() * d.C;
+
+  detail::RealEigenvalues std_eig(2 * n);
+  detail::GeneralizedEigenvalues gen_eig(discrete ? 2 * n : 0);
+  Matrix F, G12, G21;
+  Matrix Hm(2 * n, 2 * n), Lm, Mm;
+  if (discrete) {
+    Lm = Matrix::Zero(2 * n, 2 * n);
+    Mm = Matrix::Zero(2 * n, 2 * n);
+  }
+  std::vector<double> axis;
+  axis.reserve(static_cast<std::size_t>(2 * n));
+
+  // The crossing interval [lo, hi] whose midpoint last raised γ_lb: σ̄ exceeded the level there,
+  // so it holds a local maximum, polished at the end.
+  double bracket_lo = w_peak, bracket_hi = w_peak;
+
+  r.status = Status::kSolvedInaccurately;
+  r.message = "no convergence within max_iterations";
+  for (int it = 0; it < options.max_iterations; ++it) {
+    const double gamma = (1.0 + 2.0 * options.tol) * gamma_lb;
+    hamiltonian_blocks(d, gamma, F, G12, G21);
+    axis.clear();
+    bool ok = true;
+    if (!discrete) {
+      Hm.topLeftCorner(n, n) = F;
+      Hm.topRightCorner(n, n) = G12;
+      Hm.bottomLeftCorner(n, n) = G21;
+      Hm.bottomRightCorner(n, n) = -F.transpose();
+      const double h_norm = matrix_norm1(Hm);
+      ok = std_eig.compute(Hm);
+      if (ok) {
+        const double abs_tol = kAxisAbsFactor * kEps * h_norm;
+        for (Eigen::Index i = 0; i < 2 * n; ++i) {
+          const double re = std_eig.real(i), im = std_eig.imag(i);
+          if (im < 0.0) continue;
+          if (std::abs(re) <= kAxisRelTol * std::hypot(re, im) + abs_tol) axis.push_back(im);
+        }
+      }
+    } else {
+      Lm.topLeftCorner(n, n) = F;
+      Lm.topRightCorner(n, n) = G12;
+      Lm.bottomRightCorner(n, n).setIdentity();
+      Mm.topLeftCorner(n, n).setIdentity();
+      Mm.bottomLeftCorner(n, n) = -G21;
+      Mm.bottomRightCorner(n, n) = F.transpose();
+      const double scale = std::max({1.0, matrix_norm1(Lm), matrix_norm1(Mm)});
+      ok = gen_eig.compute(Lm, Mm);
+      if (ok) {
+        const double abs_tol = kAxisAbsFactor * kEps * scale;
+        for (Eigen::Index i = 0; i < 2 * n; ++i) {
+          const Complex z = gen_eig.eigenvalue(i);
+          if (!std::isfinite(z.real()) || !std::isfinite(z.imag()) || std::abs(z) == 0.0)
+            continue;
+          if (z.imag() < 0.0) continue;
+          const Complex s = std::log(z);  // Re s = log|z|, Im s = θ ∈ [0, π]
+          if (std::abs(s.real()) <= kAxisRelTol * std::abs(s) + abs_tol) axis.push_back(s.imag());
+        }
+      }
+    }
+    r.iterations = it + 1;
+    if (!ok) {
+      r.status = Status::kNumericalFailure;
+      r.message = "the QR/QZ iteration for the level-set eigenvalues did not converge";
+      break;
+    }
+    if (axis.empty()) {
+      r.status = Status::kSolved;
+      r.message = "converged";
+      break;
+    }
+    std::sort(axis.begin(), axis.end());
+    double best = -1.0, w_best = 0.0, lo_best = 0.0, hi_best = 0.0;
+    auto try_frequency = [&](double w, double lo, double hi) {
+      const double g = eval.sigma_max(w);
+      if (g > best) {
+        best = g;
+        w_best = w;
+        lo_best = lo;
+        hi_best = hi;
+      }
+    };
+    if (axis.size() == 1) try_frequency(axis.front(), axis.front(), axis.front());
+    for (std::size_t k = 0; k + 1 < axis.size(); ++k)
+      try_frequency(0.5 * (axis[k] + axis[k + 1]), axis[k], axis[k + 1]);
+    if (best > gamma_lb) {
+      gamma_lb = best;
+      w_peak = w_best;
+      bracket_lo = lo_best;
+      bracket_hi = hi_best;
+    }
+    if (!(best > gamma)) {
+      // No interval above γ: the axis eigenvalues were spurious or a tangency, so the norm lies
+      // in [γ_lb, γ].
+      r.status = Status::kSolved;
+      r.message = "converged";
+      break;
+    }
+  }
+  if (has_solution(r.status) && std::isfinite(w_peak)) {
+    // Polish: the stopping test only brackets the norm in [γ_lb, (1 + 2 tol) γ_lb]; a golden-
+    // section search for the local maximum of σ̄ next to the peak found usually closes the gap to
+    // rounding level at the price of a few O(n²) evaluations. It can only raise γ_lb (every value
+    // is a σ̄ at some frequency), so the bound above still holds.
+    if (!(bracket_hi > bracket_lo)) {
+      const double half = kPolishHalfWidth * std::max(std::abs(w_peak), kPolishMinWidth);
+      bracket_lo = w_peak - half;
+      bracket_hi = w_peak + half;
+    }
+    bracket_lo = std::max(bracket_lo, 0.0);
+    if (discrete) bracket_hi = std::min(bracket_hi, kPi);
+    const auto [w_max, g_max] = golden_section_max(eval, bracket_lo, bracket_hi);
+    // Gains within rounding of γ_lb are not an improvement (a flat peak at ω = 0 stays at 0).
+    if (g_max > gamma_lb * (1.0 + kPolishGain)) {
+      gamma_lb = g_max;
+      w_peak = w_max;
+    }
+  }
+  r.norm = gamma_lb;
+  r.frequency = discrete ? w_peak / Ts : w_peak;
+  if (!r.stable) r.message += " (unstable: the peak gain on the axis, not an H∞ norm)";
+  return r;
+}
+
+}  // namespace maglev::norms

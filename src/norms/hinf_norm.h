@@ -1,0 +1,73 @@
+#pragma once
+/// @file The H∞ norm (peak gain over frequency) of a continuous or discrete LTI system by the
+/// level-set method of Boyd–Balakrishnan and Bruinsma–Steinbuch.
+#include <string>
+
+#include "core/status.h"
+#include "core/types.h"
+#include "lti/state_space.h"
+
+namespace maglev::norms {
+
+/// Options of hinf_norm().
+struct HinfNormOptions {
+  /// Relative tolerance: the returned norm γ̂ satisfies γ̂ ≤ ‖G‖∞ ≤ (1 + 2·tol)·γ̂ (the
+  /// Bruinsma–Steinbuch stopping test, 1990, §3). Must lie in (0, 0.1].
+  double tol = 1e-6;
+  /// Level-set iterations before giving up (the method converges quadratically; 6–10 is usual).
+  int max_iterations = 60;
+};
+
+/// Result of hinf_norm().
+struct HinfNormResult {
+  Status status = Status::kNumericalFailure;
+  std::string message;
+  /// The peak gain sup_ω σ̄(G(jω)) (continuous) or sup_θ σ̄(G(e^{jθ})) (discrete): the H∞ norm
+  /// when the system is stable, the L∞ norm otherwise; +inf for a pole on the imaginary axis
+  /// (continuous) or on the unit circle (discrete).
+  double norm = 0.0;
+  /// Where the peak is, in rad/s: 0 for a static gain; +inf for a peak reached only as ω → ∞
+  /// (continuous, the peak then equals σ̄(D)); in [0, π/Ts] for a discrete system.
+  double frequency = 0.0;
+  /// All poles strictly in the open left half plane (continuous) or inside the unit circle.
+  bool stable = true;
+  /// Level-set iterations used (Hamiltonian / symplectic-pencil eigenvalue computations).
+  int iterations = 0;
+};
+
+/// The peak gain of G(s) = D + C (sI − A)⁻¹ B (continuous) or G(z) = D + C (zI − A)⁻¹ B
+/// (discrete, z = e^{jωTs}).
+///
+/// Method (Bruinsma & Steinbuch, "A fast algorithm to compute the H∞-norm of a transfer function
+/// matrix", Systems & Control Letters 14 (1990) 287–293; Boyd & Balakrishnan, Systems & Control
+/// Letters 15 (1990) 1–7): for γ > σ̄(D), γ is a singular value of G(jω) if and only if jω is an
+/// eigenvalue of the Hamiltonian
+///   H(γ) = [ A − B R⁻¹Dᵀ C      −γ B R⁻¹ Bᵀ        ]     R = DᵀD − γ²I,
+///          [ γ Cᵀ S⁻¹ C        −(A − B R⁻¹Dᵀ C)ᵀ ],    S = DDᵀ − γ²I,
+/// and, for a discrete system, e^{jθ} is a generalised eigenvalue of the symplectic pencil
+///   L − zM,  L = [ A − B R⁻¹Dᵀ C, −γ B R⁻¹ Bᵀ ; 0, I ],
+///            M = [ I, 0 ; −γ Cᵀ S⁻¹ C, (A − B R⁻¹Dᵀ C)ᵀ ].
+/// Starting from the lower bound γ_lb = max σ̄(G) over the candidates {0, |λᵢ| and |Im λᵢ| of
+/// the poles, ∞ (σ̄(D)) or π/Ts}, each iteration tests γ = (1 + 2 tol) γ_lb: the eigenvalues on
+/// the axis (circle) ω₁ < … < ω_k bound the intervals where σ̄ > γ, and σ̄ at their midpoints
+/// raises γ_lb. No such eigenvalue (or no midpoint above γ) ends the iteration.
+///
+/// The state coordinates are balanced first (diagonal scaling by powers of 2), A is reduced to
+/// Hessenberg form once so that each σ̄(G(jω)) costs O(n²·m), and eigenvalues near the axis are
+/// accepted with a loose tolerance: a spurious candidate costs one extra evaluation, while a
+/// missed one would stop the iteration early (see docs/norms.md).
+///
+/// Unstable systems: the result is the peak gain on the axis (L∞ norm) with stable = false.
+/// A pole on the axis (|Re λ| ≤ 100·ε·‖A‖, or ||λ| − 1| ≤ 100·ε·‖A‖ in discrete time) gives
+/// norm = +inf at that pole's frequency. Uncontrollable or unobservable poles count as poles:
+/// no minimal realisation is computed.
+///
+/// InvalidInput when tol is outside (0, 0.1] or max_iterations < 1.
+HinfNormResult hinf_norm(const lti::StateSpace& sys, const HinfNormOptions& options = {});
+
+/// σ̄(G(jω)) (continuous) or σ̄(G(e^{jωTs})) (discrete) at one frequency ω in rad/s, by a direct
+/// dense complex solve; ω = +inf gives σ̄(D) for a continuous system. +inf when ω is a pole.
+/// A convenience for callers who need a single value; hinf_norm() uses a Hessenberg form.
+double sigma_max_at(const lti::StateSpace& sys, double omega);
+
+}  // namespace maglev::norms

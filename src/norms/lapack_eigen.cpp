@@ -1,0 +1,102 @@
+#include "norms/lapack_eigen.h"
+
+#include <algorithm>
+#include <limits>
+
+extern "C" {
+void dhseqr_(const char* job, const char* compz, const int* n, const int* ilo, const int* ihi,
+             double* h, const int* ldh, double* wr, double* wi, double* z, const int* ldz,
+             double* work, const int* lwork, int* info);
+void dgeev_(const char* jobvl, const char* jobvr, const int* n, double* a, const int* lda,
+            double* wr, double* wi, double* vl, const int* ldvl, double* vr, const int* ldvr,
+            double* work, const int* lwork, int* info);
+void dggev_(const char* jobvl, const char* jobvr, const int* n, double* a, const int* lda,
+            double* b, const int* ldb, double* alphar, double* alphai, double* beta, double* vl,
+            const int* ldvl, double* vr, const int* ldvr, double* work, const int* lwork,
+            int* info);
+}
+
+namespace maglev::norms::detail {
+
+ComplexVector hessenberg_eigenvalues(const Matrix& H) {
+  const int n = static_cast<int>(H.rows());
+  if (n == 0) return ComplexVector(0);
+  Matrix h = H;
+  std::vector<double> wr(static_cast<std::size_t>(n)), wi(static_cast<std::size_t>(n));
+  const int one = 1, ldz = 1;
+  double zdummy = 0.0, wq = 0.0;
+  int lwork = -1, info = 0;
+  dhseqr_("E", "N", &n, &one, &n, h.data(), &n, wr.data(), wi.data(), &zdummy, &ldz, &wq, &lwork,
+          &info);
+  lwork = std::max(n, static_cast<int>(wq));
+  std::vector<double> work(static_cast<std::size_t>(lwork));
+  dhseqr_("E", "N", &n, &one, &n, h.data(), &n, wr.data(), wi.data(), &zdummy, &ldz, work.data(),
+          &lwork, &info);
+  if (info != 0) return ComplexVector(0);
+  ComplexVector ev(n);
+  for (int i = 0; i < n; ++i) ev(i) = Complex(wr[static_cast<std::size_t>(i)], wi[static_cast<std::size_t>(i)]);
+  return ev;
+}
+
+RealEigenvalues::RealEigenvalues(Eigen::Index n)
+    : n_(static_cast<int>(n)),
+      a_(n, n),
+      wr_(static_cast<std::size_t>(n)),
+      wi_(static_cast<std::size_t>(n)) {
+  if (n_ == 0) return;
+  const int one = 1;
+  double dummy = 0.0, wq = 0.0;
+  int lwork = -1, info = 0;
+  dgeev_("N", "N", &n_, a_.data(), &n_, wr_.data(), wi_.data(), &dummy, &one, &dummy, &one, &wq,
+         &lwork, &info);
+  work_.resize(static_cast<std::size_t>(std::max(3 * n_, static_cast<int>(wq))));
+}
+
+bool RealEigenvalues::compute(const Matrix& A) {
+  if (n_ == 0) return true;
+  a_ = A;
+  const int one = 1;
+  const int lwork = static_cast<int>(work_.size());
+  double dummy = 0.0;
+  int info = 0;
+  dgeev_("N", "N", &n_, a_.data(), &n_, wr_.data(), wi_.data(), &dummy, &one, &dummy, &one,
+         work_.data(), &lwork, &info);
+  return info == 0;
+}
+
+GeneralizedEigenvalues::GeneralizedEigenvalues(Eigen::Index n)
+    : n_(static_cast<int>(n)),
+      a_(n, n),
+      b_(n, n),
+      ar_(static_cast<std::size_t>(n)),
+      ai_(static_cast<std::size_t>(n)),
+      beta_(static_cast<std::size_t>(n)) {
+  if (n_ == 0) return;
+  const int one = 1;
+  double dummy = 0.0, wq = 0.0;
+  int lwork = -1, info = 0;
+  dggev_("N", "N", &n_, a_.data(), &n_, b_.data(), &n_, ar_.data(), ai_.data(), beta_.data(),
+         &dummy, &one, &dummy, &one, &wq, &lwork, &info);
+  work_.resize(static_cast<std::size_t>(std::max(8 * n_, static_cast<int>(wq))));
+}
+
+bool GeneralizedEigenvalues::compute(const Matrix& A, const Matrix& B) {
+  if (n_ == 0) return true;
+  a_ = A;
+  b_ = B;
+  const int one = 1;
+  const int lwork = static_cast<int>(work_.size());
+  double dummy = 0.0;
+  int info = 0;
+  dggev_("N", "N", &n_, a_.data(), &n_, b_.data(), &n_, ar_.data(), ai_.data(), beta_.data(),
+         &dummy, &one, &dummy, &one, work_.data(), &lwork, &info);
+  return info == 0;
+}
+
+Complex GeneralizedEigenvalues::eigenvalue(Eigen::Index i) const {
+  const auto k = static_cast<std::size_t>(i);
+  if (beta_[k] == 0.0) return Complex(std::numeric_limits<double>::infinity(), 0.0);
+  return Complex(ar_[k] / beta_[k], ai_[k] / beta_[k]);
+}
+
+}  // namespace maglev::norms::detail

@@ -1,0 +1,43 @@
+#pragma once
+/// @file Eigenvalues only, through LAPACK with preallocated workspace (internal to the norms
+/// layer): the level-set iteration computes one such set per iteration.
+#include <vector>
+
+#include "core/types.h"
+
+namespace maglev::norms::detail {
+
+/// Eigenvalues of an upper Hessenberg matrix (LAPACK dhseqr, job 'E'); empty on failure.
+ComplexVector hessenberg_eigenvalues(const Matrix& H);
+
+/// Eigenvalues of a real square matrix of a fixed order (LAPACK dgeev without vectors:
+/// balancing, Hessenberg reduction, Francis QR).
+class RealEigenvalues {
+ public:
+  explicit RealEigenvalues(Eigen::Index n);
+  /// False when the QR iteration failed; `A` is copied, not modified.
+  bool compute(const Matrix& A);
+  double real(Eigen::Index i) const { return wr_[static_cast<std::size_t>(i)]; }
+  double imag(Eigen::Index i) const { return wi_[static_cast<std::size_t>(i)]; }
+
+ private:
+  int n_;
+  Matrix a_;
+  std::vector<double> wr_, wi_, work_;
+};
+
+/// Generalised eigenvalues of a real pencil A − λB of a fixed order (LAPACK dggev without
+/// vectors: QZ). Infinite eigenvalues (β = 0) come back as (inf, 0).
+class GeneralizedEigenvalues {
+ public:
+  explicit GeneralizedEigenvalues(Eigen::Index n);
+  bool compute(const Matrix& A, const Matrix& B);
+  Complex eigenvalue(Eigen::Index i) const;
+
+ private:
+  int n_;
+  Matrix a_, b_;
+  std::vector<double> ar_, ai_, beta_, work_;
+};
+
+}  // namespace maglev::norms::detail
