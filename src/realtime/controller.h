@@ -36,9 +36,9 @@ enum class StepStatus : std::uint8_t {
 /// Why a controller tripped (latched until reset()).
 enum class TripReason : std::uint8_t {
   kNone,
-  kOutOfRange,       ///< a measurement outside the configured range (default ±1 mm)
-  kNotFinite,        ///< NaN/Inf in a measurement or reference
-  kMissedDeadline,   ///< reported by the loop runner through report_overrun()
+  kOutOfRange,      ///< a measurement outside the configured range (default ±1 mm)
+  kNotFinite,       ///< NaN/Inf in a measurement or reference
+  kMissedDeadline,  ///< reported by the loop runner through report_overrun()
 };
 
 class Controller {

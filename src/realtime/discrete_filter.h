@@ -1,0 +1,90 @@
+#pragma once
+/// @file Allocation-free runner of a discrete LTI system (a discretised controller or filter):
+///
+///     x[k+1] = A x[k] + B u[k],    y[k] = C x[k] + D u[k]          (lti/state_space.h, Ts > 0)
+///
+/// configure() validates, optionally changes the state coordinates to a better-conditioned
+/// realisation (the transfer function is unchanged), and copies the matrices into storage owned
+/// by the object; step() then runs the recurrence with plain loops over that storage: no
+/// allocation, no exception, bounded work O(n² + n·m + p·n + p·m).
+///
+/// Why a change of coordinates: a controller such as PAPER eq. 16 written in companion form has
+/// coefficients from 1e2 to 5e10; its discretised state matrix is badly scaled and rounding in the
+/// recurrence then costs digits. Diagonal scaling (Parlett–Reinsch, as LAPACK dgebal/MATLAB ssbal,
+/// by powers of 2 so that the scaling itself is exact) equalises the row and column norms of
+/// [A B; C 0]; Gramian balancing (Moore 1981, IEEE TAC 26(1); Laub et al. 1987, IEEE TAC 32(2))
+/// makes the controllability and observability Gramians equal and diagonal, the realisation
+/// least sensitive to coefficient rounding among the classic ones (Mullis & Roberts 1976).
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "lti/state_space.h"
+
+namespace maglev::rt {
+
+/// The state coordinates the runner uses (all realise the same transfer function).
+enum class Realisation : std::uint8_t {
+  kAsGiven,   ///< the matrices exactly as given
+  kScaled,    ///< diagonal similarity T = diag(2^k_i) balancing [A B; C 0] (exact in binary)
+  kBalanced,  ///< Gramian-balanced; demands a stable (|λ(A)| < 1), minimal system
+};
+
+struct DiscreteFilterOptions {
+  Realisation realisation = Realisation::kScaled;
+  /// Output the previous step's result: y_out[k] = y[k − 1] (see delay_line.h for which
+  /// component models the computation delay in the loop; analysis only, not in the simulator).
+  bool one_sample_delay = false;
+};
+
+class DiscreteFilter {
+ public:
+  /// Validates `sys` (discrete: Ts > 0; finite; at least one input and one output) and allocates.
+  /// Throws InvalidInput ("DiscreteFilter::configure: ...") on a continuous system, or when
+  /// kBalanced is asked of an unstable or non-minimal system (the message says which).
+  void configure(const lti::StateSpace& sys, const DiscreteFilterOptions& options = {});
+
+  /// SISO fast path: one sample. Precondition: nu() == ny() == 1 (checked in configure-time
+  /// `is_siso()`; calling it on a MIMO filter uses only u[0] and returns y[0]).
+  double step(double u) noexcept;
+
+  /// MIMO: one sample, u of size nu(), y of size ny() (preconditions, not checked in release).
+  void step(std::span<const double> u, std::span<double> y) noexcept;
+
+  /// x = 0 (and the delayed output = 0).
+  void reset() noexcept;
+
+  /// Bumpless start at the steady state for a constant input u: x = (I − A)⁻¹ B u, so the
+  /// output stays at the DC value y = (C (I − A)⁻¹ B + D) u from the first step on. Returns false
+  /// (and leaves the state unchanged) when A has an eigenvalue at z = 1 (no steady state).
+  bool initialise_steady_state(std::span<const double> u) noexcept;
+  /// SISO form of initialise_steady_state().
+  bool initialise_steady_state(double u) noexcept;
+
+  /// The steady-state output for a constant input (the DC gain times u); NaN without a steady
+  /// state. SISO.
+  double steady_state_output(double u) const noexcept;
+
+  std::size_t nx() const noexcept { return n_; }
+  std::size_t nu() const noexcept { return m_; }
+  std::size_t ny() const noexcept { return p_; }
+  bool is_siso() const noexcept { return m_ == 1 && p_ == 1; }
+  double sample_time() const noexcept { return ts_; }
+  /// The realisation actually run (after the change of coordinates), for inspection and tests.
+  lti::StateSpace realisation() const;
+  /// The state in the runner's coordinates.
+  std::span<const double> state() const noexcept { return {x_.data(), n_}; }
+
+ private:
+  std::size_t n_ = 0, m_ = 0, p_ = 0;
+  double ts_ = 0.0;
+  bool delay_ = false;
+  bool has_steady_state_ = false;
+  // row-major copies
+  std::vector<double> a_, b_, c_, d_;
+  std::vector<double> ss_;  ///< (I − A)⁻¹ B, n×m row-major, when has_steady_state_
+  std::vector<double> x_, xn_, y_delayed_, y_scratch_;
+};
+
+}  // namespace maglev::rt
