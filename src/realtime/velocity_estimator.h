@@ -19,6 +19,11 @@
 /// the model, e.g. metres after dividing the sensor volts by K_s) and the input that acted on the
 /// plant over the last interval [k−1, k) (for (b); ignored by (a) and (c)); it returns the filtered
 /// estimate [q̂[k|k], q̂̇[k|k]]: the time update with u_prev, then the measurement update with y[k].
+///
+/// Initialisation (all three): reset(q0, v0) sets the estimate to exactly (q0, v0) and the next
+/// step is an ordinary update from it; reset_to_next_measurement(v0) makes the next step take
+/// q̂ = y, q̂̇ = v0 without an update (bumpless start when the position is not known in advance,
+/// e.g. in Controller::reset()). configure() leaves the estimator in reset_to_next_measurement(0).
 #include <cstdint>
 
 namespace maglev::rt {
@@ -43,8 +48,9 @@ class FilteredDifference {
   /// cutoff_hz > 0 and below the Nyquist frequency 1/(2h); Ts > 0. Throws InvalidInput.
   void configure(double cutoff_hz, double Ts);
   AxisEstimate step(double y, double u_prev = 0.0) noexcept;
-  /// Starts at position y0 with velocity v0 (bumpless: no difference kick on the first sample).
+  /// Previous sample y0 and filtered velocity v0.
   void reset(double y0 = 0.0, double v0 = 0.0) noexcept;
+  void reset_to_next_measurement(double v0 = 0.0) noexcept;
   double pole() const noexcept { return a_; }
 
  private:
@@ -74,6 +80,7 @@ class SteadyStateKalman {
 
   AxisEstimate step(double y, double u_prev) noexcept;
   void reset(double q0 = 0.0, double v0 = 0.0) noexcept;
+  void reset_to_next_measurement(double v0 = 0.0) noexcept;
 
   double gain_position() const noexcept { return lq_; }  ///< L[0]
   double gain_velocity() const noexcept { return lv_; }  ///< L[1]
@@ -88,6 +95,7 @@ class SteadyStateKalman {
   double lq_ = 0.0, lv_ = 0.0, rho_ = 0.0;
   int iterations_ = 0;
   double q_ = 0.0, v_ = 0.0;
+  bool pending_init_ = true;
 };
 
 /// α and β that put both poles of the α-β error dynamics at z = exp(−ω h) (critically damped,
@@ -106,10 +114,14 @@ class AlphaBetaTracker {
   void configure(const AlphaBeta& gains, double Ts);
   AxisEstimate step(double y, double u_prev = 0.0) noexcept;
   void reset(double q0 = 0.0, double v0 = 0.0) noexcept;
+  void reset_to_next_measurement(double v0 = 0.0) noexcept;
+  const AlphaBeta& gains() const noexcept { return gains_; }
 
  private:
-  double h_ = 0.0, alpha_ = 0.0, beta_ = 0.0;
+  double h_ = 0.0;
+  AlphaBeta gains_{};
   double q_ = 0.0, v_ = 0.0;
+  bool pending_init_ = true;
 };
 
 /// Which estimator a VelocityEstimator runs.
@@ -134,6 +146,7 @@ class VelocityEstimator {
   void configure(const VelocityEstimatorConfig& config, double Ts);
   AxisEstimate step(double y, double u_prev) noexcept;
   void reset(double q0 = 0.0, double v0 = 0.0) noexcept;
+  void reset_to_next_measurement(double v0 = 0.0) noexcept;
   VelocityEstimatorKind kind() const noexcept { return kind_; }
   const SteadyStateKalman& kalman() const noexcept { return kalman_; }
 

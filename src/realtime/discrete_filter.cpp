@@ -1,0 +1,275 @@
+#include "realtime/discrete_filter.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+#include <utility>
+
+#include "core/checks.h"
+
+namespace maglev::rt {
+
+namespace {
+
+constexpr const char* kWhere = "DiscreteFilter::configure";
+
+/// Below this reciprocal condition number of (I − A) the steady state (I − A)⁻¹B is treated as
+/// nonexistent: a pole within ~1e-12 of z = 1 makes the DC gain meaningless in double precision.
+constexpr double kSteadyStateMinRcond = 1e-12;
+
+/// Smith doubling for the discrete Lyapunov equation X = F X Fᵀ + W (ρ(F) < 1):
+/// X_{j+1} = X_j + F_j X_j F_jᵀ, F_{j+1} = F_j², so X_j sums 2^j terms of Σ F^k W F^kᵀ.
+/// Returns false if F_j does not vanish (ρ(F) ≥ 1, or too close to 1 for 64 doublings).
+bool lyapunov_doubling(const Matrix& f, const Matrix& w, Matrix& x) {
+  Matrix fj = f;
+  x = w;
+  for (int j = 0; j < 64; ++j) {
+    x += fj * x * fj.transpose();
+    fj = fj * fj;
+    const double fn = fj.norm();
+    if (!std::isfinite(fn) || !x.allFinite()) return false;
+    if (fn < std::numeric_limits<double>::epsilon()) {
+      x = 0.5 * (x + x.transpose());
+      return true;
+    }
+  }
+  return false;
+}
+
+/// Parlett–Reinsch diagonal balancing of [A B; C 0] by powers of 2 (LAPACK dgebal's scaling
+/// step, applied with B and C as ssbal does). Returns t with A ← T⁻¹AT, B ← T⁻¹B, C ← CT.
+Vector diagonal_scaling(const Matrix& a, const Matrix& b, const Matrix& c) {
+  const Eigen::Index n = a.rows();
+  Vector t = Vector::Ones(n);
+  Matrix as = a, bs = b, cs = c;
+  constexpr double kRadix = 2.0;
+  bool changed = true;
+  for (int sweep = 0; changed && sweep < 200; ++sweep) {
+    changed = false;
+    for (Eigen::Index i = 0; i < n; ++i) {
+      double col = cs.col(i).lpNorm<1>();
+      double row = bs.row(i).lpNorm<1>();
+      for (Eigen::Index j = 0; j < n; ++j) {
+        if (j == i) continue;
+        col += std::fabs(as(j, i));
+        row += std::fabs(as(i, j));
+      }
+      if (col == 0.0 || row == 0.0) continue;
+      double f = 1.0;
+      const double sum = col + row;
+      // scale state i by f so that col·f ≈ row/f
+      while (col < row / kRadix) {
+        col *= kRadix;
+        row /= kRadix;
+        f *= kRadix;
+      }
+      while (col >= row * kRadix) {
+        col /= kRadix;
+        row *= kRadix;
+        f /= kRadix;
+      }
+      if (col + row < 0.95 * sum) {
+        changed = true;
+        t(i) *= f;
+        as.col(i) *= f;
+        cs.col(i) *= f;
+        as.row(i) /= f;
+        bs.row(i) /= f;
+      }
+    }
+  }
+  return t;
+}
+
+std::vector<double> row_major(const Matrix& m) {
+  std::vector<double> v(static_cast<std::size_t>(m.size()));
+  for (Eigen::Index i = 0; i < m.rows(); ++i)
+    for (Eigen::Index j = 0; j < m.cols(); ++j)
+      v[static_cast<std::size_t>(i * m.cols() + j)] = m(i, j);
+  return v;
+}
+
+Matrix from_row_major(const std::vector<double>& v, std::size_t rows, std::size_t cols) {
+  Matrix m(static_cast<Eigen::Index>(rows), static_cast<Eigen::Index>(cols));
+  for (std::size_t i = 0; i < rows; ++i)
+    for (std::size_t j = 0; j < cols; ++j)
+      m(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = v[i * cols + j];
+  return m;
+}
+
+}  // namespace
+
+void DiscreteFilter::configure(const lti::StateSpace& sys, const DiscreteFilterOptions& options) {
+  demand(sys.is_discrete(), kWhere, "the system is continuous (Ts = 0); discretise it first");
+  demand(sys.nu() >= 1 && sys.ny() >= 1, kWhere, "the system needs at least one input and output");
+  Matrix a = sys.A(), b = sys.B(), c = sys.C();
+  const Matrix& d = sys.D();
+  const Eigen::Index n = sys.nx();
+
+  switch (options.realisation) {
+    case Realisation::kAsGiven:
+      break;
+    case Realisation::kScaled: {
+      if (n == 0) break;
+      const Vector t = diagonal_scaling(a, b, c);
+      a = t.cwiseInverse().asDiagonal() * a * t.asDiagonal();
+      b = t.cwiseInverse().asDiagonal() * b;
+      c = c * t.asDiagonal();
+      break;
+    }
+    case Realisation::kBalanced: {
+      if (n == 0) break;
+      // Gramians: P = A P Aᵀ + B Bᵀ (controllability), Q = Aᵀ Q A + Cᵀ C (observability).
+      Matrix p, q;
+      demand(lyapunov_doubling(a, b * b.transpose(), p), kWhere,
+             "kBalanced needs a stable system (|eigenvalues of A| < 1)");
+      demand(lyapunov_doubling(a.transpose(), c.transpose() * c, q), kWhere,
+             "kBalanced needs a stable system (|eigenvalues of A| < 1)");
+      // Square-root balancing (Laub, Heath, Paige, Ward 1987): P = R Rᵀ, Q = L Lᵀ,
+      // Lᵀ R = U Σ Vᵀ, T = R V Σ^{-1/2}, T⁻¹ = Σ^{-1/2} Uᵀ Lᵀ; then both Gramians equal Σ.
+      Eigen::LLT<Matrix> pc(p), qc(q);
+      demand(pc.info() == Eigen::Success && qc.info() == Eigen::Success, kWhere,
+             "kBalanced needs a minimal system (a Gramian is singular)");
+      const Matrix r = pc.matrixL();
+      const Matrix l = qc.matrixL();
+      Eigen::JacobiSVD<Matrix> svd(l.transpose() * r, Eigen::ComputeFullU | Eigen::ComputeFullV);
+      const Vector& hsv = svd.singularValues();  // Hankel singular values
+      // A Hankel singular value below n·ε·σ₁ means a (numerically) uncontrollable or
+      // unobservable mode: balancing would divide by it.
+      demand(hsv(n - 1) > static_cast<double>(n) * std::numeric_limits<double>::epsilon() * hsv(0),
+             kWhere,
+             "kBalanced needs a minimal system (Hankel singular value ratio " +
+                 std::to_string(hsv(n - 1) / hsv(0)) + ")");
+      const Vector s_inv_sqrt = hsv.cwiseSqrt().cwiseInverse();
+      const Matrix t = r * svd.matrixV() * s_inv_sqrt.asDiagonal();
+      const Matrix t_inv = s_inv_sqrt.asDiagonal() * svd.matrixU().transpose() * l.transpose();
+      a = t_inv * a * t;
+      b = t_inv * b;
+      c = c * t;
+      break;
+    }
+    default:
+      throw InvalidInput(std::string(kWhere) + ": unknown realisation");
+  }
+  demand_finite(a, kWhere, "A (after the change of coordinates)");
+  demand_finite(b, kWhere, "B (after the change of coordinates)");
+  demand_finite(c, kWhere, "C (after the change of coordinates)");
+
+  n_ = static_cast<std::size_t>(n);
+  m_ = static_cast<std::size_t>(sys.nu());
+  p_ = static_cast<std::size_t>(sys.ny());
+  ts_ = sys.Ts();
+  delay_ = options.one_sample_delay;
+  a_ = row_major(a);
+  b_ = row_major(b);
+  c_ = row_major(c);
+  d_ = row_major(d);
+
+  has_steady_state_ = false;
+  ss_.assign(n_ * m_, 0.0);
+  if (n == 0) {
+    has_steady_state_ = true;
+  } else {
+    const Matrix i_minus_a = Matrix::Identity(n, n) - a;
+    Eigen::PartialPivLU<Matrix> lu(i_minus_a);
+    if (lu.rcond() > kSteadyStateMinRcond) {
+      const Matrix s = lu.solve(b);
+      if (s.allFinite()) {
+        ss_ = row_major(s);
+        has_steady_state_ = true;
+      }
+    }
+  }
+  x_.assign(n_, 0.0);
+  xn_.assign(n_, 0.0);
+  y_delayed_.assign(p_, 0.0);
+  y_scratch_.assign(p_, 0.0);
+}
+
+double DiscreteFilter::step(double u) noexcept {
+  // SISO: y = c·x + d·u, x ← A x + b·u
+  const double* a = a_.data();
+  const double* b = b_.data();
+  const double* c = c_.data();
+  double* x = x_.data();
+  double* xn = xn_.data();
+  double y = d_[0] * u;
+  for (std::size_t j = 0; j < n_; ++j) y += c[j] * x[j];
+  for (std::size_t i = 0; i < n_; ++i) {
+    double s = b[i * m_] * u;
+    const double* ai = a + i * n_;
+    for (std::size_t j = 0; j < n_; ++j) s += ai[j] * x[j];
+    xn[i] = s;
+  }
+  std::swap(x_, xn_);
+  if (delay_) std::swap(y, y_delayed_[0]);
+  return y;
+}
+
+void DiscreteFilter::step(std::span<const double> u, std::span<double> y) noexcept {
+  const double* x = x_.data();
+  double* yo = delay_ ? y_scratch_.data() : y.data();
+  for (std::size_t i = 0; i < p_; ++i) {
+    double s = 0.0;
+    const double* ci = c_.data() + i * n_;
+    const double* di = d_.data() + i * m_;
+    for (std::size_t j = 0; j < n_; ++j) s += ci[j] * x[j];
+    for (std::size_t j = 0; j < m_; ++j) s += di[j] * u[j];
+    yo[i] = s;
+  }
+  double* xn = xn_.data();
+  for (std::size_t i = 0; i < n_; ++i) {
+    double s = 0.0;
+    const double* ai = a_.data() + i * n_;
+    const double* bi = b_.data() + i * m_;
+    for (std::size_t j = 0; j < n_; ++j) s += ai[j] * x[j];
+    for (std::size_t j = 0; j < m_; ++j) s += bi[j] * u[j];
+    xn[i] = s;
+  }
+  std::swap(x_, xn_);
+  if (delay_) {
+    for (std::size_t i = 0; i < p_; ++i) y[i] = y_delayed_[i];
+    std::swap(y_delayed_, y_scratch_);
+  }
+}
+
+void DiscreteFilter::reset() noexcept {
+  std::fill(x_.begin(), x_.end(), 0.0);
+  std::fill(y_delayed_.begin(), y_delayed_.end(), 0.0);
+}
+
+bool DiscreteFilter::initialise_steady_state(std::span<const double> u) noexcept {
+  if (!has_steady_state_) return false;
+  for (std::size_t i = 0; i < n_; ++i) {
+    double s = 0.0;
+    for (std::size_t j = 0; j < m_; ++j) s += ss_[i * m_ + j] * u[j];
+    x_[i] = s;
+  }
+  // the delayed output, too, starts at the steady-state output y = C x + D u
+  for (std::size_t i = 0; i < p_; ++i) {
+    double s = 0.0;
+    for (std::size_t j = 0; j < n_; ++j) s += c_[i * n_ + j] * x_[j];
+    for (std::size_t j = 0; j < m_; ++j) s += d_[i * m_ + j] * u[j];
+    y_delayed_[i] = s;
+  }
+  return true;
+}
+
+bool DiscreteFilter::initialise_steady_state(double u) noexcept {
+  return initialise_steady_state(std::span<const double>(&u, 1));
+}
+
+double DiscreteFilter::steady_state_output(double u) const noexcept {
+  if (!has_steady_state_) return std::numeric_limits<double>::quiet_NaN();
+  double y = d_[0] * u;
+  for (std::size_t j = 0; j < n_; ++j) y += c_[j] * ss_[j * m_] * u;
+  return y;
+}
+
+lti::StateSpace DiscreteFilter::realisation() const {
+  return lti::StateSpace(from_row_major(a_, n_, n_), from_row_major(b_, n_, m_),
+                         from_row_major(c_, p_, n_), from_row_major(d_, p_, m_), ts_);
+}
+
+}  // namespace maglev::rt

@@ -1,0 +1,359 @@
+#include "realtime/loop_runner.h"
+
+#include <pthread.h>
+#include <sched.h>
+#include <sys/mman.h>
+#include <time.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <limits>
+#include <string>
+
+#include "core/checks.h"
+#include "realtime/safety.h"
+
+namespace maglev::rt {
+
+namespace {
+
+constexpr std::int64_t kNsPerS = 1'000'000'000;
+
+std::int64_t now_ns() noexcept {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * kNsPerS + ts.tv_nsec;
+}
+
+timespec to_timespec(std::int64_t ns) noexcept {
+  timespec ts{};
+  ts.tv_sec = static_cast<time_t>(ns / kNsPerS);
+  ts.tv_nsec = static_cast<long>(ns % kNsPerS);
+  return ts;
+}
+
+void sleep_until(std::int64_t deadline_ns) noexcept {
+  const timespec ts = to_timespec(deadline_ns);
+  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
+  }
+}
+
+/// Running min/max/sum over every cycle (the sample buffer may hold fewer).
+struct Accumulator {
+  double min = std::numeric_limits<double>::infinity();
+  double max = 0.0;
+  double sum = 0.0;
+  std::int64_t count = 0;
+  void add(double v) noexcept {
+    min = std::min(min, v);
+    max = std::max(max, v);
+    sum += v;
+    ++count;
+  }
+};
+
+TimingStats summarise(const Accumulator& acc, std::vector<float>& samples, std::int64_t recorded) {
+  TimingStats s;
+  s.samples = acc.count;
+  if (acc.count == 0) return s;
+  s.min_us = acc.min * 1e-3;
+  s.max_us = acc.max * 1e-3;
+  s.mean_us = acc.sum / static_cast<double>(acc.count) * 1e-3;
+  const auto n = static_cast<std::size_t>(std::min<std::int64_t>(recorded, acc.count));
+  if (n == 0) return s;
+  auto begin = samples.begin();
+  auto end = begin + static_cast<std::ptrdiff_t>(n);
+  std::sort(begin, end);
+  s.median_us = static_cast<double>(samples[n / 2]) * 1e-3;
+  // p99: the smallest sample with at least 99 % of the samples at or below it
+  const auto k99 = static_cast<std::size_t>(std::ceil(0.99 * static_cast<double>(n))) - 1;
+  s.p99_us = static_cast<double>(samples[std::min(k99, n - 1)]) * 1e-3;
+  return s;
+}
+
+/// Everything the loop thread needs, and what it hands back.
+struct LoopJob {
+  Controller* controller = nullptr;
+  IoPort* io = nullptr;
+  const LoopConfig* cfg = nullptr;
+  std::atomic<bool>* stop = nullptr;
+  std::int64_t cycles = 0;
+  std::int64_t period_ns = 0;
+  double period_s = 0.0;
+  float* compute = nullptr;
+  float* latency = nullptr;
+  float* period = nullptr;
+  std::int64_t capacity = 0;
+  // results
+  Accumulator acc_compute, acc_latency, acc_period;
+  std::int64_t recorded_compute = 0, recorded_latency = 0, recorded_period = 0;
+  std::int64_t cycles_run = 0, missed = 0, overruns = 0, compute_overruns = 0, late_wakeups = 0;
+  std::int64_t tripped_cycles = 0, first_trip_cycle = -1;
+  std::int64_t wall_ns = 0;
+};
+
+/// Touches a few pages of stack so the first cycles do not fault them in (with mlockall they then
+/// stay resident).
+void prefault_stack() noexcept {
+  constexpr std::size_t kBytes = 64 * 1024;
+  volatile unsigned char buf[kBytes];
+  for (std::size_t i = 0; i < kBytes; i += 4096) buf[i] = 0;
+  (void)buf[0];
+}
+
+void loop_body(LoopJob& job) noexcept {
+  prefault_stack();
+  Controller& ctrl = *job.controller;
+  IoPort& io = *job.io;
+  const LoopConfig& cfg = *job.cfg;
+  const bool realtime = cfg.pacing == Pacing::kRealTime;
+  const std::int64_t period = job.period_ns;
+  AxisVector y{}, u{};
+  Reference ref{};
+  io.start(job.period_s);
+
+  const std::int64_t t0 =
+      now_ns() + static_cast<std::int64_t>(std::llround(cfg.start_delay_s * 1e9));
+  const std::int64_t wall_start = now_ns();
+  std::int64_t last_wake = -1;
+  std::int64_t k = 0;
+  while (k < job.cycles && !job.stop->load(std::memory_order_relaxed)) {
+    const std::int64_t deadline = t0 + k * period;
+    if (realtime) sleep_until(deadline);
+    const std::int64_t wake = now_ns();
+    const double t = static_cast<double>(k) * job.period_s;
+
+    io.read(k, t, y, ref);
+    const StepStatus status = ctrl.step(y, ref, u);
+    io.write(k, t, u);
+
+    const std::int64_t end = now_ns();
+    const std::int64_t compute = end - wake;
+    const std::int64_t idx = job.cycles_run;
+    job.acc_compute.add(static_cast<double>(compute));
+    if (idx < job.capacity) job.compute[idx] = static_cast<float>(compute);
+    job.recorded_compute = std::min(idx + 1, job.capacity);
+    bool late = false;
+    if (realtime) {
+      const std::int64_t latency = std::max<std::int64_t>(wake - deadline, 0);
+      job.acc_latency.add(static_cast<double>(latency));
+      if (idx < job.capacity) job.latency[idx] = static_cast<float>(latency);
+      job.recorded_latency = std::min(idx + 1, job.capacity);
+      late = latency > period;  // woke after the next deadline
+    }
+    if (last_wake >= 0) {
+      const std::int64_t p = wake - last_wake;
+      const std::int64_t pidx = job.acc_period.count;
+      job.acc_period.add(static_cast<double>(p));
+      if (pidx < job.capacity) job.period[pidx] = static_cast<float>(p);
+      job.recorded_period = std::min(pidx + 1, job.capacity);
+    }
+    last_wake = wake;
+
+    const bool compute_overrun = compute > period;
+    if (compute_overrun) ++job.compute_overruns;
+    if (late) ++job.late_wakeups;
+    if (realtime && (compute_overrun || late)) {
+      ++job.overruns;
+      ctrl.report_overrun();
+    }
+    ++job.cycles_run;
+    if (status == StepStatus::kTripped) {
+      ++job.tripped_cycles;
+      if (job.first_trip_cycle < 0) job.first_trip_cycle = k;
+      if (cfg.stop_on_trip) break;
+    }
+
+    std::int64_t next = k + 1;
+    if (realtime) {
+      // Deadlines already behind us are skipped, not run back to back: continue with the latest
+      // deadline that has passed (it runs at once, less than one period late).
+      const std::int64_t latest = (end - t0) / period;
+      if (latest > next) {
+        job.missed += latest - next;
+        next = latest;
+      }
+    }
+    k = next;
+  }
+  job.wall_ns = now_ns() - wall_start;
+  io.stop();
+}
+
+void* loop_trampoline(void* arg) {
+  loop_body(*static_cast<LoopJob*>(arg));
+  return nullptr;
+}
+
+void warn(LoopReport& report, bool print, std::string message) {
+  if (print) std::fprintf(stderr, "warning: %s\n", message.c_str());
+  report.warnings.push_back(std::move(message));
+}
+
+}  // namespace
+
+void LoopRunner::configure(const LoopConfig& config) {
+  constexpr const char* kWhere = "LoopRunner::configure";
+  demand(std::isfinite(config.rate_hz) && config.rate_hz >= 1.0 && config.rate_hz <= 1e5, kWhere,
+         "rate_hz must be within [1, 100000] Hz");
+  demand(std::isfinite(config.duration_s) && config.duration_s > 0.0, kWhere,
+         "duration_s must be a finite value > 0");
+  const double cycles = std::round(config.duration_s * config.rate_hz);
+  demand(cycles >= 1.0, kWhere, "duration_s * rate_hz must give at least one cycle");
+  demand(cycles <= 1e12, kWhere, "duration_s * rate_hz is too many cycles (> 1e12)");
+  demand(config.realtime_priority >= 0 && config.realtime_priority <= 99, kWhere,
+         "realtime_priority must be within [0, 99] (0 = normal scheduling)");
+  demand(config.cpu >= -1 && config.cpu < CPU_SETSIZE, kWhere, "cpu must be -1 or a CPU index");
+  demand(config.max_recorded_cycles >= 1 && config.max_recorded_cycles <= 100'000'000, kWhere,
+         "max_recorded_cycles must be within [1, 1e8]");
+  demand(std::isfinite(config.start_delay_s) && config.start_delay_s >= 0.0 &&
+             config.start_delay_s <= 10.0,
+         kWhere, "start_delay_s must be within [0, 10] s");
+  cfg_ = config;
+  cycles_ = static_cast<std::int64_t>(cycles);
+  const auto cap = static_cast<std::size_t>(std::min(cycles_, cfg_.max_recorded_cycles));
+  // assign() writes every element: the pages are faulted in now, not in the loop
+  compute_ns_.assign(cap, 0.0f);
+  latency_ns_.assign(cap, 0.0f);
+  period_ns_.assign(cap, 0.0f);
+}
+
+LoopReport LoopRunner::run(Controller& controller, IoPort& io) {
+  demand(cycles_ > 0, "LoopRunner::run", "configure() was not called");
+  LoopReport report;
+  report.rate_hz = cfg_.rate_hz;
+  report.period_s = 1.0 / cfg_.rate_hz;
+  report.pacing = cfg_.pacing;
+  report.cycles_planned = cycles_;
+  report.cpu = cfg_.cpu;
+  const bool realtime = cfg_.pacing == Pacing::kRealTime;
+
+  const double ts = controller.sample_time();
+  if (!(std::fabs(ts - report.period_s) <= 1e-9 * report.period_s))
+    warn(report, cfg_.print_warnings,
+         "the controller was discretised for Ts = " + std::to_string(ts) +
+             " s but the loop runs at " + std::to_string(report.period_s) + " s");
+
+  // Locked memory: no page faults in the loop. Skipped under sanitizers, whose shadow memory
+  // is terabytes of reserved address space.
+  bool locked = false;
+  if (cfg_.lock_memory && realtime) {
+#ifdef MAGLEV_SANITIZED
+    warn(report, cfg_.print_warnings, "mlockall skipped in a sanitizer build");
+#else
+    if (mlockall(MCL_CURRENT | MCL_FUTURE) == 0) {
+      locked = true;
+    } else {
+      warn(report, cfg_.print_warnings,
+           std::string("mlockall refused (") + std::strerror(errno) +
+               "): running with pageable memory");
+    }
+#endif
+  }
+  report.memory_locked = locked;
+
+  LoopJob job;
+  job.controller = &controller;
+  job.io = &io;
+  job.cfg = &cfg_;
+  job.stop = &stop_;
+  job.cycles = cycles_;
+  job.period_s = report.period_s;
+  job.period_ns = static_cast<std::int64_t>(std::llround(1e9 / cfg_.rate_hz));
+  job.compute = compute_ns_.data();
+  job.latency = latency_ns_.data();
+  job.period = period_ns_.data();
+  job.capacity = static_cast<std::int64_t>(compute_ns_.size());
+  stop_.store(false, std::memory_order_relaxed);
+
+  // The loop thread: SCHED_FIFO when asked and permitted, else the default policy.
+  pthread_attr_t attr;
+  pthread_attr_init(&attr);
+  bool want_fifo = realtime && cfg_.realtime_priority > 0;
+  if (want_fifo) {
+    sched_param sp{};
+    sp.sched_priority = std::clamp(cfg_.realtime_priority, sched_get_priority_min(SCHED_FIFO),
+                                   sched_get_priority_max(SCHED_FIFO));
+    pthread_attr_setinheritsched(&attr, PTHREAD_EXPLICIT_SCHED);
+    pthread_attr_setschedpolicy(&attr, SCHED_FIFO);
+    pthread_attr_setschedparam(&attr, &sp);
+    report.priority = sp.sched_priority;
+  }
+  if (cfg_.cpu >= 0) {
+    cpu_set_t set;
+    CPU_ZERO(&set);
+    CPU_SET(cfg_.cpu, &set);
+    pthread_attr_setaffinity_np(&attr, sizeof(set), &set);
+  }
+  pthread_t thread{};
+  int rc = pthread_create(&thread, &attr, loop_trampoline, &job);
+  if (rc != 0 && (want_fifo || cfg_.cpu >= 0)) {
+    warn(report, cfg_.print_warnings,
+         std::string("real-time scheduling") + (cfg_.cpu >= 0 ? " or CPU affinity" : "") +
+             " refused (" + std::strerror(rc) + "): running the loop as a normal thread");
+    pthread_attr_destroy(&attr);
+    pthread_attr_init(&attr);
+    want_fifo = false;
+    report.priority = 0;
+    rc = pthread_create(&thread, &attr, loop_trampoline, &job);
+  }
+  pthread_attr_destroy(&attr);
+  if (rc != 0) {
+    if (locked) munlockall();
+    throw InvalidInput(std::string("LoopRunner::run: cannot start the loop thread (") +
+                       std::strerror(rc) + ")");
+  }
+  report.realtime_scheduling = want_fifo;
+  pthread_join(thread, nullptr);
+  if (locked) munlockall();
+
+  report.cycles_run = job.cycles_run;
+  report.missed_cycles = job.missed;
+  report.overruns = job.overruns;
+  report.compute_overruns = job.compute_overruns;
+  report.late_wakeups = job.late_wakeups;
+  report.tripped_cycles = job.tripped_cycles;
+  report.first_trip_cycle = job.first_trip_cycle;
+  report.trip_reason = controller.trip_reason();
+  report.wall_time_s = static_cast<double>(job.wall_ns) * 1e-9;
+  report.compute = summarise(job.acc_compute, compute_ns_, job.recorded_compute);
+  report.wakeup_latency = summarise(job.acc_latency, latency_ns_, job.recorded_latency);
+  report.period = summarise(job.acc_period, period_ns_, job.recorded_period);
+  return report;
+}
+
+namespace {
+Json stats_json(const TimingStats& s) {
+  return Json{{"samples", s.samples}, {"min_us", s.min_us}, {"median_us", s.median_us},
+              {"p99_us", s.p99_us},   {"max_us", s.max_us}, {"mean_us", s.mean_us}};
+}
+}  // namespace
+
+Json to_json(const LoopReport& r) {
+  return Json{{"rate_hz", r.rate_hz},
+              {"period_s", r.period_s},
+              {"pacing", r.pacing == Pacing::kRealTime ? "realtime" : "free_running"},
+              {"cycles_planned", r.cycles_planned},
+              {"cycles_run", r.cycles_run},
+              {"missed_cycles", r.missed_cycles},
+              {"overruns", r.overruns},
+              {"compute_overruns", r.compute_overruns},
+              {"late_wakeups", r.late_wakeups},
+              {"tripped_cycles", r.tripped_cycles},
+              {"trip_reason", to_string(r.trip_reason)},
+              {"first_trip_cycle", r.first_trip_cycle},
+              {"compute", stats_json(r.compute)},
+              {"wakeup_latency", stats_json(r.wakeup_latency)},
+              {"period", stats_json(r.period)},
+              {"realtime_scheduling", r.realtime_scheduling},
+              {"priority", r.priority},
+              {"memory_locked", r.memory_locked},
+              {"cpu", r.cpu},
+              {"wall_time_s", r.wall_time_s},
+              {"warnings", r.warnings}};
+}
+
+}  // namespace maglev::rt
