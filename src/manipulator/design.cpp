@@ -1,0 +1,482 @@
+#include "manipulator/design.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "core/checks.h"
+#include "core/errors.h"
+#include "lti/system_json.h"
+#include "manipulator/discretisation.h"
+#include "norms/hinf_norm.h"
+#if __has_include("synthesis/hinf_synthesis.h")
+#include "synthesis/generalized_plant.h"
+#include "synthesis/hinf_synthesis.h"
+#define MAGLEV_HAVE_HINF_SYNTHESIS 1
+#else
+#define MAGLEV_HAVE_HINF_SYNTHESIS 0
+#endif
+
+namespace maglev::manipulator {
+
+lti::StateSpace error_generalized_plant(const AxisModel& axis, double omega_n, double zeta,
+                                        const HinfWeights& w) {
+  demand(axis.gain() > 0.0 && std::isfinite(axis.gain()), "error_generalized_plant",
+         "the axis gain must be positive");
+  const double g = axis.gain();
+  Matrix A = Matrix::Zero(4, 4), B = Matrix::Zero(4, 4), C = Matrix::Zero(3, 4),
+         D = Matrix::Zero(3, 4);
+  // eq. 9: q̇_e = A_m q_e + B_p u_h (+ W_d w1).
+  A(0, 1) = 1.0;
+  A(1, 0) = -omega_n * omega_n;
+  A(1, 1) = -2.0 * zeta * omega_n;
+  A(2, 0) = 1.0;  // W_1 driven by the position error e
+  A(2, 2) = -w.w1_pole;
+  A(3, 3) = -w.w2_pole;  // W_2 driven by u_h
+  B(0, 0) = w.w_d;
+  B(1, 1) = w.w_d;
+  B(1, 3) = g;
+  B(3, 3) = 1.0;
+  // z1 = W_1 e, z2 = W_2 u_h, y_h = −e + W_n w2.
+  C(0, 0) = w.w1_gain;
+  C(0, 2) = w.w1_gain * (w.w1_zero - w.w1_pole);
+  C(1, 3) = w.w2_gain * (w.w2_zero - w.w2_pole);
+  D(1, 3) = w.w2_gain;
+  C(2, 0) = -1.0;
+  D(2, 2) = w.w_n;
+  return lti::StateSpace(A, B, C, D);
+}
+
+lti::StateSpace lower_lft_d22_zero(const lti::StateSpace& P, const lti::StateSpace& K) {
+  const Eigen::Index nw = P.nu() - 1, nz = P.ny() - 1, n = P.nx(), nk = K.nx();
+  demand(K.nu() == 1 && K.ny() == 1, "lower_lft_d22_zero", "K must be SISO");
+  demand(P.D()(nz, nw) == 0.0, "lower_lft_d22_zero", "D22 must be zero");
+  const Matrix B1 = P.B().leftCols(nw), B2 = P.B().rightCols(1);
+  const Matrix C1 = P.C().topRows(nz), C2 = P.C().bottomRows(1);
+  const Matrix D11 = P.D().topLeftCorner(nz, nw), D12 = P.D().topRightCorner(nz, 1);
+  const Matrix D21 = P.D().bottomLeftCorner(1, nw);
+  const double dk = K.D()(0, 0);
+  // u = Ck xk + Dk y, y = C2 x + D21 w (eq. 13 with D22 = 0).
+  Matrix A(n + nk, n + nk), B(n + nk, nw), C(nz, n + nk);
+  A.topLeftCorner(n, n) = P.A() + B2 * dk * C2;
+  A.topRightCorner(n, nk) = B2 * K.C();
+  A.bottomLeftCorner(nk, n) = K.B() * C2;
+  A.bottomRightCorner(nk, nk) = K.A();
+  B.topRows(n) = B1 + B2 * dk * D21;
+  B.bottomRows(nk) = K.B() * D21;
+  C.leftCols(n) = C1 + D12 * dk * C2;
+  C.rightCols(nk) = D12 * K.C();
+  return lti::StateSpace(A, B, C, D11 + D12 * dk * D21);
+}
+
+AxisSynthesis synthesise_axis(const AxisModel& axis, double omega_n, double zeta,
+                              const HinfWeights& weights, const SynthesisConfig& options) {
+  AxisSynthesis out;
+#if MAGLEV_HAVE_HINF_SYNTHESIS
+  const synthesis::GeneralizedPlant P(error_generalized_plant(axis, omega_n, zeta, weights), 1, 1);
+  synthesis::HinfOptions o;
+  o.tol = options.gamma_tolerance;
+  o.gmax = options.gamma_max;
+  const synthesis::HinfResult r = synthesis::hinf_synthesis(P, o);
+  out.status = r.status;
+  out.message = r.message;
+  out.gamma = r.gamma;
+  out.iterations = r.iterations;
+  if (has_solution(r.status)) out.K = r.K;
+#else
+  (void)axis, (void)omega_n, (void)zeta, (void)weights, (void)options;
+  out.status = Status::kNumericalFailure;
+  out.message = "the H-infinity synthesis (synthesis/hinf_synthesis.h) is not in this build";
+#endif
+  return out;
+}
+
+namespace {
+
+lti::StateSpace error_plant(const AxisModel& axis, double omega_n, double zeta) {
+  return error_dynamics(axis, omega_n, zeta);
+}
+
+}  // namespace
+
+LoopResponse error_loop(const AxisModel& axis, double omega_n, double zeta,
+                        const lti::StateSpace& K) {
+  const double g = axis.gain();
+  return [g, omega_n, zeta, K](double w) {
+    const std::complex<double> s(0.0, w);
+    return g / (s * s + 2.0 * zeta * omega_n * s + omega_n * omega_n) * frequency_response(K, w);
+  };
+}
+
+LoopResponse error_loop_discrete(const AxisModel& axis, double omega_n, double zeta,
+                                 const lti::StateSpace& K_discrete) {
+  const lti::StateSpace Gd = c2d_zoh(error_plant(axis, omega_n, zeta), K_discrete.Ts());
+  const double ts = K_discrete.Ts();
+  return [Gd, K_discrete, ts](double w) {
+    return frequency_response(Gd, w) * frequency_response(K_discrete, w) *
+           std::exp(std::complex<double>(0.0, -w * ts));  // z⁻¹: computation delay
+  };
+}
+
+std::vector<std::complex<double>> error_loop_poles(const AxisModel& axis, double omega_n,
+                                                   double zeta, const lti::StateSpace& K) {
+  const lti::StateSpace G = K.is_discrete() ? c2d_zoh(error_plant(axis, omega_n, zeta), K.Ts())
+                                            : error_plant(axis, omega_n, zeta);
+  const Eigen::Index n = G.nx(), nk = K.nx();
+  const double dk = K.D()(0, 0);
+  // y_h = −e = −C x; u_h = Ck xk + Dk y_h; continuous: ẋ = A x + B u_h.
+  Matrix A;
+  if (!K.is_discrete()) {
+    A.resize(n + nk, n + nk);
+    A.topLeftCorner(n, n) = G.A() - G.B() * dk * G.C();
+    A.topRightCorner(n, nk) = G.B() * K.C();
+    A.bottomLeftCorner(nk, n) = -K.B() * G.C();
+    A.bottomRightCorner(nk, nk) = K.A();
+  } else {
+    // Discrete with one sample of delay d: x⁺ = Φ x + Γ d, xk⁺ = Ak xk − Bk C x,
+    // d⁺ = Ck xk − Dk C x.
+    A = Matrix::Zero(n + nk + 1, n + nk + 1);
+    A.topLeftCorner(n, n) = G.A();
+    A.block(0, n + nk, n, 1) = G.B();
+    A.block(n, 0, nk, n) = -K.B() * G.C();
+    A.block(n, n, nk, nk) = K.A();
+    A.block(n + nk, 0, 1, n) = -dk * G.C();
+    A.block(n + nk, n, 1, nk) = K.C();
+  }
+  const Eigen::VectorXcd ev = A.eigenvalues();
+  std::vector<std::complex<double>> p(ev.data(), ev.data() + ev.size());
+  std::sort(p.begin(), p.end(), [](auto a, auto b) { return std::abs(a) > std::abs(b); });
+  return p;
+}
+
+namespace {
+
+double crossover_of(const LoopResponse& L) {
+  const auto wc = gain_crossovers(L, 1e-1, 1e5, 2000);
+  return wc.empty() ? 0.0 : wc.back();  // the highest crossover: where the phase margin is made
+}
+
+}  // namespace
+
+HinfPart published_hinf_part(const ManipulatorModel& model, const ControllerConfig& config,
+                             int axis) {
+  const auto i = static_cast<std::size_t>(axis);
+  HinfPart h;
+  h.k = tf_to_ss(published_hinf(axis));
+  h.prewarp_rad_s = crossover_of(error_loop(model.axes[i], config.reference_model.omega_n[i],
+                                            config.reference_model.zeta[i], h.k));
+  return h;
+}
+
+HinfPart synthesised_hinf_part(const ManipulatorModel& model, const ControllerConfig& config,
+                               int axis) {
+  const auto i = static_cast<std::size_t>(axis);
+  const double wn = config.reference_model.omega_n[i], z = config.reference_model.zeta[i];
+  const AxisSynthesis s = synthesise_axis(model.axes[i], wn, z, config.weights, config.synthesis);
+  if (!has_solution(s.status))
+    throw NoSolution("H-infinity synthesis of axis " + std::string(axis_name(axis)) + ": " +
+                     std::string(to_string(s.status)) + ": " + s.message);
+  HinfPart h;
+  h.k = s.K;
+  h.prewarp_rad_s = crossover_of(error_loop(model.axes[i], wn, z, h.k));
+  return h;
+}
+
+PidAxisConfig design_levitation_pid(const AxisModel& axis, double omega, double zeta,
+                                    double integral_pole, double derivative_filter_hz) {
+  demand(omega > 0.0 && zeta > 0.0 && integral_pole > 0.0, "design_levitation_pid",
+         "omega, zeta and the integral pole must be positive");
+  const double g = axis.gain();
+  demand(g > 0.0 && std::isfinite(g), "design_levitation_pid", "the axis gain must be positive");
+  PidAxisConfig p;
+  p.kd = (2.0 * zeta * omega + integral_pole - axis.c_m) / g;
+  p.kp = (omega * omega + 2.0 * zeta * omega * integral_pole - axis.k_m) / g;
+  p.ki = omega * omega * integral_pole / g;
+  p.derivative_filter_hz = derivative_filter_hz;
+  demand(p.kd >= 0.0 && p.kp >= 0.0, "design_levitation_pid",
+         "the requested poles need negative gains on this axis");
+  return p;
+}
+
+// --- the whole design -----------------------------------------------------------------------
+
+namespace {
+
+Json complex_list(const std::vector<std::complex<double>>& v) {
+  Json a = Json::array();
+  for (const auto& z : v)
+    a.push_back(Json::array({number_to_json(z.real()), number_to_json(z.imag())}));
+  return a;
+}
+
+Json margins_json(const LoopMargins& m) {
+  return Json{{"gain_crossover_rad_s", number_to_json(m.gain_crossover_rad_s)},
+              {"phase_margin_deg", number_to_json(m.phase_margin_deg)},
+              {"phase_crossover_rad_s", number_to_json(m.phase_crossover_rad_s)},
+              {"gain_margin_db", number_to_json(m.gain_margin_db)},
+              {"peak_s_minus_t", number_to_json(m.peak_s_minus_t)},
+              {"disk_margin_alpha", number_to_json(m.disk_margin_alpha)},
+              {"disk_gain_margin_db", number_to_json(m.disk_gain_margin_db)},
+              {"disk_phase_margin_deg", number_to_json(m.disk_phase_margin_deg)},
+              {"peak_sensitivity", number_to_json(m.peak_sensitivity)}};
+}
+
+Json intervals_json(const std::vector<GainInterval>& v) {
+  Json a = Json::array();
+  for (const auto& i : v) a.push_back(Json::array({number_to_json(i.lo), number_to_json(i.hi)}));
+  return a;
+}
+
+double max_real(const std::vector<std::complex<double>>& p, bool discrete, double ts) {
+  double m = -std::numeric_limits<double>::infinity();
+  for (const auto& z : p) m = std::max(m, discrete ? std::log(std::abs(z)) / ts : z.real());
+  return m;
+}
+
+std::vector<std::complex<double>> eigenvalues(const Matrix& A) {
+  if (A.rows() == 0) return {};
+  const Eigen::VectorXcd ev = A.eigenvalues();
+  std::vector<std::complex<double>> p(ev.data(), ev.data() + ev.size());
+  std::sort(p.begin(), p.end(), [](auto a, auto b) { return std::abs(a) > std::abs(b); });
+  return p;
+}
+
+/// One H∞ part assessed on the axis: everything item 3 compares.
+struct HinfAssessment {
+  lti::StateSpace k, kd;
+  double prewarp = 0.0;
+  double gamma_claimed = std::numeric_limits<double>::quiet_NaN();
+  norms::HinfNormResult norm;  ///< ‖F_l(P, K)‖∞ on the common P
+  std::vector<std::complex<double>> lft_poles, loop_poles, loop_poles_discrete;
+  LoopMargins margins, margins_discrete;
+  double dc_sensitivity = 0.0;
+};
+
+HinfAssessment assess(const lti::StateSpace& P, const AxisModel& ax, double wn, double z,
+                      const lti::StateSpace& k, double ts, Discretisation method) {
+  HinfAssessment a;
+  a.k = k;
+  const LoopResponse L = error_loop(ax, wn, z, k);
+  a.prewarp = crossover_of(L);
+  const double pw = a.prewarp < 0.9 * M_PI / ts ? a.prewarp : 0.0;
+  a.kd = discretise(k, ts, method, pw);
+  const lti::StateSpace cl = lower_lft_d22_zero(P, k);
+  norms::HinfNormOptions no;
+  no.tol = 1e-8;
+  a.norm = norms::hinf_norm(cl, no);
+  a.lft_poles = eigenvalues(cl.A());
+  a.loop_poles = error_loop_poles(ax, wn, z, k);
+  a.loop_poles_discrete = error_loop_poles(ax, wn, z, a.kd);
+  a.margins = loop_margins(L, 1e-2, 1e6);
+  a.margins_discrete = loop_margins(error_loop_discrete(ax, wn, z, a.kd), 1e-2, 0.999 * M_PI / ts);
+  a.dc_sensitivity = std::abs(1.0 / (1.0 + L(1e-9)));
+  return a;
+}
+
+Json assessment_json(const HinfAssessment& a, double ts) {
+  return Json{{"gamma_claimed", number_to_json(a.gamma_claimed)},
+              {"closed_loop_hinf_norm", number_to_json(a.norm.norm)},
+              {"closed_loop_hinf_norm_frequency_rad_s", number_to_json(a.norm.frequency)},
+              {"closed_loop_stable", a.norm.stable},
+              {"closed_loop_poles", complex_list(a.lft_poles)},
+              {"controller_poles", complex_list(eigenvalues(a.k.A()))},
+              {"error_loop_poles", complex_list(a.loop_poles)},
+              {"error_loop_poles_discrete_z", complex_list(a.loop_poles_discrete)},
+              {"error_loop_discrete_max_pole_real",
+               number_to_json(max_real(a.loop_poles_discrete, true, ts))},
+              {"dc_sensitivity_abs", number_to_json(a.dc_sensitivity)},
+              {"dc_gain", number_to_json(frequency_response(a.k, 0.0).real())},
+              {"prewarp_rad_s", number_to_json(a.prewarp)},
+              {"margins_continuous", margins_json(a.margins)},
+              {"margins_discrete_with_delay", margins_json(a.margins_discrete)}};
+}
+
+Json bode_json(const lti::StateSpace& k, const std::vector<double>& w) {
+  Json mag = Json::array(), ph = Json::array();
+  for (double om : w) {
+    const auto v = frequency_response(k, om);
+    mag.push_back(20.0 * std::log10(std::abs(v)));
+    ph.push_back(std::arg(v) * 180.0 / M_PI);
+  }
+  return Json{{"magnitude_db", mag}, {"phase_deg", ph}};
+}
+
+/// The discrete PID of realtime/pid.h from the error (b = c = 1, no limits): forward-Euler
+/// integral Ki h/(z − 1), backward-difference filtered derivative Kd/(Tf + h)·(z − 1)/(z − a),
+/// a = Tf/(Tf + h). (With c = 0 the derivative acts on −y only; for the loop it is the same.)
+lti::StateSpace discrete_pid(const PidAxisConfig& p, double h) {
+  const double tf = 1.0 / (2.0 * M_PI * p.derivative_filter_hz);
+  const double a = tf / (tf + h), kd = p.kd / (tf + h), ki = p.ki * h;
+  // C(z) = kp + ki/(z − 1) + kd (z − 1)/(z − a), over (z − 1)(z − a).
+  const Polynomial den = poly_multiply({1.0, -1.0}, {1.0, -a});
+  Polynomial num = poly_scale(den, p.kp);
+  num = poly_add(num, poly_scale({1.0, -a}, ki));
+  num = poly_add(num, poly_scale(poly_multiply({1.0, -1.0}, {1.0, -1.0}), kd));
+  const lti::StateSpace c = tf_to_ss({num, den});
+  return lti::StateSpace(c.A(), c.B(), c.C(), c.D(), h);
+}
+
+std::string fmt(double v, int prec = 4) {
+  std::ostringstream s;
+  s.precision(prec);
+  s << v;
+  return s.str();
+}
+
+}  // namespace
+
+DesignOutput design_all(const ManipulatorModel& model, const ControllerConfig& config) {
+  validate(model, "design");
+  validate(config, "design");
+  const double ts = config.sample_time();
+  DesignOutput out;
+  const AdmissibleRanges ranges = admissible_ranges(model, config);
+
+  // Admissible ranges.
+  Json adm_axes = Json::object();
+  for (int i = 0; i < kAxes; ++i) {
+    const auto& a = ranges.axes[static_cast<std::size_t>(i)];
+    adm_axes[std::string(axis_name(i))] =
+        Json{{"k_f", a.k_f},
+             {"pid_stable_g", intervals_json(a.pid_g)},
+             {"eq16_stable_g", intervals_json(a.hinf_g)},
+             {"eq16_opposite_sign_stable_g", intervals_json(a.hinf_g_amplifying)},
+             {"admissible_g", intervals_json(a.g)},
+             {"admissible_ka_ks", intervals_json(a.ka_ks)},
+             {"ka_ks_default", model.axes[static_cast<std::size_t>(i)].ka_ks()}};
+  }
+  out.admissible = Json{{"method",
+                         "Routh-Hurwitz test on the closed-loop characteristic "
+                         "polynomial D(s) + g N(s), boundaries bisected (continuous)"},
+                        {"axes", adm_axes},
+                        {"ka_ks_xy", intervals_json(ranges.ka_ks_xy)},
+                        {"ka_ks_theta", intervals_json(ranges.ka_ks_theta)}};
+
+  Json ctrl_axes = Json::object(), cmp_axes = Json::object(), sum_axes = Json::object();
+  std::ostringstream md;
+  md << "# maglev design: published eq. 16 vs synthesised H-infinity parts\n\n"
+     << "Sample rate " << config.sample_rate_hz << " Hz, discretisation "
+     << to_string(config.discretisation)
+     << " (prewarped at each error loop's crossover), one sample of computation delay in the "
+        "discrete loop. The H-infinity part enters as u = u_r - u_h with u_h = K (q_p - q_m) "
+        "(attenuating sign). gamma = ||F_l(P, K)||_inf on the same generalised plant P "
+        "(natural reading of eq. 10-15). Disk margin alpha = 2/||S - T||_inf (Seiler, Packard & "
+        "Gahinet 2020, skew 0).\n\n"
+     << "| axis | controller | gamma (P) | stable | |S(0)| | GM dB | PM deg | disk alpha | disk GM "
+        "dB "
+        "| disk PM deg | discrete PM deg | discrete disk alpha |\n"
+     << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  const auto w_bode = log_grid(1e-1, 0.999 * M_PI / ts, 200);
+
+  for (int i = 0; i < kAxes; ++i) {
+    const auto ui = static_cast<std::size_t>(i);
+    const AxisModel& ax = model.axes[ui];
+    const double wn = config.reference_model.omega_n[ui], z = config.reference_model.zeta[ui];
+    const std::string an(axis_name(i));
+    const lti::StateSpace P = error_generalized_plant(ax, wn, z, config.weights);
+    const MrcGains mg = mrc_gains(ax, wn, z);
+    const lti::StateSpace rm = reference_model(wn, z);
+    Json ctrl{{"reference_model", Json{{"continuous", lti::system_to_json(rm)},
+                                       {"discrete_zoh", lti::system_to_json(c2d_zoh(rm, ts))}}},
+              {"mrc_gains", Json{{"k_q", mg.k_q},
+                                 {"k_v", mg.k_v},
+                                 {"k_r", mg.k_r},
+                                 {"units", "u_r = k_q y + k_v y_dot + k_r K_s r, volts"}}},
+              {"generalized_plant", lti::system_to_json(P)}};
+    Json cmp = Json::object();
+    cmp["bode_frequency_rad_s"] = w_bode;
+    const auto row = [&](const char* label, const HinfAssessment& a) {
+      md << "| " << an << " | " << label << " | " << fmt(a.norm.norm) << " | "
+         << (a.norm.stable ? "yes" : "no") << " | " << fmt(a.dc_sensitivity, 3) << " | "
+         << fmt(a.margins.gain_margin_db, 3) << " | " << fmt(a.margins.phase_margin_deg, 3) << " | "
+         << fmt(a.margins.disk_margin_alpha, 3) << " | " << fmt(a.margins.disk_gain_margin_db, 3)
+         << " | " << fmt(a.margins.disk_phase_margin_deg, 3) << " | "
+         << fmt(a.margins_discrete.phase_margin_deg, 3) << " | "
+         << fmt(a.margins_discrete.disk_margin_alpha, 3) << " |\n";
+    };
+    if (has_published_hinf(i)) {
+      HinfAssessment a =
+          assess(P, ax, wn, z, tf_to_ss(published_hinf(i)), ts, config.discretisation);
+      ctrl["hinf_published"] =
+          Json{{"continuous", lti::system_to_json(a.k)}, {"discrete", lti::system_to_json(a.kd)}};
+      Json j = assessment_json(a, ts);
+      j["bode"] = bode_json(a.k, w_bode);
+      j["bode_discrete"] = bode_json(a.kd, w_bode);
+      cmp["published"] = j;
+      row("eq. 16", a);
+    }
+    const AxisSynthesis s = synthesise_axis(ax, wn, z, config.weights, config.synthesis);
+    Json sj{{"status", std::string(to_string(s.status))}, {"message", s.message}};
+    if (has_solution(s.status)) {
+      HinfAssessment a = assess(P, ax, wn, z, s.K, ts, config.discretisation);
+      a.gamma_claimed = s.gamma;
+      ctrl["hinf_synthesised"] = Json{{"continuous", lti::system_to_json(a.k)},
+                                      {"discrete", lti::system_to_json(a.kd)},
+                                      {"gamma", s.gamma}};
+      Json j = assessment_json(a, ts);
+      j["bode"] = bode_json(a.k, w_bode);
+      j["bode_discrete"] = bode_json(a.kd, w_bode);
+      j["iterations"] = s.iterations;
+      sj.update(j);
+      row("synthesised", a);
+    } else {
+      md << "| " << an << " | synthesised | " << to_string(s.status) << ": " << s.message
+         << " | | | | | | | | | |\n";
+    }
+    cmp["synthesised"] = sj;
+    // PID: continuous and discrete; closed-loop poles of the axis.
+    const PidAxisConfig& pc = config.pid.axes[ui];
+    const TransferFunction pid_tf = pid_transfer_function(pc);
+    const lti::StateSpace pid_c = tf_to_ss(pid_tf);
+    const lti::StateSpace pid_d = discrete_pid(pc, ts);
+    ctrl["pid"] = Json{{"kp", pc.kp},
+                       {"ki", pc.ki},
+                       {"kd", pc.kd},
+                       {"derivative_filter_hz", pc.derivative_filter_hz},
+                       {"continuous", lti::system_to_json(pid_c)},
+                       {"discrete", lti::system_to_json(pid_d)}};
+    const auto pid_poles = poly_roots(pid_loop_polynomial(pid_tf, ax.gain(), ax.c_m, ax.k_m));
+    const auto olp = open_loop_poles(ax);
+    sum_axes[an] =
+        Json{{"g", ax.gain()},
+             {"ka_ks", ax.ka_ks()},
+             {"open_loop_poles", complex_list({olp[0], olp[1]})},
+             {"reference_model", Json{{"omega_n", wn}, {"zeta", z}, {"regulated", !is_planar(i)}}},
+             {"mrc_gains", Json{{"k_q", mg.k_q}, {"k_v", mg.k_v}, {"k_r", mg.k_r}}},
+             {"pid", Json{{"kp", pc.kp},
+                          {"ki", pc.ki},
+                          {"kd", pc.kd},
+                          {"closed_loop_poles", complex_list(pid_poles)},
+                          {"designed", !is_planar(i)}}},
+             {"hinf_synthesised_gamma", number_to_json(s.gamma)},
+             {"hinf_synthesis_status", std::string(to_string(s.status))}};
+    if (cmp.contains("published"))
+      sum_axes[an]["hinf_published_gamma_on_P"] = cmp["published"]["closed_loop_hinf_norm"];
+    if (sj.contains("closed_loop_hinf_norm"))
+      sum_axes[an]["hinf_synthesised_norm_on_P"] = sj["closed_loop_hinf_norm"];
+    ctrl_axes[an] = ctrl;
+    cmp_axes[an] = cmp;
+  }
+  out.controllers = Json{{"sample_time_s", ts},
+                         {"sign_convention", "u = u_r - u_h, u_h = K (q_p - q_m) (volts)"},
+                         {"axes", ctrl_axes}};
+  out.comparison = Json{{"sample_time_s", ts}, {"axes", cmp_axes}};
+  out.summary = Json{{"sample_rate_hz", config.sample_rate_hz},
+                     {"discretisation", std::string(to_string(config.discretisation))},
+                     {"controller", std::string(to_string(config.kind))},
+                     {"axes", sum_axes},
+                     {"admissible_ka_ks_xy", intervals_json(ranges.ka_ks_xy)},
+                     {"admissible_ka_ks_theta", intervals_json(ranges.ka_ks_theta)}};
+  md << "\nAdmissible K_a*K_s (PID of Table 1 stabilises the axis and eq. 16 stabilises the loop "
+        "of eq. 9): x and y: ";
+  for (const auto& iv : ranges.ka_ks_xy)
+    md << "(" << fmt(iv.lo, 5) << ", " << fmt(iv.hi, 5) << ") ";
+  md << "; theta: ";
+  for (const auto& iv : ranges.ka_ks_theta)
+    md << "(" << fmt(iv.lo, 5) << ", " << fmt(iv.hi, 5) << ") ";
+  md << "\n";
+  out.comparison_markdown = md.str();
+  return out;
+}
+
+}  // namespace maglev::manipulator

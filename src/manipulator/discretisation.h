@@ -1,0 +1,58 @@
+#pragma once
+/// @file Discretisation of the controllers at the sample rate (issue 4 item 5), and the few
+/// conversions the design needs between transfer functions, state space and frequency response.
+///
+/// Method (docs/manipulator.md, "Discretisation"):
+///  - the H∞ parts K(s) (eq. 16, synthesised): Tustin (bilinear) prewarped at the crossover of
+///    their error loop. The bilinear map sends the imaginary axis onto the unit circle, so it
+///    keeps stability and the H∞ norm (‖K_d‖∞ = ‖K‖∞) and leaves no aliasing; prewarping makes
+///    the response exact at the crossover, where the loop's phase margin is decided. eq. 16's
+///    fastest pole (−7.85e3 rad/s, 1.25 kHz) is 0.25 of the 10 kHz rate's Nyquist frequency,
+///    where Tustin's frequency warping is 5 % — which the prewarp moves to where it does not
+///    matter.
+///  - the reference model (eq. 4): exact zero-order hold, because its input r is held over the
+///    sample (the real-time step sees r[k] once per sample).
+///  - the PID: realtime/pid.h's own difference equations (forward-Euler integral, backward
+///    difference derivative filter, Åström–Hägglund §3.7).
+///  - the velocity estimators: realtime/velocity_estimator.h (exact ZOH of eq. 3).
+/// One sample of computation delay is NOT inside the controllers (realtime/delay_line.h: the
+/// loop — simulator or machine — applies u[k] at tick k+1); the design's discrete analysis adds
+/// z⁻¹ explicitly (design.h).
+///
+/// The state-space formulas (a bridge until the lti layer's c2d/tf2ss/freqresp reach main;
+/// cross-checked in the tests against Octave's c2d):
+///   Tustin with s = α (z − 1)/(z + 1), α = ω_p / tan(ω_p T/2) (α = 2/T without prewarp),
+///   M = (I − A/α)⁻¹: A_d = M (I + A/α), B_d = (2/α)^½ M B, C_d = (2/α)^½ C M, D_d = D + C M B/α
+///   (Franklin, Powell & Workman, "Digital Control of Dynamic Systems", 3rd ed., §6.3.2);
+///   zoh: exp([A B; 0 0] T) = [A_d B_d; 0 I] (Van Loan 1978).
+#include <complex>
+
+#include "lti/state_space.h"
+#include "manipulator/config.h"
+#include "manipulator/model.h"
+
+namespace maglev::manipulator {
+
+/// Controllable canonical realisation of a proper SISO transfer function (deg num ≤ deg den).
+/// InvalidInput for an improper one or a zero leading denominator coefficient.
+lti::StateSpace tf_to_ss(const TransferFunction& tf);
+
+/// Tustin at sample time Ts, prewarped at `prewarp_rad_s` (0: no prewarp). InvalidInput when
+/// the prewarp frequency is not below the Nyquist frequency π/Ts, or I − A/α is singular.
+lti::StateSpace c2d_tustin(const lti::StateSpace& sys, double Ts, double prewarp_rad_s = 0.0);
+
+/// Exact zero-order-hold discretisation at sample time Ts.
+lti::StateSpace c2d_zoh(const lti::StateSpace& sys, double Ts);
+
+/// The configured method (Tustin prewarped at `prewarp_rad_s`, Tustin without, or zoh).
+lti::StateSpace discretise(const lti::StateSpace& sys, double Ts, Discretisation method,
+                           double prewarp_rad_s);
+
+/// G(jω) (continuous) or G(e^{jωTs}) (discrete) of a SISO system (input 0 to output 0 of a
+/// MIMO one), by a complex solve.
+std::complex<double> frequency_response(const lti::StateSpace& sys, double omega);
+
+/// Transfer-function value num(s)/den(s) at s = jω.
+std::complex<double> frequency_response(const TransferFunction& tf, double omega);
+
+}  // namespace maglev::manipulator
