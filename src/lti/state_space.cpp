@@ -16,10 +16,10 @@ StateSpace::StateSpace(Matrix A, Matrix B, Matrix C, Matrix D, double Ts)
     B_.resize(0, D_.cols());
     C_.resize(D_.rows(), 0);
   }
-  demand(B_.rows() == n, where, "B has " + std::to_string(B_.rows()) + " rows, A has " +
-                                    std::to_string(n));
-  demand(C_.cols() == n, where, "C has " + std::to_string(C_.cols()) + " columns, A has " +
-                                    std::to_string(n));
+  demand(B_.rows() == n, where,
+         "B has " + std::to_string(B_.rows()) + " rows, A has " + std::to_string(n));
+  demand(C_.cols() == n, where,
+         "C has " + std::to_string(C_.cols()) + " columns, A has " + std::to_string(n));
   demand_shape(D_, C_.rows(), B_.cols(), where, "D");
   demand_finite(A_, where, "A");
   demand_finite(B_, where, "B");

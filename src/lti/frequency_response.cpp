@@ -1,0 +1,126 @@
+#include "lti/frequency_response.h"
+
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include "core/checks.h"
+#include "lti/analysis.h"
+
+namespace maglev::lti {
+
+namespace {
+
+// The system once in Hessenberg coordinates: A = Q H Qᵀ (after balancing), B̃ = Qᵀ B, C̃ = C Q.
+struct HessenbergSystem {
+  Matrix H, B, C, D;
+};
+
+HessenbergSystem hessenberg_system(const StateSpace& sys) {
+  const BalancedSystem b = balance(sys);
+  if (sys.nx() == 0) return {Matrix(0, 0), b.sys.B(), b.sys.C(), sys.D()};
+  Eigen::HessenbergDecomposition<Matrix> hd(b.sys.A());
+  const Matrix Q = hd.matrixQ();
+  return {hd.matrixH(), Q.transpose() * b.sys.B(), b.sys.C() * Q, sys.D()};
+}
+
+// D + C (x I − H)⁻¹ B with H upper Hessenberg: Gaussian elimination with partial pivoting, in
+// which only rows k and k+1 can swap at step k (TB05AD's approach, via MB02SZ/MB02RZ).
+ComplexMatrix evaluate_hessenberg(const HessenbergSystem& hs, Complex x) {
+  const Eigen::Index n = hs.H.rows(), m = hs.B.cols();
+  if (n == 0) return hs.D.cast<Complex>();
+  ComplexMatrix M = -hs.H.cast<Complex>();
+  M.diagonal().array() += x;
+  ComplexMatrix X = hs.B.cast<Complex>();
+  for (Eigen::Index k = 0; k + 1 < n; ++k) {
+    if (std::abs(M(k + 1, k)) > std::abs(M(k, k))) {
+      M.row(k).tail(n - k).swap(M.row(k + 1).tail(n - k));
+      X.row(k).swap(X.row(k + 1));
+    }
+    if (M(k, k) == Complex(0.0)) continue;  // column already zero below: nothing to eliminate
+    const Complex l = M(k + 1, k) / M(k, k);
+    M(k + 1, k) = 0.0;
+    M.row(k + 1).tail(n - k - 1) -= l * M.row(k).tail(n - k - 1);
+    X.row(k + 1) -= l * X.row(k);
+  }
+  for (Eigen::Index k = 0; k < n; ++k)
+    if (M(k, k) == Complex(0.0)) {
+      const double inf = std::numeric_limits<double>::infinity();
+      return ComplexMatrix::Constant(hs.D.rows(), m, Complex(inf, inf));
+    }
+  M.triangularView<Eigen::Upper>().solveInPlace(X);
+  return hs.D.cast<Complex>() + hs.C.cast<Complex>() * X;
+}
+
+}  // namespace
+
+std::vector<ComplexMatrix> frequency_response(const StateSpace& sys, const Vector& w) {
+  demand(w.allFinite(), "frequency_response", "frequencies must be finite numbers");
+  const HessenbergSystem hs = hessenberg_system(sys);
+  std::vector<ComplexMatrix> H;
+  H.reserve(static_cast<std::size_t>(w.size()));
+  for (Eigen::Index k = 0; k < w.size(); ++k) {
+    const Complex x = sys.is_discrete() ? std::polar(1.0, w(k) * sys.Ts()) : Complex(0.0, w(k));
+    H.push_back(evaluate_hessenberg(hs, x));
+  }
+  return H;
+}
+
+ComplexMatrix evaluate(const StateSpace& sys, Complex x) {
+  demand(std::isfinite(x.real()) && std::isfinite(x.imag()), "evaluate",
+         "the point must be finite");
+  return evaluate_hessenberg(hessenberg_system(sys), x);
+}
+
+Matrix magnitude_db(const ComplexMatrix& G) {
+  Matrix M(G.rows(), G.cols());
+  for (Eigen::Index i = 0; i < G.rows(); ++i)
+    for (Eigen::Index j = 0; j < G.cols(); ++j) M(i, j) = 20.0 * std::log10(std::abs(G(i, j)));
+  return M;
+}
+
+std::vector<Matrix> unwrapped_phase_deg(const std::vector<ComplexMatrix>& H) {
+  std::vector<Matrix> phase;
+  phase.reserve(H.size());
+  constexpr double kDeg = 180.0 / std::numbers::pi;
+  for (std::size_t k = 0; k < H.size(); ++k) {
+    Matrix P(H[k].rows(), H[k].cols());
+    for (Eigen::Index i = 0; i < P.rows(); ++i)
+      for (Eigen::Index j = 0; j < P.cols(); ++j) {
+        double ph = std::arg(H[k](i, j)) * kDeg;
+        if (k > 0) {
+          const double prev = phase[k - 1](i, j);
+          ph += 360.0 * std::round((prev - ph) / 360.0);
+        }
+        P(i, j) = ph;
+      }
+    phase.push_back(std::move(P));
+  }
+  return phase;
+}
+
+BodeResponse bode(const StateSpace& sys, const Vector& w) {
+  const std::vector<ComplexMatrix> H = frequency_response(sys, w);
+  BodeResponse r{w, {}, unwrapped_phase_deg(H)};
+  r.magnitude_db.reserve(H.size());
+  for (const auto& G : H) r.magnitude_db.push_back(magnitude_db(G));
+  return r;
+}
+
+Vector log_frequency_grid(double w_min, double w_max, Eigen::Index n) {
+  constexpr std::string_view where = "log_frequency_grid";
+  demand(std::isfinite(w_min) && std::isfinite(w_max) && w_min > 0.0 && w_min <= w_max, where,
+         "need finite 0 < w_min <= w_max");
+  demand(n >= 1, where, "need at least one frequency");
+  Vector w(n);
+  const double a = std::log10(w_min), b = std::log10(w_max);
+  for (Eigen::Index k = 0; k < n; ++k)
+    w(k) = n == 1
+               ? w_min
+               : std::pow(10.0, a + (b - a) * static_cast<double>(k) / static_cast<double>(n - 1));
+  w(0) = w_min;
+  if (n > 1) w(n - 1) = w_max;
+  return w;
+}
+
+}  // namespace maglev::lti

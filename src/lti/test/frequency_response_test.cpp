@@ -1,0 +1,112 @@
+#include "lti/frequency_response.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "core/errors.h"
+#include "lti/test/lti_test_support.h"
+
+namespace maglev::lti {
+namespace {
+
+constexpr double kAnalyticTol = 1e-14;  // a few ε for closed forms of first/second order
+
+TEST(FrequencyResponse, FirstOrderLagClosedForm) {
+  // 1/(s + 1) at ω: 1/(1 + jω), |·| = 1/√(1+ω²), phase −atan ω
+  const Matrix one = Matrix::Ones(1, 1);
+  const StateSpace sys(-one, one, one, 0 * one);
+  Vector w(3);
+  w << 0.0, 1.0, 10.0;
+  const auto H = frequency_response(sys, w);
+  for (int k = 0; k < 3; ++k) {
+    const Complex expected = 1.0 / Complex(1.0, w(k));
+    EXPECT_LT(std::abs(H[static_cast<std::size_t>(k)](0, 0) - expected), kAnalyticTol);
+  }
+}
+
+TEST(FrequencyResponse, DiscreteUsesTheUnitCircle) {
+  // 1/(z − 0.5), Ts = 0.1, at ω: 1/(e^{jω·0.1} − 0.5)
+  const Matrix one = Matrix::Ones(1, 1);
+  const StateSpace sys(0.5 * one, one, one, 0 * one, 0.1);
+  Vector w(2);
+  w << 1.0, 30.0;
+  const auto H = frequency_response(sys, w);
+  for (int k = 0; k < 2; ++k) {
+    const Complex expected = 1.0 / (std::polar(1.0, w(k) * 0.1) - 0.5);
+    EXPECT_LT(std::abs(H[static_cast<std::size_t>(k)](0, 0) - expected), kAnalyticTol);
+  }
+}
+
+TEST(FrequencyResponse, AgreesWithDenseSolveOnRandomTwentyStates) {
+  const StateSpace sys = test::random_stable_system(20, 3, 4, 42);
+  const Vector w = log_frequency_grid(1e-2, 1e3, 15);
+  const auto H = frequency_response(sys, w);
+  for (Eigen::Index k = 0; k < w.size(); ++k) {
+    const ComplexMatrix M =
+        Complex(0, w(k)) * ComplexMatrix::Identity(20, 20) - sys.A().cast<Complex>();
+    const ComplexMatrix ref =
+        sys.D().cast<Complex>() +
+        sys.C().cast<Complex>() * M.fullPivLu().solve(sys.B().cast<Complex>());
+    EXPECT_LT((H[static_cast<std::size_t>(k)] - ref).cwiseAbs().maxCoeff(),
+              1e-11 * ref.cwiseAbs().maxCoeff());
+  }
+}
+
+TEST(FrequencyResponse, NearALightlyDampedPole) {
+  // ω_n² /(s² + 2ζω_n s + ω_n²) with ζ = 1e-6 at ω = ω_n: −j/(2ζ) (analytic)
+  const double wn = 100.0, zeta = 1e-6;
+  Matrix A(2, 2), B(2, 1), C(1, 2);
+  A << 0, 1, -wn * wn, -2 * zeta * wn;
+  B << 0, wn * wn;
+  C << 1, 0;
+  const StateSpace sys(A, B, C, Matrix::Zero(1, 1));
+  Vector w(1);
+  w << wn;
+  const Complex h = frequency_response(sys, w)[0](0, 0);
+  const Complex expected(0.0, -1.0 / (2 * zeta));
+  EXPECT_LT(std::abs(h - expected), 1e-9 * std::abs(expected));
+}
+
+TEST(FrequencyResponse, ExactlyAtAPoleIsInfinite) {
+  const Matrix one = Matrix::Ones(1, 1);
+  Vector w(1);
+  w << 0.0;
+  const Complex h = frequency_response(StateSpace(0 * one, one, one, 0 * one), w)[0](0, 0);
+  EXPECT_TRUE(std::isinf(std::abs(h)));
+}
+
+TEST(Bode, MagnitudeAndUnwrappedPhaseOfThirdOrderLag) {
+  // 1/(s + 1)³: |G| = (1 + ω²)^(−3/2), phase −3 atan ω, which passes −180° (unwrapping needed)
+  Matrix A(3, 3), B = Matrix::Zero(3, 1), C = Matrix::Zero(1, 3);
+  A << -1, 1, 0, 0, -1, 1, 0, 0, -1;
+  B(2, 0) = 1;
+  C(0, 0) = 1;
+  const StateSpace sys(A, B, C, Matrix::Zero(1, 1));
+  const Vector w = log_frequency_grid(0.1, 100, 40);
+  const BodeResponse b = bode(sys, w);
+  for (Eigen::Index k = 0; k < w.size(); ++k) {
+    const double wk = w(k);
+    EXPECT_NEAR(b.magnitude_db[static_cast<std::size_t>(k)](0, 0), -30.0 * std::log10(1 + wk * wk),
+                1e-12);
+    EXPECT_NEAR(b.phase_deg[static_cast<std::size_t>(k)](0, 0),
+                -3 * std::atan(wk) * 180 / std::numbers::pi, 1e-10);
+  }
+}
+
+TEST(LogFrequencyGrid, EndpointsAndSpacing) {
+  const Vector w = log_frequency_grid(1e-2, 1e2, 5);
+  EXPECT_EQ(w(0), 1e-2);
+  EXPECT_EQ(w(4), 1e2);
+  EXPECT_NEAR(w(2), 1.0, 1e-15);
+  EXPECT_THROW(log_frequency_grid(0.0, 1.0, 3), InvalidInput);
+  EXPECT_THROW(log_frequency_grid(2.0, 1.0, 3), InvalidInput);
+  EXPECT_THROW(log_frequency_grid(1.0, 2.0, 0), InvalidInput);
+  Vector bad(1);
+  bad << std::nan("");
+  EXPECT_THROW(frequency_response(StateSpace::gain(Matrix::Ones(1, 1)), bad), InvalidInput);
+}
+
+}  // namespace
+}  // namespace maglev::lti
