@@ -96,7 +96,7 @@ SubspaceSolution riccati_from_hamiltonian(const Eigen::Ref<const Matrix>& H,
 
 SubspaceSolution riccati_from_pencil(const Eigen::Ref<const Matrix>& L,
                                      const Eigen::Ref<const Matrix>& M, TimeDomain domain,
-                                     const SubspaceOptions& options) {
+                                     const SubspaceOptions& options, OrderedQZ* qz) {
   constexpr const char* kWhere = "riccati_from_pencil";
   demand_square(L, kWhere, "L");
   demand(L.rows() % 2 == 0, kWhere, "L must be 2n×2n, got " + shape_string(L.rows(), L.cols()));
@@ -114,6 +114,7 @@ SubspaceSolution riccati_from_pencil(const Eigen::Ref<const Matrix>& L,
   const double scale = (lnorm > 0.0 && mnorm > 0.0) ? lnorm / mnorm : 1.0;
   r.stability_margin = boundary_margin(s.eigenvalues, domain, scale);
   graph_solution(s.Z.leftCols(s.selected), s.selected, domain, options, r);
+  if (qz != nullptr) *qz = s;
   return r;
 }
 

@@ -60,8 +60,10 @@ SubspaceSolution riccati_from_hamiltonian(const Eigen::Ref<const Matrix>& H,
 /// the columns Z(:, 0:n) = [Z11; Z21] give X = Z21·Z11⁻¹. Used for the compressed extended pencil
 /// of CARE when R is ill-conditioned and for the symplectic pencil of DARE (Van Dooren 1981;
 /// SLICOT SB02OD). Continuous: Re λ < 0; discrete: |λ| < 1.
+/// `qz`, when given, receives the ordered generalised Schur form (for callers that need more of
+/// the deflating subspace, e.g. the gain of a CARE with singular R).
 SubspaceSolution riccati_from_pencil(const Eigen::Ref<const Matrix>& L,
                                      const Eigen::Ref<const Matrix>& M, TimeDomain domain,
-                                     const SubspaceOptions& options = {});
+                                     const SubspaceOptions& options = {}, OrderedQZ* qz = nullptr);
 
 }  // namespace maglev::mateq
