@@ -1,0 +1,75 @@
+#include "mateq/riccati_problem.h"
+
+#include <cstdio>
+
+#include "core/checks.h"
+#include "core/errors.h"
+#include "mateq/riccati.h"
+
+namespace maglev::mateq {
+
+namespace {
+
+std::string key_where(std::string_view where, const char* key) {
+  return std::string(where) + " key " + key;
+}
+
+void demand_shape_named(const Matrix& M, Eigen::Index r, Eigen::Index c, std::string_view where,
+                        const char* key, const char* why) {
+  if (M.rows() != r || M.cols() != c)
+    throw InvalidInput(std::string(key) + " must be " + shape_string(r, c) + " (" + why +
+                       "), got " + shape_string(M.rows(), M.cols()) + ", " + key_where(where, key));
+}
+
+void demand_symmetric_named(const Matrix& M, std::string_view where, const char* key) {
+  const double n = M.norm(), a = (M - M.transpose()).norm();
+  if (a > kSymmetryTolerance * n) {
+    char buf[48];
+    std::snprintf(buf, sizeof buf, "%.3g", a / n);
+    throw InvalidInput(std::string(key) + " is not symmetric (relative asymmetry " + buf +
+                       " > 1e-10), " + key_where(where, key));
+  }
+}
+
+}  // namespace
+
+RiccatiProblem riccati_problem_from_json(const Json& j, std::string_view where) {
+  if (!j.is_object())
+    throw InvalidInput("a Riccati problem must be a JSON object {A, B, Q, R[, S]}, " +
+                       std::string(where));
+  for (const auto& [key, value] : j.items()) {
+    (void)value;
+    if (key != "A" && key != "B" && key != "Q" && key != "R" && key != "S")
+      throw InvalidInput("unknown key \"" + key + "\" (expected A, B, Q, R, S), " +
+                         std::string(where));
+  }
+  for (const char* key : {"A", "B", "Q", "R"})
+    if (!j.contains(key))
+      throw InvalidInput(std::string("missing key ") + key + ", " + std::string(where));
+  RiccatiProblem p;
+  p.A = matrix_from_json(j.at("A"), key_where(where, "A"));
+  const Eigen::Index n = p.A.rows();
+  demand_shape_named(p.A, n, n, where, "A", "square");
+  p.R = matrix_from_json(j.at("R"), key_where(where, "R"));
+  const Eigen::Index m = p.R.rows();
+  demand_shape_named(p.R, m, m, where, "R", "square");
+  p.B = matrix_from_json(j.at("B"), key_where(where, "B"), n, m);
+  demand_shape_named(p.B, n, m, where, "B", "n rows from A, m columns from R");
+  p.Q = matrix_from_json(j.at("Q"), key_where(where, "Q"), n, n);
+  demand_shape_named(p.Q, n, n, where, "Q", "n×n from A");
+  if (j.contains("S")) {
+    p.S = matrix_from_json(j.at("S"), key_where(where, "S"), n, m);
+    demand_shape_named(p.S, n, m, where, "S", "n×m from A and R");
+  } else {
+    p.S = Matrix::Zero(n, m);
+  }
+  demand_symmetric_named(p.Q, where, "Q");
+  demand_symmetric_named(p.R, where, "R");
+  return p;
+}
+
+RiccatiProblem read_riccati_problem_file(const std::string& path) {
+  return riccati_problem_from_json(read_json_file(path), path);
+}
+
+}  // namespace maglev::mateq
