@@ -26,9 +26,10 @@ FrequencyEvaluator::FrequencyEvaluator(const Matrix& A, const Matrix& B, const M
   if (n > 0) {
     Eigen::HessenbergDecomposition<Matrix> hd(A);
     H_ = hd.matrixH();
-    const Matrix Q = hd.matrixQ();
-    Bq_ = (Q.transpose() * B).cast<Complex>();
-    Cq_ = (C * Q).cast<Complex>();
+    const Matrix Bq = hd.matrixQ().adjoint() * B;
+    const Matrix Cq = C * hd.matrixQ();
+    Bq_ = Bq.cast<Complex>();
+    Cq_ = Cq.cast<Complex>();
   } else {
     H_.resize(0, 0);
     Bq_.resize(0, D.cols());
@@ -42,7 +43,7 @@ FrequencyEvaluator::FrequencyEvaluator(const Matrix& A, const Matrix& B, const M
 }
 
 double FrequencyEvaluator::sigma_max(double w) {
-  const auto n = H_.rows(), m = D_.cols();
+  const auto n = H_.rows();
   if ((!discrete_ && std::isinf(w)) || n == 0) return detail::sigma_max(Dc_);
   const Complex z = discrete_ ? std::polar(1.0, w) : Complex(0.0, w);
   M_ = -Hc_;
@@ -51,23 +52,21 @@ double FrequencyEvaluator::sigma_max(double w) {
   // Elimination on the upper Hessenberg zI − H: only row k+1 has an entry below the diagonal
   // in column k, so partial pivoting compares two rows.
   for (Eigen::Index k = 0; k + 1 < n; ++k) {
-    if (std::abs(M_(k + 1, k)) > std::abs(M_(k, k))) {
-      for (Eigen::Index j = k; j < n; ++j) std::swap(M_(k, j), M_(k + 1, j));
+    if (std::norm(M_(k + 1, k)) > std::norm(M_(k, k))) {
+      M_.row(k).tail(n - k).swap(M_.row(k + 1).tail(n - k));
       X_.row(k).swap(X_.row(k + 1));
     }
     if (M_(k + 1, k) == Complex(0.0)) continue;
     const Complex l = M_(k + 1, k) / M_(k, k);
-    for (Eigen::Index j = k + 1; j < n; ++j) M_(k + 1, j) -= l * M_(k, j);
-    for (Eigen::Index j = 0; j < m; ++j) X_(k + 1, j) -= l * X_(k, j);
+    M_.row(k + 1).tail(n - k - 1) -= l * M_.row(k).tail(n - k - 1);
+    X_.row(k + 1) -= l * X_.row(k);
   }
   for (Eigen::Index k = n - 1; k >= 0; --k) {
     const Complex piv = M_(k, k);
     if (piv == Complex(0.0)) return std::numeric_limits<double>::infinity();
-    for (Eigen::Index j = 0; j < m; ++j) {
-      Complex s = X_(k, j);
-      for (Eigen::Index i = k + 1; i < n; ++i) s -= M_(k, i) * X_(i, j);
-      X_(k, j) = s / piv;
-    }
+    if (k + 1 < n)
+      X_.row(k) -= M_.row(k).tail(n - k - 1) * X_.bottomRows(n - k - 1);
+    X_.row(k) /= piv;
   }
   G_.noalias() = Cq_ * X_;
   G_ += Dc_;

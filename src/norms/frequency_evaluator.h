@@ -28,7 +28,10 @@ class FrequencyEvaluator {
  private:
   bool discrete_;
   Matrix H_, D_;
-  ComplexMatrix Hc_, Bq_, Cq_, Dc_, M_, X_, G_;
+  ComplexMatrix Bq_, Cq_, Dc_, G_;
+  // Row-major: the elimination and the back substitution run along rows.
+  using RowMajor = Eigen::Matrix<Complex, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  RowMajor Hc_, M_, X_;
 };
 
 }  // namespace maglev::norms::detail

@@ -9,6 +9,7 @@
 
 #include "core/checks.h"
 #include "norms/frequency_evaluator.h"
+#include "norms/hamiltonian_eigenvalues.h"
 #include "norms/lapack_eigen.h"
 #include "norms/state_balancing.h"
 
@@ -25,7 +26,8 @@ constexpr double kPi = std::numbers::pi;
 constexpr double kPoleOnAxisFactor = 100.0;
 
 // Eigenvalues of H(γ) (pencil) accepted as lying on the axis (circle): |Re μ| ≤ kAxisRelTol·|μ|
-// + kAxisAbsFactor·ε·‖H‖. A simple imaginary eigenvalue moves off the axis by O(ε‖H‖κ) under
+// + kAxisAbsFactor·ε·‖H‖ (continuous: the same test on ν = μ², |Im ν| ≤ 2·kAxisRelTol·|ν| +
+// kAxisAbsFactor·ε·‖H²‖ with Re ν ≤ 0). A simple imaginary eigenvalue moves off the axis by O(ε‖H‖κ) under
 // the unstructured QR iteration, a nearly double one (two crossings close together, as near a
 // sharp peak) by O(√ε‖H‖) ≈ 1e-8‖H‖. Missing either would stop the iteration below the peak,
 // while accepting a spurious one only costs one σ̄ evaluation (its midpoints cannot lower γ_lb),
@@ -34,24 +36,27 @@ constexpr double kAxisRelTol = 1e-5;
 constexpr double kAxisAbsFactor = 1e3;
 
 // Without a crossing interval, the polish searches ±1 % around the peak (at least ±1e-3 rad/s
-// near ω = 0): the initial candidate was already within 2·tol of the norm, so the maximum is near.
+// near ω = 0): the initial candidate was already within tol of the norm, so the maximum is near.
 constexpr double kPolishHalfWidth = 1e-2;
 constexpr double kPolishMinWidth = 1e-1;
-// Golden-section steps: 0.618⁸⁰ ≈ 2e-17, below the resolution of any bracket.
-constexpr int kPolishSteps = 80;
+// Golden-section steps: 0.618¹⁹ ≈ 1e-4 of the bracket, then one parabolic step. Near a smooth
+// maximum σ̄ ≈ σ* − ½κ(ω − ω*)², so shrinking the bracket (where σ̄ exceeded the previous
+// level, i.e. σ* − ½κ(W/2)² ≥ γ_prev) by r leaves an error ≤ 4r²(σ* − γ_prev): 4e-8 of the last
+// improvement, then the parabola takes it to rounding level.
+constexpr int kPolishSteps = 19;
 // σ̄ is evaluated with a relative error of a few ε·cond; improvements below 64 ε are noise.
 constexpr double kPolishGain = 64.0 * kEps;
 
-// Maximises σ̄ on [lo, hi] by golden-section search (Kiefer 1953); returns (ω, σ̄) of the best
-// point seen, which is exact for a unimodal σ̄ and a valid lower bound otherwise.
+// Maximises σ̄ on [lo, hi] by golden-section search (Kiefer 1953) finished with one step of
+// parabolic interpolation through the best point and the bracket ends; returns (ω, σ̄) of the
+// best point seen, which is exact for a unimodal σ̄ and a valid lower bound otherwise.
 std::pair<double, double> golden_section_max(detail::FrequencyEvaluator& eval, double lo,
                                              double hi) {
   const double phi = 0.5 * (std::sqrt(5.0) - 1.0);
   double a = lo, b = hi;
   double x1 = b - phi * (b - a), x2 = a + phi * (b - a);
   double f1 = eval.sigma_max(x1), f2 = eval.sigma_max(x2);
-  double w_best = x1, g_best = f1;
-  for (int k = 0; k < kPolishSteps && b - a > 4.0 * kEps * std::max(1.0, std::abs(b)); ++k) {
+  for (int k = 0; k < kPolishSteps; ++k) {
     if (f1 >= f2) {
       b = x2;
       x2 = x1;
@@ -65,15 +70,28 @@ std::pair<double, double> golden_section_max(detail::FrequencyEvaluator& eval, d
       x2 = a + phi * (b - a);
       f2 = eval.sigma_max(x2);
     }
-    if (f1 > g_best) {
-      g_best = f1;
-      w_best = x1;
-    }
-    if (f2 > g_best) {
-      g_best = f2;
-      w_best = x2;
+  }
+  // Parabola through (x1, f1), (x2, f2) and the best of them; its vertex, if inside [a, b].
+  double w_best = f1 >= f2 ? x1 : x2, g_best = std::max(f1, f2);
+  const double fa = eval.sigma_max(a), fb = eval.sigma_max(b);
+  const double xm = w_best, fm = g_best;
+  const double num = (xm - a) * (xm - a) * (fm - fb) - (xm - b) * (xm - b) * (fm - fa);
+  const double den = (xm - a) * (fm - fb) - (xm - b) * (fm - fa);
+  if (den != 0.0) {
+    const double xv = xm - 0.5 * num / den;
+    if (xv > a && xv < b) {
+      const double fv = eval.sigma_max(xv);
+      if (fv > g_best) {
+        g_best = fv;
+        w_best = xv;
+      }
     }
   }
+  for (const auto& [x, f] : {std::pair{a, fa}, std::pair{b, fb}})
+    if (f > g_best) {
+      g_best = f;
+      w_best = x;
+    }
   return {w_best, g_best};
 }
 
@@ -84,22 +102,20 @@ double matrix_norm1(const Matrix& M) {
 // The static part of the test matrices that does not depend on γ.
 struct LevelSetData {
   Matrix A, B, C, D;
-  Matrix DtD, DDt, DtC, BDt;
+  Matrix DtD, DDt, DtC;
 };
 
-// Fills H(γ) (continuous) as in the header: the blocks use R = DᵀD − γ²I and S = DDᵀ − γ²I,
-// both negative definite because γ > σ̄(D).
+// Fills the blocks of H(γ) (continuous) as in the header, F = A − B R⁻¹DᵀC, G12 = −γ B R⁻¹ Bᵀ,
+// G21 = γ Cᵀ S⁻¹ C, with R = DᵀD − γ²I and S = DDᵀ − γ²I both negative definite because
+// γ > σ̄(D) (so −R and −S have Cholesky factors).
 void hamiltonian_blocks(const LevelSetData& d, double gamma, Matrix& F, Matrix& G12,
                         Matrix& G21) {
   const auto m = d.D.cols(), p = d.D.rows();
   const Matrix minusR = gamma * gamma * Matrix::Identity(m, m) - d.DtD;
   const Matrix minusS = gamma * gamma * Matrix::Identity(p, p) - d.DDt;
   Eigen::LLT<Matrix> llt_r(minusR), llt_s(minusS);
-  // F = A − B R⁻¹ DᵀC = A + B (−R)⁻¹ DᵀC
   F = d.A + d.B * llt_r.solve(d.DtC);
-  // −γ B R⁻¹ Bᵀ = γ B (−R)⁻¹ Bᵀ
   G12 = gamma * d.B * llt_r.solve(d.B.transpose());
-  // γ Cᵀ S⁻¹ C = −γ Cᵀ (−S)⁻¹ C
   G21 = -gamma * d.C.transpose() * llt_s.solve(d.C);
 }
 
@@ -180,20 +196,26 @@ HinfNormResult hinf_norm(const lti::StateSpace& sys, const HinfNormOptions& opti
     }
   }
 
-  // Initial lower bound from the Bruinsma–Steinbuch candidate set.
+  // Initial lower bound from the Bruinsma–Steinbuch candidate set: ω = 0, one frequency per pole
+  // and ω = ∞ (π/Ts). For a pole pair of natural frequency ω_n and damping ζ the candidate is
+  // the resonance ω_n·√(1 − 2ζ²) of the standard second-order mode (ω_n for ζ ≥ 1/√2 and for real
+  // poles); a discrete pole is taken through s = log(z)/Ts.
   std::vector<double> cand{0.0};
   for (Eigen::Index i = 0; i < n; ++i) {
-    const Complex lam = poles(i);
-    if (lam.imag() < 0.0) continue;  // its conjugate gives the same frequencies
+    Complex s = poles(i);
+    if (s.imag() < 0.0) continue;  // its conjugate gives the same frequency
     if (discrete) {
-      if (std::abs(lam) == 0.0) continue;
-      const Complex s = std::log(lam);
-      cand.push_back(std::abs(s.imag()));
-      cand.push_back(std::min(std::abs(s), kPi));
-    } else {
-      cand.push_back(std::abs(lam.imag()));
-      cand.push_back(std::abs(lam));
+      if (std::abs(s) == 0.0) continue;
+      s = std::log(s);
     }
+    const double wn = std::abs(s);
+    if (wn == 0.0) continue;
+    const double zeta = -s.real() / wn;
+    double w = (s.imag() > 0.0 && std::abs(zeta) < std::sqrt(0.5))
+                   ? wn * std::sqrt(1.0 - 2.0 * zeta * zeta)
+                   : wn;
+    if (discrete) w = std::min(w, kPi);
+    cand.push_back(w);
   }
   if (discrete) cand.push_back(kPi);
   std::sort(cand.begin(), cand.end());
@@ -251,10 +273,10 @@ HinfNormResult hinf_norm(const lti::StateSpace& sys, const HinfNormOptions& opti
   d.DDt = d.D * d.D.transpose();
   d.DtC = d.D.transpose() * d.C;
 
-  detail::RealEigenvalues std_eig(2 * n);
+  detail::SquaredHamiltonianEigenvalues ham_eig(discrete ? 0 : n);
   detail::GeneralizedEigenvalues gen_eig(discrete ? 2 * n : 0);
   Matrix F, G12, G21;
-  Matrix Hm(2 * n, 2 * n), Lm, Mm;
+  Matrix Lm, Mm;
   if (discrete) {
     Lm = Matrix::Zero(2 * n, 2 * n);
     Mm = Matrix::Zero(2 * n, 2 * n);
@@ -269,23 +291,21 @@ HinfNormResult hinf_norm(const lti::StateSpace& sys, const HinfNormOptions& opti
   r.status = Status::kSolvedInaccurately;
   r.message = "no convergence within max_iterations";
   for (int it = 0; it < options.max_iterations; ++it) {
-    const double gamma = (1.0 + 2.0 * options.tol) * gamma_lb;
+    const double gamma = (1.0 + options.tol) * gamma_lb;
     hamiltonian_blocks(d, gamma, F, G12, G21);
     axis.clear();
     bool ok = true;
     if (!discrete) {
-      Hm.topLeftCorner(n, n) = F;
-      Hm.topRightCorner(n, n) = G12;
-      Hm.bottomLeftCorner(n, n) = G21;
-      Hm.bottomRightCorner(n, n) = -F.transpose();
-      const double h_norm = matrix_norm1(Hm);
-      ok = std_eig.compute(Hm);
+      // Van Loan's method: jω is an eigenvalue of H(γ) iff ν = −ω² is one of H1 (a real negative
+      // ν stays real under the real QR iteration, see hamiltonian_eigenvalues.h).
+      ok = ham_eig.compute(F, G12, G21);
       if (ok) {
-        const double abs_tol = kAxisAbsFactor * kEps * h_norm;
-        for (Eigen::Index i = 0; i < 2 * n; ++i) {
-          const double re = std_eig.real(i), im = std_eig.imag(i);
-          if (im < 0.0) continue;
-          if (std::abs(re) <= kAxisRelTol * std::hypot(re, im) + abs_tol) axis.push_back(im);
+        const double abs_tol = kAxisAbsFactor * kEps * ham_eig.w_norm();
+        for (Eigen::Index i = 0; i < n; ++i) {
+          const Complex nu = ham_eig.nu(i);
+          if (nu.imag() < 0.0) continue;  // its conjugate gives the same frequency
+          if (nu.real() <= abs_tol && std::abs(nu.imag()) <= 2.0 * kAxisRelTol * std::abs(nu) + abs_tol)
+            axis.push_back(std::sqrt(std::max(0.0, -nu.real())));
         }
       }
     } else {
@@ -349,7 +369,7 @@ HinfNormResult hinf_norm(const lti::StateSpace& sys, const HinfNormOptions& opti
     }
   }
   if (has_solution(r.status) && std::isfinite(w_peak)) {
-    // Polish: the stopping test only brackets the norm in [γ_lb, (1 + 2 tol) γ_lb]; a golden-
+    // Polish: the stopping test only brackets the norm in [γ_lb, (1 + tol) γ_lb]; a golden-
     // section search for the local maximum of σ̄ next to the peak found usually closes the gap to
     // rounding level at the price of a few O(n²) evaluations. It can only raise γ_lb (every value
     // is a σ̄ at some frequency), so the bound above still holds.

@@ -11,8 +11,9 @@ namespace maglev::norms {
 
 /// Options of hinf_norm().
 struct HinfNormOptions {
-  /// Relative tolerance: the returned norm γ̂ satisfies γ̂ ≤ ‖G‖∞ ≤ (1 + 2·tol)·γ̂ (the
-  /// Bruinsma–Steinbuch stopping test, 1990, §3). Must lie in (0, 0.1].
+  /// Relative tolerance: the returned norm γ̂ satisfies γ̂ ≤ ‖G‖∞ ≤ (1 + tol)·γ̂ (the stopping
+  /// test of Bruinsma & Steinbuch 1990 with the level (1 + tol)γ_lb, as SLICOT AB13DD uses it, so
+  /// that equal tol means equal accuracy). Must lie in (0, 0.1].
   double tol = 1e-6;
   /// Level-set iterations before giving up (the method converges quadratically; 6–10 is usual).
   int max_iterations = 60;
@@ -48,7 +49,7 @@ struct HinfNormResult {
 ///   L − zM,  L = [ A − B R⁻¹Dᵀ C, −γ B R⁻¹ Bᵀ ; 0, I ],
 ///            M = [ I, 0 ; −γ Cᵀ S⁻¹ C, (A − B R⁻¹Dᵀ C)ᵀ ].
 /// Starting from the lower bound γ_lb = max σ̄(G) over the candidates {0, |λᵢ| and |Im λᵢ| of
-/// the poles, ∞ (σ̄(D)) or π/Ts}, each iteration tests γ = (1 + 2 tol) γ_lb: the eigenvalues on
+/// the poles, ∞ (σ̄(D)) or π/Ts}, each iteration tests γ = (1 + tol) γ_lb: the eigenvalues on
 /// the axis (circle) ω₁ < … < ω_k bound the intervals where σ̄ > γ, and σ̄ at their midpoints
 /// raises γ_lb. No such eigenvalue (or no midpoint above γ) ends the iteration.
 ///

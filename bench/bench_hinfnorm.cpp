@@ -1,0 +1,157 @@
+// H∞ norm: maglev's norms::hinf_norm beside SLICOT AB13DD, same plants, same tolerance, same run.
+// Plants: random stable systems (2 inputs, 2 outputs, D ≠ 0) and lightly damped mass–spring
+// chains (force on the first mass, position of the last; damping ratio ~1e-3), 4 to 60 states.
+// Run:  OPENBLAS_NUM_THREADS=1 build/bin/bench_hinfnorm
+// The "ratio" lines at the end: maglev CPU time / AB13DD CPU time per plant (CPU time, because
+// the machine is shared), and their geometric mean.
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "lti/state_space.h"
+#include "norms/hinf_norm.h"
+
+extern "C" void ab13dd_(const char* dico, const char* jobe, const char* equil, const char* jobd,
+                        const int* n, const int* m, const int* p, double* fpeak, double* a,
+                        const int* lda, double* e, const int* lde, double* b, const int* ldb,
+                        double* c, const int* ldc, double* d, const int* ldd, double* gpeak,
+                        const double* tol, int* iwork, double* dwork, const int* ldwork,
+                        std::complex<double>* cwork, const int* lcwork, int* info);
+
+namespace {
+
+using maglev::Matrix;
+using maglev::lti::StateSpace;
+
+constexpr double kTol = 1e-6;  // the CLI default, passed to both
+
+// Uniform in [-1, 1) from the engine's raw bits (the distribution is then the same everywhere).
+double uniform(std::mt19937_64& g) {
+  return static_cast<double>(g() >> 11) * 0x1.0p-53 * 2.0 - 1.0;
+}
+
+StateSpace random_plant(int n, unsigned seed) {
+  std::mt19937_64 g(seed);
+  Matrix A(n, n), B(n, 2), C(2, n), D(2, 2);
+  for (auto* M : {&A, &B, &C, &D})
+    for (Eigen::Index j = 0; j < M->cols(); ++j)
+      for (Eigen::Index i = 0; i < M->rows(); ++i) (*M)(i, j) = uniform(g);
+  D *= 0.1;
+  // Shift the spectrum to max Re λ = −0.05: stable, some poles close to the axis.
+  const double shift = Eigen::EigenSolver<Matrix>(A, false).eigenvalues().real().maxCoeff();
+  A -= (shift + 0.05) * Matrix::Identity(n, n);
+  return StateSpace(A, B, C, D);
+}
+
+StateSpace mass_spring_chain(int n) {
+  const int k = n / 2;  // masses
+  Matrix K = Matrix::Zero(k, k);
+  for (int i = 0; i < k; ++i) {
+    K(i, i) = (i + 1 < k) ? 2.0 : 1.0;
+    if (i + 1 < k) K(i, i + 1) = K(i + 1, i) = -1.0;
+  }
+  K *= 100.0;
+  const Matrix Cd = 2e-3 * K / 10.0 + 1e-3 * Matrix::Identity(k, k);  // light (Rayleigh) damping
+  Matrix A = Matrix::Zero(n, n), B = Matrix::Zero(n, 1), C = Matrix::Zero(1, n);
+  A.topRightCorner(k, k).setIdentity();
+  A.bottomLeftCorner(k, k) = -K;
+  A.bottomRightCorner(k, k) = -Cd;
+  B(k, 0) = 1.0;
+  C(0, k - 1) = 1.0;
+  return StateSpace(A, B, C, Matrix::Zero(1, 1));
+}
+
+struct SlicotResult {
+  double norm, frequency;
+  int info;
+};
+
+SlicotResult ab13dd(const StateSpace& s, double tol) {
+  const int n = static_cast<int>(s.nx()), m = static_cast<int>(s.nu()),
+            p = static_cast<int>(s.ny());
+  Matrix A = s.A(), B = s.B(), C = s.C(), D = s.D();
+  double E = 0.0;
+  double fpeak[2] = {0.0, 1.0}, gpeak[2] = {0.0, 0.0};
+  const int one = 1;
+  const int minpm = std::min(p, m);
+  const int ldwork = 2 * std::max(1, 15 * n * n + p * p + m * m + (6 * n + 3) * (p + m) +
+                                         4 * p * m + n * m + 22 * n + 7 * minpm);
+  const int lcwork = 2 * std::max(1, (n + m) * (n + p) + 2 * minpm + std::max(p, m));
+  static thread_local std::vector<double> dwork;
+  static thread_local std::vector<std::complex<double>> cwork;
+  static thread_local std::vector<int> iwork;
+  dwork.resize(static_cast<std::size_t>(ldwork));
+  cwork.resize(static_cast<std::size_t>(lcwork));
+  iwork.resize(static_cast<std::size_t>(std::max(1, n)));
+  const char* jobd = D.isZero(0.0) ? "Z" : "D";
+  int info = 0;
+  ab13dd_("C", "I", "S", jobd, &n, &m, &p, fpeak, A.data(), &n, &E, &one, B.data(), &n, C.data(),
+          &p, D.data(), &p, gpeak, &tol, iwork.data(), dwork.data(), &ldwork, cwork.data(),
+          &lcwork, &info);
+  const double norm = gpeak[1] == 0.0 ? INFINITY : gpeak[0] / gpeak[1];
+  const double freq = fpeak[1] == 0.0 ? INFINITY : fpeak[0] / fpeak[1];
+  return {norm, freq, info};
+}
+
+struct Plant {
+  std::string name;
+  StateSpace sys;
+};
+
+std::vector<Plant> plants() {
+  std::vector<Plant> v;
+  for (int n : {4, 8, 16, 30, 60}) v.push_back({"random_n" + std::to_string(n), random_plant(n, 1000u + n)});
+  for (int n : {4, 8, 16, 30, 60}) v.push_back({"chain_n" + std::to_string(n), mass_spring_chain(n)});
+  return v;
+}
+
+std::map<std::string, double>& times() {
+  static std::map<std::string, double> t;
+  return t;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const auto ps = plants();
+  for (const auto& pl : ps) {
+    const auto mine = maglev::norms::hinf_norm(pl.sys, {kTol, 60});
+    const auto ref = ab13dd(pl.sys, kTol);
+    std::printf("%-12s maglev %.12g at %.8g (%d it, %s) | AB13DD %.12g at %.8g (info %d) | rel diff %.2e\n",
+                pl.name.c_str(), mine.norm, mine.frequency, mine.iterations,
+                mine.message.c_str(), ref.norm, ref.frequency, ref.info,
+                std::abs(mine.norm - ref.norm) / ref.norm);
+    benchmark::RegisterBenchmark(("maglev/" + pl.name).c_str(), [&pl](benchmark::State& st) {
+      for (auto _ : st) benchmark::DoNotOptimize(maglev::norms::hinf_norm(pl.sys, {kTol, 60}));
+    });
+    benchmark::RegisterBenchmark(("ab13dd/" + pl.name).c_str(), [&pl](benchmark::State& st) {
+      for (auto _ : st) benchmark::DoNotOptimize(ab13dd(pl.sys, kTol));
+    });
+  }
+  benchmark::Initialize(&argc, argv);
+  struct Collect : benchmark::ConsoleReporter {
+    void ReportRuns(const std::vector<Run>& runs) override {
+      for (const auto& r : runs) times()[r.benchmark_name()] = r.GetAdjustedCPUTime();
+      ConsoleReporter::ReportRuns(runs);
+    }
+  } reporter;
+  benchmark::RunSpecifiedBenchmarks(&reporter);
+  double log_sum = 0.0;
+  int count = 0;
+  for (const auto& pl : ps) {
+    const auto a = times().find("maglev/" + pl.name), b = times().find("ab13dd/" + pl.name);
+    if (a == times().end() || b == times().end()) continue;
+    const double ratio = a->second / b->second;
+    std::printf("ratio maglev/AB13DD %-12s %.3f\n", pl.name.c_str(), ratio);
+    log_sum += std::log(ratio);
+    ++count;
+  }
+  if (count > 0) std::printf("ratio geometric mean %.3f over %d plants\n", std::exp(log_sum / count), count);
+  benchmark::Shutdown();
+  return 0;
+}

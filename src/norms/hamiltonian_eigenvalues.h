@@ -1,0 +1,42 @@
+#pragma once
+/// @file Eigenvalues of a real Hamiltonian matrix by Van Loan's square-reduced method (internal
+/// to the norms layer).
+#include <vector>
+
+#include "core/types.h"
+
+namespace maglev::norms::detail {
+
+/// The eigenvalues ν of H1 for a Hamiltonian H = [F G; Q −Fᵀ] (G = Gᵀ, Q = Qᵀ), where
+/// W = H² = [W11 W12; W21 W11ᵀ] (W12, W21 skew) is reduced by a symplectic orthogonal similarity
+/// (the Paige–Van Loan form) to [H1 ⋆; 0 H1ᵀ] with H1 upper Hessenberg. The eigenvalues of H
+/// are ±√ν. C. Van Loan, "A symplectic method for approximating all the eigenvalues of a
+/// Hamiltonian matrix", Linear Algebra Appl. 61 (1984) 233–251; Benner, Kressner & Mehrmann,
+/// "Skew-Hamiltonian and Hamiltonian eigenvalue problems", Proc. Conf. Appl. Math. Sci. Comput.
+/// (2005), Alg. 5.
+///
+/// Why: half the order of a general eigenvalue computation on H (about 2× fewer flops than
+/// dgeev on 2n), and an imaginary eigenvalue jω of H appears as a real negative ν = −ω², which a
+/// real QR iteration keeps real — so eigenvalues on the axis are not pushed off it by rounding
+/// unless two of them nearly coincide. The price: an eigenvalue μ of H is found with absolute
+/// error O(ε‖H‖²/|μ|) instead of O(ε‖H‖), harmless here because the level-set method uses the
+/// crossing frequencies only to pick test points.
+class SquaredHamiltonianEigenvalues {
+ public:
+  explicit SquaredHamiltonianEigenvalues(Eigen::Index n);
+  /// False when the QR iteration failed.
+  bool compute(const Matrix& F, const Matrix& G, const Matrix& Q);
+  /// ν_i, i < n.
+  Complex nu(Eigen::Index i) const { return Complex(wr_[static_cast<std::size_t>(i)], wi_[static_cast<std::size_t>(i)]); }
+  /// ‖W‖₁ of the last W = H² (the scale of the rounding errors in ν).
+  double w_norm() const { return w_norm_; }
+
+ private:
+  Eigen::Index n_;
+  Matrix W_, h1_, t1_, t2_;
+  Vector work_;
+  std::vector<double> wr_, wi_, hwork_;
+  double w_norm_ = 0.0;
+};
+
+}  // namespace maglev::norms::detail
