@@ -194,13 +194,15 @@ double DiscreteFilter::step(double u) noexcept {
   const double* c = c_.data();
   double* x = x_.data();
   double* xn = xn_.data();
-  double y = d_[0] * u;
+  // same order of summation as the MIMO path, so both give bitwise the same result
+  double y = 0.0;
   for (std::size_t j = 0; j < n_; ++j) y += c[j] * x[j];
+  y += d_[0] * u;
   for (std::size_t i = 0; i < n_; ++i) {
-    double s = b[i * m_] * u;
+    double s = 0.0;
     const double* ai = a + i * n_;
     for (std::size_t j = 0; j < n_; ++j) s += ai[j] * x[j];
-    xn[i] = s;
+    xn[i] = s + b[i * m_] * u;
   }
   std::swap(x_, xn_);
   if (delay_) std::swap(y, y_delayed_[0]);

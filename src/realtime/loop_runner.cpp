@@ -171,7 +171,7 @@ void loop_body(LoopJob& job) noexcept {
     if (realtime) {
       // Deadlines already behind us are skipped, not run back to back: continue with the latest
       // deadline that has passed (it runs at once, less than one period late).
-      const std::int64_t latest = (end - t0) / period;
+      const std::int64_t latest = std::min((end - t0) / period, job.cycles);
       if (latest > next) {
         job.missed += latest - next;
         next = latest;

@@ -5,7 +5,8 @@
 ///
 ///  (a) FilteredDifference: v_raw[k] = (y[k] − y[k−1])/h, then a first-order low-pass at f_c with
 ///      its exact (ZOH-matched) pole a = exp(−2π f_c h):  v[k] = a·v[k−1] + (1 − a)·v_raw[k].
-///      No model needed; lag ≈ h/2 + 1/(2π f_c) at low frequency.
+///      No model needed; its lag is that of the continuous filter, atan(ω/ω_c)/ω ≈ 1/(2π f_c) at
+///      low frequency, to within one sample (tested).
 ///  (b) SteadyStateKalman: the axis model of PAPER eq. 3, q̈ = −a0·q − a1·q̇ + g·u, discretised
 ///      exactly (ZOH) at h, with white acceleration noise (σ_a) and measurement noise (σ_y); the
 ///      steady-state gain L is computed at configure time by iterating the discrete Riccati
