@@ -6,6 +6,7 @@
 
 #include "core/checks.h"
 #include "core/errors.h"
+#include "lti/interconnect.h"
 #include "lti/system_json.h"
 #include "manipulator/discretisation.h"
 #include "norms/hinf_norm.h"
@@ -47,26 +48,9 @@ lti::StateSpace error_generalized_plant(const AxisModel& axis, double omega_n, d
   return lti::StateSpace(A, B, C, D);
 }
 
-lti::StateSpace lower_lft_d22_zero(const lti::StateSpace& P, const lti::StateSpace& K) {
-  const Eigen::Index nw = P.nu() - 1, nz = P.ny() - 1, n = P.nx(), nk = K.nx();
-  demand(K.nu() == 1 && K.ny() == 1, "lower_lft_d22_zero", "K must be SISO");
-  demand(P.D()(nz, nw) == 0.0, "lower_lft_d22_zero", "D22 must be zero");
-  const Matrix B1 = P.B().leftCols(nw), B2 = P.B().rightCols(1);
-  const Matrix C1 = P.C().topRows(nz), C2 = P.C().bottomRows(1);
-  const Matrix D11 = P.D().topLeftCorner(nz, nw), D12 = P.D().topRightCorner(nz, 1);
-  const Matrix D21 = P.D().bottomLeftCorner(1, nw);
-  const double dk = K.D()(0, 0);
-  // u = Ck xk + Dk y, y = C2 x + D21 w (eq. 13 with D22 = 0).
-  Matrix A(n + nk, n + nk), B(n + nk, nw), C(nz, n + nk);
-  A.topLeftCorner(n, n) = P.A() + B2 * dk * C2;
-  A.topRightCorner(n, nk) = B2 * K.C();
-  A.bottomLeftCorner(nk, n) = K.B() * C2;
-  A.bottomRightCorner(nk, nk) = K.A();
-  B.topRows(n) = B1 + B2 * dk * D21;
-  B.bottomRows(nk) = K.B() * D21;
-  C.leftCols(n) = C1 + D12 * dk * C2;
-  C.rightCols(nk) = D12 * K.C();
-  return lti::StateSpace(A, B, C, D11 + D12 * dk * D21);
+lti::StateSpace hinf_closed_loop(const lti::StateSpace& P, const lti::StateSpace& K) {
+  demand(K.nu() == 1 && K.ny() == 1, "hinf_closed_loop", "K must be SISO");
+  return lti::lft(P, K, 1, 1);
 }
 
 AxisSynthesis synthesise_axis(const AxisModel& axis, double omega_n, double zeta,
@@ -260,7 +244,7 @@ HinfAssessment assess(const lti::StateSpace& P, const AxisModel& ax, double wn, 
   a.prewarp = crossover_of(L);
   const double pw = a.prewarp < 0.9 * M_PI / ts ? a.prewarp : 0.0;
   a.kd = discretise(k, ts, method, pw);
-  const lti::StateSpace cl = lower_lft_d22_zero(P, k);
+  const lti::StateSpace cl = hinf_closed_loop(P, k);
   norms::HinfNormOptions no;
   no.tol = 1e-8;
   a.norm = norms::hinf_norm(cl, no);

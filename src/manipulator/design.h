@@ -33,9 +33,9 @@ namespace maglev::manipulator {
 lti::StateSpace error_generalized_plant(const AxisModel& axis, double omega_n, double zeta,
                                         const HinfWeights& weights);
 
-/// F_l(P, K) (eq. 13) for a plant with one measurement, one control and D22 = 0 (as
-/// error_generalized_plant's): the closed loop from w to z.
-lti::StateSpace lower_lft_d22_zero(const lti::StateSpace& P, const lti::StateSpace& K);
+/// F_l(P, K) (eq. 13) of error_generalized_plant and a SISO K: the closed loop from w to z
+/// (lti/interconnect.h lft with nmeas = ncon = 1).
+lti::StateSpace hinf_closed_loop(const lti::StateSpace& P, const lti::StateSpace& K);
 
 /// Outcome of the synthesis on one axis.
 struct AxisSynthesis {

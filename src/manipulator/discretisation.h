@@ -19,12 +19,9 @@
 /// loop — simulator or machine — applies u[k] at tick k+1); the design's discrete analysis adds
 /// z⁻¹ explicitly (design.h).
 ///
-/// The state-space formulas (a bridge until the lti layer's c2d/tf2ss/freqresp reach main;
-/// cross-checked in the tests against Octave's c2d):
-///   Tustin with s = α (z − 1)/(z + 1), α = ω_p / tan(ω_p T/2) (α = 2/T without prewarp),
-///   M = (I − A/α)⁻¹: A_d = M (I + A/α), B_d = (2/α)^½ M B, C_d = (2/α)^½ C M, D_d = D + C M B/α
-///   (Franklin, Powell & Workman, "Digital Control of Dynamic Systems", 3rd ed., §6.3.2);
-///   zoh: exp([A B; 0 0] T) = [A_d B_d; 0 I] (Van Loan 1978).
+/// The conversions are the lti layer's (lti/discretize.h, lti/transfer_function.h,
+/// lti/frequency_response.h), wrapped for this layer's polynomial type and SISO use; the tests
+/// check them on the manipulator's controllers against Octave's c2d.
 #include <complex>
 
 #include "lti/state_space.h"

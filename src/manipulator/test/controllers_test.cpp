@@ -417,7 +417,7 @@ TEST(Synthesis, CertificateOnEveryAxis) {
     const AxisSynthesis s = synthesise_axis(ax, 90, 0.9, c.weights, c.synthesis);
     ASSERT_TRUE(has_solution(s.status)) << axis_name(a) << ": " << s.message;
     const lti::StateSpace P = error_generalized_plant(ax, 90, 0.9, c.weights);
-    const lti::StateSpace cl = lower_lft_d22_zero(P, s.K);
+    const lti::StateSpace cl = hinf_closed_loop(P, s.K);
     norms::HinfNormOptions o;
     o.tol = 1e-9;
     const auto nr = norms::hinf_norm(cl, o);
