@@ -135,9 +135,13 @@ std::vector<std::complex<double>> error_loop_poles(const AxisModel& axis, double
 
 namespace {
 
+/// The frequency to prewarp the H∞ part at: the error loop's highest gain crossover, where the
+/// phase margin is made; an error loop whose gain stays below 1 (eq. 16: |L(0)| ≈ 0.52) has
+/// none, and then the frequency where |S − T| peaks, which sets its disk margin.
 double crossover_of(const LoopResponse& L) {
   const auto wc = gain_crossovers(L, 1e-1, 1e5, 2000);
-  return wc.empty() ? 0.0 : wc.back();  // the highest crossover: where the phase margin is made
+  if (!wc.empty()) return wc.back();
+  return loop_margins(L, 1e-1, 1e5, 2000).peak_s_minus_t_rad_s;
 }
 
 }  // namespace

@@ -1,0 +1,67 @@
+// maglev design, run as a user would: the files it writes, the summary on stdout, and refused
+// configurations (exit 2, the key named, nothing on stdout).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "app/test/run_program.h"
+#include "core/json_io.h"
+
+namespace {
+
+using maglev::test::run_maglev;
+using maglev::test::temp_file;
+
+std::string slurp(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+TEST(DesignVerb, WritesEveryFileAndTheConfigurationReadsBack) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("maglev_design_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  const auto r = run_maglev({"design", "--out", dir.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(r.out.empty());
+  for (const char* f : {"design.json", "controllers.json", "comparison.json", "comparison.md",
+                        "admissible_ranges.json", "config.toml"})
+    EXPECT_TRUE(fs::exists(dir / f)) << f;
+  const auto adm = maglev::parse_json(slurp(dir / "admissible_ranges.json"), "adm");
+  // ≈[342, 1869] on x, y (SYSTEM.md; exactly 714.19/2.1 and 3934.31/2.1 in continuous time).
+  EXPECT_NEAR(adm["ka_ks_xy"][0][0].get<double>(), 340.09, 0.01);
+  EXPECT_NEAR(adm["ka_ks_xy"][0][1].get<double>(), 1873.48, 0.01);
+  const auto ctl = maglev::parse_json(slurp(dir / "controllers.json"), "ctl");
+  EXPECT_TRUE(ctl["axes"]["x"].contains("hinf_published"));
+  EXPECT_DOUBLE_EQ(ctl["axes"]["x"]["hinf_published"]["discrete"]["Ts"].get<double>(), 1e-4);
+  // The written configuration is accepted as input and gives the same summary.
+  const auto again = run_maglev({"design", "--config", (dir / "config.toml").string()});
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_EQ(again.out, slurp(dir / "design.json"));
+  fs::remove_all(dir);
+}
+
+TEST(DesignVerb, RefusesBadConfigurationsNamingTheKey) {
+  const auto f = temp_file("bad_rate.toml", "[controller]\nsample_rate_hz = 500\n");
+  const auto r = run_maglev({"design", "--config", f});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(r.out.empty());
+  EXPECT_NE(r.err.find("controller.sample_rate_hz: must be in [1000, 20000]"), std::string::npos)
+      << r.err;
+  const auto g = temp_file("bad_key.toml", "[model.x]\nk_q = 1\n");
+  const auto r2 = run_maglev({"design", "--config", g});
+  EXPECT_EQ(r2.exit_code, 2);
+  EXPECT_NE(r2.err.find("model.x.k_q: unknown key"), std::string::npos) << r2.err;
+  const auto h = temp_file("bad_syntax.toml", "[model\n");
+  const auto r3 = run_maglev({"design", "--config", h});
+  EXPECT_EQ(r3.exit_code, 2);
+  EXPECT_NE(r3.err.find("invalid TOML"), std::string::npos) << r3.err;
+  const auto r4 = run_maglev({"design", "--config", "/nonexistent.toml"});
+  EXPECT_EQ(r4.exit_code, 2);
+}
+
+}  // namespace
