@@ -433,3 +433,32 @@ TEST(Synthesis, CertificateOnEveryAxis) {
 
 }  // namespace
 }  // namespace maglev::manipulator
+
+namespace maglev::manipulator {
+namespace {
+
+// internal_delay_samples = 1: the command of step k is the law's output of step k − 1 (for a
+// loop that applies at once); 0: the law's output itself.
+TEST(Delay, InternalDelayHoldsTheCommandOneSample) {
+  const ManipulatorModel m;
+  ControllerConfig c;
+  c.kind = ControllerKind::kPid;
+  auto direct = make_controller(c, m);
+  c.internal_delay_samples = 1;
+  auto held = make_controller(c, m);
+  rt::AxisVector y{}, ud{}, uh{}, prev{};
+  rt::Reference ref{};
+  for (int k = 0; k < 20; ++k) {
+    y[rt::kX] = 0.01 * k;
+    ref.position[rt::kY] = 1e-5 * k;
+    direct->step(y, ref, ud);
+    held->step(y, ref, uh);
+    for (std::size_t i = 0; i < kAxes; ++i) EXPECT_EQ(uh[i], prev[i]) << "k = " << k;
+    prev = ud;
+    // PID reports the reference itself as its model trajectory.
+    EXPECT_EQ(direct->model_trajectory()[rt::kY], ref.position[rt::kY]);
+  }
+}
+
+}  // namespace
+}  // namespace maglev::manipulator
