@@ -5,6 +5,7 @@
 
 #include "core/checks.h"
 #include "lti/discretize.h"
+#include "lti/signal_csv.h"
 
 namespace maglev::lti {
 
@@ -12,6 +13,18 @@ InputHold input_hold_from_string(std::string_view name) {
   if (name == "zoh") return InputHold::kZoh;
   if (name == "foh") return InputHold::kFoh;
   throw InvalidInput("unknown input hold \"" + std::string(name) + "\" (zoh or foh)");
+}
+
+Eigen::Index first_nonuniform_sample(const Vector& t) {
+  const Eigen::Index N = t.size();
+  if (N < 2) return -1;
+  // against the first step, so that the index names the row where the irregularity is
+  const double dt = t(1) - t(0);
+  for (Eigen::Index k = 1; k < N; ++k) {
+    const double step = t(k) - t(k - 1);
+    if (!(step > 0.0) || !(dt > 0.0) || !(std::abs(step - dt) <= kUniformTolerance * dt)) return k;
+  }
+  return -1;
 }
 
 SimulationResult lsim(const StateSpace& sys, const Vector& t, const Matrix& U, const Vector& x0,
@@ -33,13 +46,14 @@ SimulationResult lsim(const StateSpace& sys, const Vector& t, const Matrix& U, c
   double dt = 0.0;
   if (N > 1) {
     dt = (t(N - 1) - t(0)) / static_cast<double>(N - 1);
-    demand(dt > 0.0 && std::isfinite(dt), where, "t must be strictly increasing");
-    for (Eigen::Index k = 0; k + 1 < N; ++k)
-      demand(std::abs((t(k + 1) - t(k)) - dt) <= kUniformTolerance * dt, where,
-             "t is not uniform at sample " + std::to_string(k + 1));
+    const Eigen::Index k = first_nonuniform_sample(t);
+    demand(
+        k < 0, where,
+        "t is not strictly increasing and uniform at sample " + std::to_string(k) + " (0-based)");
     if (sys.is_discrete())
       demand(std::abs(dt - sys.Ts()) <= kUniformTolerance * sys.Ts(), where,
-             "the time step differs from the system's Ts");
+             "the time step " + format_number(dt) + " differs from the system's Ts " +
+                 format_number(sys.Ts()));
   }
   SimulationResult r{t, Matrix(N, p), Matrix(N, n)};
   Vector x = x0.size() == n ? x0 : Vector::Zero(n);

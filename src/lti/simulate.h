@@ -23,8 +23,8 @@ struct SimulationResult {
 };
 
 /// Simulates from x(t_0) = x0 (empty: zero) with input samples U (N×m, row k at t_k).
-/// - t must be strictly increasing and uniform: |t_{k+1} − t_k − Δ| ≤ kUniformTolerance·Δ with
-///   Δ = (t_{N−1} − t_0)/(N − 1).
+/// - t must be strictly increasing and uniform: |t_{k+1} − t_k − (t_1 − t_0)| ≤
+///   kUniformTolerance·(t_1 − t_0); the step used is Δ = (t_{N−1} − t_0)/(N − 1).
 /// - continuous: exact discretisation over one step Δ (the hold matrices of discretize.h), then
 ///     zoh: x_{k+1} = Φ x_k + Γ1 u_k;
 ///     foh: x_{k+1} = Φ x_k + (Γ1 − Γ2) u_k + Γ2 u_{k+1}
@@ -34,6 +34,10 @@ struct SimulationResult {
 /// InvalidInput on shape mismatches, non-finite values, or non-uniform t.
 SimulationResult lsim(const StateSpace& sys, const Vector& t, const Matrix& U,
                       const Vector& x0 = Vector(), InputHold hold = InputHold::kZoh);
+
+/// −1 when t is strictly increasing and uniform (see lsim); otherwise the first index k ≥ 1 at
+/// which t(k) − t(k−1) differs from t(1) − t(0) (or is not positive).
+Eigen::Index first_nonuniform_sample(const Vector& t);
 
 /// Relative tolerance on the uniformity of t (and on Δ = Ts for discrete systems): times written
 /// in decimal to ~10 significant digits still count as uniform.

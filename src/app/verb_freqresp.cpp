@@ -1,0 +1,51 @@
+// maglev freqresp SYS.json --w W1,W2,...   (INTERFACES.md)
+#include <memory>
+
+#include "app/cli_support.h"
+#include "app/number_parsing.h"
+#include "app/verb_registry.h"
+#include "lti/frequency_response.h"
+#include "lti/system_json.h"
+
+namespace {
+
+struct Options {
+  std::string file, w;
+};
+
+// a response of more entries than this is not a plausible request (≈ 2 GB of JSON)
+constexpr double kMaxEntries = 5e7;
+constexpr std::size_t kMaxFrequencies = 1000000;
+
+const bool registered = maglev::app::register_verb(
+    {"freqresp", "Frequency response H(jw) (continuous) or H(e^{jw Ts}) (discrete)",
+     [](CLI::App& cmd) {
+       auto o = std::make_shared<Options>();
+       cmd.add_option("SYS.json", o->file, "the system (JSON, INTERFACES.md)")->required();
+       cmd.add_option("--w", o->w, "frequencies in rad/s, comma-separated: W1,W2,...")->required();
+       cmd.footer(
+           "Prints {\"w\": [...], \"H\": [one p x m matrix of [re, im] per frequency]}; an "
+           "infinite entry (exactly at a pole) is written as 1e308.");
+       return [o](maglev::app::Output& out) {
+         using namespace maglev;
+         const std::vector<double> wl = app::parse_number_list(o->w, "--w", kMaxFrequencies);
+         const lti::StateSpace sys = lti::read_system_file(o->file);
+         if (static_cast<double>(wl.size()) * static_cast<double>(sys.ny()) *
+                 static_cast<double>(sys.nu()) >
+             kMaxEntries)
+           throw InvalidInput("--w: too many frequencies for a system of this size, command line");
+         const Vector w = Eigen::Map<const Vector>(wl.data(), static_cast<Eigen::Index>(wl.size()));
+         const std::vector<ComplexMatrix> H = lti::frequency_response(sys, w);
+         Json jh = Json::array();
+         for (const ComplexMatrix& G : H) {
+           Json rows = Json::array();
+           for (Eigen::Index i = 0; i < G.rows(); ++i)
+             rows.push_back(complex_vector_to_json(G.row(i).transpose()));
+           jh.push_back(std::move(rows));
+         }
+         out.stdout_text = app::json_output(Json{{"w", vector_to_json(w)}, {"H", std::move(jh)}});
+         return 0;
+       };
+     }});
+
+}  // namespace

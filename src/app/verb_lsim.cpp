@@ -1,0 +1,74 @@
+// maglev lsim SYS.json --input U.csv [--x0 X1,X2,...] [--method zoh|foh]   (INTERFACES.md)
+#include <memory>
+
+#include "app/cli_support.h"
+#include "app/number_parsing.h"
+#include "app/verb_registry.h"
+#include "core/errors.h"
+#include "lti/signal_csv.h"
+#include "lti/simulate.h"
+#include "lti/system_json.h"
+
+namespace {
+
+struct Options {
+  std::string file, input, x0, method = "zoh";
+};
+
+// multiply-adds of the simulation beyond which the run would take minutes: refused as too large
+constexpr double kMaxWork = 2e10;
+
+const bool registered = maglev::app::register_verb(
+    {"lsim", "Time response of a linear system to a sampled input (CSV)", [](CLI::App& cmd) {
+       auto o = std::make_shared<Options>();
+       cmd.add_option("SYS.json", o->file, "the system (JSON, INTERFACES.md)")->required();
+       cmd.add_option("--input", o->input,
+                      "U.csv: header t,u1,...,um, then one row per sample, uniform t (for a "
+                      "discrete system the step must equal Ts)")
+           ->required();
+       cmd.add_option("--x0", o->x0, "initial state X1,X2,... (default zero)");
+       cmd.add_option("--method", o->method,
+                      "continuous systems: zoh (input held, default) or foh (linear between "
+                      "samples)")
+           ->check(CLI::IsMember({"zoh", "foh"}));
+       cmd.footer("Prints CSV t,y1,...,yp with one row per input row.");
+       return [o](maglev::app::Output& out) {
+         using namespace maglev;
+         const lti::StateSpace sys = lti::read_system_file(o->file);
+         const lti::InputHold hold = lti::input_hold_from_string(o->method);
+         if (sys.is_discrete() && hold == lti::InputHold::kFoh)
+           throw InvalidInput("--method foh: applies to continuous systems only, " + o->file);
+         Vector x0 = Vector::Zero(sys.nx());
+         if (!o->x0.empty()) {
+           const std::vector<double> v =
+               app::parse_number_list(o->x0, "--x0", static_cast<std::size_t>(sys.nx()) + 1);
+           if (static_cast<Eigen::Index>(v.size()) != sys.nx())
+             throw InvalidInput("--x0: has " + std::to_string(v.size()) +
+                                " numbers, the system has " + std::to_string(sys.nx()) +
+                                " states, command line");
+           x0 = Eigen::Map<const Vector>(v.data(), sys.nx());
+         }
+         const lti::SampledSignal u = lti::read_signal_csv(o->input, "u", sys.nu());
+         const Eigen::Index k = lti::first_nonuniform_sample(u.t);
+         if (k >= 0)
+           throw InvalidInput("t is not strictly increasing with a uniform step, " + o->input +
+                              " line " + std::to_string(k + 2) + " column 1");
+         const double n = static_cast<double>(sys.nx()), m = static_cast<double>(sys.nu()),
+                      p = static_cast<double>(sys.ny());
+         if (static_cast<double>(u.t.size()) * (n * n + n * m + p * n + p * m) > kMaxWork)
+           throw InvalidInput("input too long for a system of this size, " + o->input);
+         lti::SimulationResult r;
+         try {
+           r = lti::lsim(sys, u.t, u.values, x0, hold);
+         } catch (const InvalidInput& e) {
+           throw InvalidInput(std::string(e.what()) + ", " + o->input);
+         }
+         if (!r.y.allFinite())
+           throw NoSolution("lsim: the response overflows (unstable system over a long time), " +
+                            o->file);
+         out.stdout_text = lti::signal_csv(r.t, r.y, "y");
+         return 0;
+       };
+     }});
+
+}  // namespace

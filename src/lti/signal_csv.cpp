@@ -1,0 +1,164 @@
+#include "lti/signal_csv.h"
+
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <system_error>
+#include <vector>
+
+#include "core/errors.h"
+
+namespace maglev::lti {
+
+namespace {
+
+std::string_view trim(std::string_view s) {
+  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
+  return s;
+}
+
+std::string at(std::string_view where, std::size_t line, std::size_t column) {
+  std::string s(where);
+  s.append(" line ").append(std::to_string(line)).append(" column ").append(std::to_string(column));
+  return s;
+}
+
+std::vector<std::string_view> split_fields(std::string_view line) {
+  std::vector<std::string_view> f;
+  std::size_t start = 0;
+  for (;;) {
+    const std::size_t comma = line.find(',', start);
+    if (comma == std::string_view::npos) {
+      f.push_back(trim(line.substr(start)));
+      return f;
+    }
+    f.push_back(trim(line.substr(start, comma - start)));
+    start = comma + 1;
+  }
+}
+
+double parse_cell(std::string_view cell, std::string_view where, std::size_t line,
+                  std::size_t column) {
+  std::string_view s = cell;
+  if (!s.empty() && s.front() == '+') s.remove_prefix(1);  // from_chars takes '-' only
+  double x = 0.0;
+  const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), x);
+  const bool whole = ptr == s.data() + s.size();
+  if (s.empty() || (ec == std::errc() && !whole) || ec == std::errc::invalid_argument)
+    throw InvalidInput("not a number \"" + std::string(cell.substr(0, 40)) + "\", " +
+                       at(where, line, column));
+  if (ec == std::errc::result_out_of_range || !whole)
+    throw InvalidInput("number out of range \"" + std::string(cell.substr(0, 40)) + "\", " +
+                       at(where, line, column));
+  if (!std::isfinite(x))
+    throw InvalidInput("not a finite number \"" + std::string(cell.substr(0, 40)) + "\", " +
+                       at(where, line, column));
+  return x;
+}
+
+}  // namespace
+
+std::string format_number(double x) {
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, x);
+  return std::string(buf, r.ptr);
+}
+
+SampledSignal parse_signal_csv(std::string_view text, std::string_view where,
+                               std::string_view prefix, Eigen::Index columns,
+                               const CsvLimits& limits) {
+  const std::string w(where);
+  if (text.size() > limits.max_bytes)
+    throw InvalidInput("file larger than " + std::to_string(limits.max_bytes) + " bytes, " + w);
+  if (columns < 0 || columns > limits.max_columns)
+    throw InvalidInput("too many signal columns (" + std::to_string(columns) + "), " + w);
+  if (text.find('\0') != std::string_view::npos)
+    throw InvalidInput("not a text file (contains a NUL byte), " + w);
+  std::string expected_header = "t";
+  for (Eigen::Index k = 1; k <= columns; ++k)
+    expected_header.append(",").append(prefix).append(std::to_string(k));
+  // lines: split on '\n', drop one '\r' before it, allow one final newline
+  if (!text.empty() && text.back() == '\n') text.remove_suffix(1);
+  std::vector<double> values;
+  std::size_t line_no = 0, rows = 0;
+  const std::size_t width = static_cast<std::size_t>(columns) + 1;
+  std::size_t start = 0;
+  bool done = text.empty();
+  if (done) throw InvalidInput("empty file (expected the header " + expected_header + "), " + w);
+  while (!done) {
+    std::size_t end = text.find('\n', start);
+    if (end == std::string_view::npos) {
+      end = text.size();
+      done = true;
+    }
+    std::string_view line = text.substr(start, end - start);
+    start = end + 1;
+    ++line_no;
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+    const std::vector<std::string_view> fields = split_fields(line);
+    if (line_no == 1) {
+      bool ok = fields.size() == width;
+      for (std::size_t c = 0; ok && c < width; ++c)
+        ok = fields[c] == (c == 0 ? std::string("t") : std::string(prefix) + std::to_string(c));
+      if (!ok)
+        throw InvalidInput("wrong header (expected \"" + expected_header + "\"), " + w + " line 1");
+      continue;
+    }
+    if (trim(line).empty())
+      throw InvalidInput("empty line, " + w + " line " + std::to_string(line_no));
+    if (fields.size() != width)
+      throw InvalidInput("row has " + std::to_string(fields.size()) + " fields, expected " +
+                         std::to_string(width) + ", " + w + " line " + std::to_string(line_no));
+    for (std::size_t c = 0; c < width; ++c)
+      values.push_back(parse_cell(fields[c], w, line_no, c + 1));
+    ++rows;
+  }
+  if (rows == 0) throw InvalidInput("no data rows after the header, " + w);
+  SampledSignal s{Vector(static_cast<Eigen::Index>(rows)),
+                  Matrix(static_cast<Eigen::Index>(rows), columns)};
+  for (std::size_t r = 0; r < rows; ++r) {
+    s.t(static_cast<Eigen::Index>(r)) = values[r * width];
+    for (std::size_t c = 1; c < width; ++c)
+      s.values(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c - 1)) =
+          values[r * width + c];
+  }
+  return s;
+}
+
+SampledSignal read_signal_csv(const std::string& path, std::string_view prefix,
+                              Eigen::Index columns, const CsvLimits& limits) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InvalidInput("cannot read file, " + path);
+  in.seekg(0, std::ios::end);
+  const auto size = in.tellg();
+  if (size < 0) throw InvalidInput("cannot read file (not a regular file?), " + path);
+  if (static_cast<std::size_t>(size) > limits.max_bytes)
+    throw InvalidInput("file larger than " + std::to_string(limits.max_bytes) + " bytes, " + path);
+  in.seekg(0);
+  std::string text(static_cast<std::size_t>(size), '\0');
+  in.read(text.data(), size);
+  if (!in) throw InvalidInput("cannot read file, " + path);
+  return parse_signal_csv(text, path, prefix, columns, limits);
+}
+
+std::string signal_csv(const Vector& t, const Matrix& values, std::string_view prefix) {
+  if (values.rows() != t.size())
+    throw InvalidInput("signal_csv: " + std::to_string(t.size()) + " times but " +
+                       std::to_string(values.rows()) + " rows");
+  if (!t.allFinite() || !values.allFinite())
+    throw InvalidInput("signal_csv: a value is not finite (CSV has no Inf/NaN)");
+  std::string out = "t";
+  for (Eigen::Index k = 1; k <= values.cols(); ++k)
+    out.append(",").append(prefix).append(std::to_string(k));
+  out.push_back('\n');
+  for (Eigen::Index r = 0; r < t.size(); ++r) {
+    out.append(format_number(t(r)));
+    for (Eigen::Index c = 0; c < values.cols(); ++c)
+      out.append(",").append(format_number(values(r, c)));
+    out.push_back('\n');
+  }
+  return out;
+}
+
+}  // namespace maglev::lti
