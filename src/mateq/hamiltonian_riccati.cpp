@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "core/checks.h"
+#include "mateq/lu_rcond.h"
 
 namespace maglev::mateq {
 
@@ -50,7 +51,7 @@ void graph_solution(const Eigen::Ref<const Matrix>& basis, Eigen::Index n_select
   const Matrix U11 = basis.topRows(n);
   const Matrix U21 = basis.bottomRows(n);
   Eigen::PartialPivLU<Matrix> lu(U11.transpose());
-  const double rcond = n > 0 ? lu.rcond() : 1.0;
+  const double rcond = detail::rcond_1(lu, detail::norm_1(U11));
   r.cond_u11 = rcond > 0.0 ? 1.0 / rcond : std::numeric_limits<double>::infinity();
   if (!(rcond > options.min_rcond_u11 * static_cast<double>(std::max<Eigen::Index>(n, 1)))) {
     r.status = Status::kNoStabilizingSolution;

@@ -1,11 +1,13 @@
 #include "mateq/riccati.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <vector>
 
 #include "core/checks.h"
 #include "mateq/lapack.h"
+#include "mateq/lu_rcond.h"
 #include "mateq/lyapunov.h"
 #include "mateq/schur.h"
 
@@ -163,6 +165,59 @@ CompressedPencil compress_extended_pencil(const Problem& p, double sigma, bool d
   return c;
 }
 
+// Diagonal state scaling x̃ = D·x (D a vector of powers of 2, so exact) that balances the rows
+// and columns of the Hamiltonian-like structure [A, G; Q, −Aᵀ] under A → DAD⁻¹, G → DGD,
+// Q → D⁻¹QD⁻¹ — a symplectic similarity diag(D, D⁻¹), so the spectrum and the Riccati
+// solution (X = D·X̃·D) are unchanged. The Parlett–Reinsch iteration of LAPACK dgebal restricted
+// to that structure (Benner, "Symplectic balancing of Hamiltonian matrices", SIAM J. Sci.
+// Comput. 22 (2001) 1885–1904).
+Vector structured_balancing(const Matrix& A, const Matrix& G, const Matrix& Q) {
+  const Eigen::Index n = A.rows();
+  Vector d = Vector::Ones(n);
+  constexpr int kMaxSweeps = 40;
+  constexpr double kMaxExp = 60;  // keep D within 2^±60: beyond that the data is nonsense
+  for (int sweep = 0; sweep < kMaxSweeps; ++sweep) {
+    bool changed = false;
+    for (Eigen::Index i = 0; i < n; ++i) {
+      double r = 0.0, c = 0.0;
+      for (Eigen::Index j = 0; j < n; ++j) {
+        if (j != i) {
+          r += std::abs(A(i, j)) * d[i] / d[j];
+          c += std::abs(A(j, i)) * d[j] / d[i];
+        }
+        r += std::abs(G(i, j)) * d[i] * d[j];
+        c += std::abs(Q(j, i)) / (d[i] * d[j]);
+      }
+      if (!(r > 0.0) || !(c > 0.0) || !std::isfinite(r) || !std::isfinite(c)) continue;
+      // The factor f multiplies the row sum by f and divides the column sum by f.
+      const double e = std::round(0.5 * std::log2(c / r));
+      if (std::abs(e) < 1.0) continue;
+      const double enew = std::clamp(std::log2(d[i]) + e, -kMaxExp, kMaxExp);
+      const double f = std::exp2(enew) / d[i];
+      // Accept only when it reduces row + column sum noticeably (dgebal's 0.95 rule).
+      if (r * f + c / f < 0.95 * (r + c)) {
+        d[i] *= f;
+        changed = true;
+      }
+    }
+    if (!changed) break;
+  }
+  return d;
+}
+
+Problem transformed(const Problem& p, const Vector& d) {
+  const Vector di = d.cwiseInverse();
+  return Problem{d.asDiagonal() * p.A * di.asDiagonal(), d.asDiagonal() * p.B,
+                 di.asDiagonal() * p.Q * di.asDiagonal(), p.R, di.asDiagonal() * p.S};
+}
+
+// ‖G‖₁ for the condition estimate, G = B R⁻¹ Bᵀ; −1 when R is numerically singular.
+double g_norm(const Problem& p) {
+  Eigen::PartialPivLU<Matrix> lu(p.R);
+  if (!(detail::rcond_1(lu, norm1(p.R)) > kEps)) return -1.0;
+  return norm1(p.B * lu.solve(p.B.transpose()));
+}
+
 void finish(const Problem& p, bool discrete, const RiccatiOptions& options, RiccatiResult& r) {
   const Eigen::Index n = p.A.rows();
   Matrix N;  // XB + S (CARE) or AᵀXB + S (DARE)
@@ -187,8 +242,12 @@ void finish(const Problem& p, bool discrete, const RiccatiOptions& options, Ricc
     if (xn > 0.0) {
       const Matrix Ac = p.A - p.B * r.K;
       const double inv = inverse_operator_norm1(Ac, discrete);
-      const double an = norm1(p.A);
-      const double num = norm1(p.Q) + an * xn * (discrete ? an : 2.0) + norm1(N) * norm1(r.K);
+      const double an = norm1(p.A), acn = norm1(Ac), gn = g_norm(p);
+      // First-order perturbation terms of Q, A and G (or of the product N·K when R is
+      // singular and G does not exist).
+      const double gterm = gn >= 0.0 ? gn * xn * xn : norm1(N) * norm1(r.K);
+      const double num = discrete ? norm1(p.Q) + 2 * an * acn * xn + acn * acn * gterm
+                                  : norm1(p.Q) + 2 * an * xn + gterm;
       r.condition_estimate = inv * num / xn;
     }
   }
@@ -209,9 +268,9 @@ void finish(const Problem& p, bool discrete, const RiccatiOptions& options, Ricc
 
 // CARE by the Hamiltonian of the equivalent equation without cross term:
 // Ã = A − B R⁻¹Sᵀ, G = B R⁻¹Bᵀ, Q̃ = Q − S R⁻¹Sᵀ; H = [Ã, −σG; −Q̃/σ, −Ãᵀ], X = σ·X̃.
-void care_hamiltonian(const Problem& p, const Eigen::PartialPivLU<Matrix>& rlu,
-                      const RiccatiOptions& options, RiccatiResult& r) {
+void care_hamiltonian(const Problem& p, const RiccatiOptions& options, RiccatiResult& r) {
   const Eigen::Index n = p.A.rows();
+  const Eigen::PartialPivLU<Matrix> rlu(p.R);
   const Matrix RiBt = rlu.solve(p.B.transpose());  // R⁻¹Bᵀ
   const Matrix RiSt = rlu.solve(p.S.transpose());  // R⁻¹Sᵀ
   Matrix G = p.B * RiBt;
@@ -229,7 +288,6 @@ void care_hamiltonian(const Problem& p, const Eigen::PartialPivLU<Matrix>& rlu,
   if (sub.status != Status::kSolved) return;
   r.X = sigma * sub.X;
   r.K = rlu.solve(p.B.transpose() * r.X + p.S.transpose());
-  finish(p, false, options, r);
 }
 
 // CARE or DARE by ordered QZ of the compressed extended pencil.
@@ -240,6 +298,8 @@ void extended_pencil(const Problem& p, bool discrete, const RiccatiOptions& opti
   const double sigma =
       options.scale && norm1(p.R) > 0.0 ? cost_scaling(norm1(p.Q), bn * bn / norm1(p.R)) : 1.0;
   const CompressedPencil c = compress_extended_pencil(p, sigma, discrete);
+  r.scaling_factor = sigma;
+  r.method_used = RiccatiMethod::kExtendedPencil;
   const double wnorm = bn + norm1(p.S) / sigma + norm1(p.R) / sigma;
   if (m > 0 && !(c.Lw.diagonal().cwiseAbs().minCoeff() > kEps * static_cast<double>(m) * wnorm)) {
     r.status = Status::kAssumptionViolated;
@@ -251,8 +311,6 @@ void extended_pencil(const Problem& p, bool discrete, const RiccatiOptions& opti
   const TimeDomain domain = discrete ? TimeDomain::kDiscrete : TimeDomain::kContinuous;
   OrderedQZ qz;
   const SubspaceSolution sub = riccati_from_pencil(c.L, c.M, domain, options.subspace, &qz);
-  r.scaling_factor = sigma;
-  r.method_used = RiccatiMethod::kExtendedPencil;
   copy_subspace_outcome(sub, n, r);
   if (sub.status != Status::kSolved) return;
   r.X = sigma * sub.X;
@@ -261,16 +319,17 @@ void extended_pencil(const Problem& p, bool discrete, const RiccatiOptions& opti
     const Matrix XB = r.X * p.B;
     const Matrix Rb = p.R + p.B.transpose() * XB;
     Eigen::PartialPivLU<Matrix> lu(Rb);
-    if (m > 0 && !(lu.rcond() > kEps)) {
+    const double rc = detail::rcond_1(lu, norm1(Rb));
+    if (!(rc > kEps)) {
       r.status = Status::kNumericalFailure;
-      r.message = "R + BᵀXB is singular (rcond " + format_double(lu.rcond()) + ")";
+      r.message = "R + BᵀXB is singular (rcond " + format_double(rc) + ")";
       return;
     }
-    r.K = m > 0 ? Matrix(lu.solve(XB.transpose() * p.A + p.S.transpose())) : Matrix(0, n);
-  } else if (m > 0) {
+    r.K = lu.solve(XB.transpose() * p.A + p.S.transpose());
+  } else {
     // The input part of the deflating subspace: L·[Z1; U3] = M·[Z1; 0]·Λ, Λ = T11⁻¹S11, whose
     // last m rows give Lw·U3 = Mb·Z1·Λ − Lb·Z1, and u = −Kx: K = −U3·Z11⁻¹. Never forms R⁻¹,
-    // so it holds for singular R.
+    // so it holds for an ill-conditioned R.
     const Matrix Z1 = qz.Z.leftCols(n);
     const Matrix Lambda =
         qz.T.topLeftCorner(n, n).triangularView<Eigen::Upper>().solve(qz.S.topLeftCorner(n, n));
@@ -278,10 +337,59 @@ void extended_pencil(const Problem& p, bool discrete, const RiccatiOptions& opti
     c.Lw.triangularView<Eigen::Lower>().solveInPlace(U3);
     const Matrix Z11 = Z1.topRows(n);
     r.K = -Z11.transpose().partialPivLu().solve(U3.transpose()).transpose();
-  } else {
-    r.K = Matrix(0, n);
+  }
+}
+
+// Shared driver: balance the state coordinates, solve, transform back, check on the original.
+RiccatiResult solve_riccati(const Problem& p, bool discrete, Eigen::Index m_user,
+                            const RiccatiOptions& options) {
+  RiccatiResult r;
+  const Eigen::Index n = p.A.rows();
+  if (n == 0) {
+    r.X = Matrix(0, 0);
+    r.K = Matrix(m_user, 0);
+    r.status = Status::kSolved;
+    r.relative_residual = 0.0;
+    return r;
+  }
+  Eigen::PartialPivLU<Matrix> rlu(p.R);
+  const double rcond_r = detail::rcond_1(rlu, norm1(p.R));
+  RiccatiMethod method = options.method;
+  if (discrete) {
+    demand(method != RiccatiMethod::kHamiltonian, "solve_dare",
+           "the Hamiltonian method is for CARE; DARE uses the symplectic pencil");
+    method = RiccatiMethod::kExtendedPencil;
+  } else if (method == RiccatiMethod::kAuto) {
+    method = rcond_r >= options.hamiltonian_min_rcond_r ? RiccatiMethod::kHamiltonian
+                                                        : RiccatiMethod::kExtendedPencil;
+  }
+  if (method == RiccatiMethod::kHamiltonian && !(rcond_r > kEps)) {
+    r.status = Status::kNumericalFailure;
+    r.message = "R is singular (rcond " + format_double(rcond_r) +
+                "): the Hamiltonian method needs R⁻¹; use the extended pencil";
+    return r;
+  }
+  Vector d = Vector::Ones(n);
+  if (options.scale) {
+    const Matrix G = rcond_r > kEps ? Matrix(p.B * rlu.solve(p.B.transpose()))
+                                    : Matrix(p.B * p.B.transpose() / norm1(p.R));
+    d = structured_balancing(p.A, G, p.Q);
+  }
+  const bool balanced = (d.array() != 1.0).any();
+  const Problem pb = balanced ? transformed(p, d) : p;
+  if (method == RiccatiMethod::kHamiltonian)
+    care_hamiltonian(pb, options, r);
+  else
+    extended_pencil(pb, discrete, options, r);
+  if (r.status != Status::kSolved) return r;
+  if (balanced) {
+    // x̃ = D·x: X = D·X̃·D, K = K̃·D.
+    r.X = d.asDiagonal() * r.X * d.asDiagonal();
+    r.K = r.K * d.asDiagonal();
   }
   finish(p, discrete, options, r);
+  if (m_user == 0) r.K = Matrix(0, n);
+  return r;
 }
 
 }  // namespace
@@ -289,58 +397,13 @@ void extended_pencil(const Problem& p, bool discrete, const RiccatiOptions& opti
 RiccatiResult solve_care(const Eigen::Ref<const Matrix>& A, const Eigen::Ref<const Matrix>& B,
                          const Eigen::Ref<const Matrix>& Q, const Eigen::Ref<const Matrix>& R,
                          const Eigen::Ref<const Matrix>& S, const RiccatiOptions& options) {
-  const Problem p = validated(A, B, Q, R, S, "solve_care");
-  RiccatiResult r;
-  const Eigen::Index n = p.A.rows(), m = p.B.cols();
-  if (n == 0) {
-    r.X = Matrix(0, 0);
-    r.K = Matrix(B.cols(), 0);
-    r.status = Status::kSolved;
-    r.relative_residual = 0.0;
-    return r;
-  }
-  Eigen::PartialPivLU<Matrix> rlu;
-  double rcond_r = 1.0;
-  if (m > 0) {
-    rlu.compute(p.R);
-    rcond_r = rlu.rcond();
-  }
-  RiccatiMethod method = options.method;
-  if (method == RiccatiMethod::kAuto)
-    method = rcond_r >= options.hamiltonian_min_rcond_r ? RiccatiMethod::kHamiltonian
-                                                        : RiccatiMethod::kExtendedPencil;
-  if (method == RiccatiMethod::kHamiltonian) {
-    if (m > 0 && !(rcond_r > kEps)) {
-      r.status = Status::kNumericalFailure;
-      r.message = "R is singular (rcond " + format_double(rcond_r) +
-                  "): the Hamiltonian method needs R⁻¹; use the extended pencil";
-      return r;
-    }
-    care_hamiltonian(p, rlu, options, r);
-  } else {
-    extended_pencil(p, false, options, r);
-  }
-  if (B.cols() == 0 && r.K.size() > 0) r.K = Matrix(0, n);
-  return r;
+  return solve_riccati(validated(A, B, Q, R, S, "solve_care"), false, B.cols(), options);
 }
 
 RiccatiResult solve_dare(const Eigen::Ref<const Matrix>& A, const Eigen::Ref<const Matrix>& B,
                          const Eigen::Ref<const Matrix>& Q, const Eigen::Ref<const Matrix>& R,
                          const Eigen::Ref<const Matrix>& S, const RiccatiOptions& options) {
-  const Problem p = validated(A, B, Q, R, S, "solve_dare");
-  RiccatiResult r;
-  demand(options.method != RiccatiMethod::kHamiltonian, "solve_dare",
-         "the Hamiltonian method is for CARE; DARE uses the symplectic pencil");
-  if (p.A.rows() == 0) {
-    r.X = Matrix(0, 0);
-    r.K = Matrix(B.cols(), 0);
-    r.status = Status::kSolved;
-    r.relative_residual = 0.0;
-    return r;
-  }
-  extended_pencil(p, true, options, r);
-  if (B.cols() == 0 && r.K.size() > 0) r.K = Matrix(0, p.A.rows());
-  return r;
+  return solve_riccati(validated(A, B, Q, R, S, "solve_dare"), true, B.cols(), options);
 }
 
 }  // namespace maglev::mateq
