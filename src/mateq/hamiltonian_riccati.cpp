@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <utility>
 
 #include "core/checks.h"
 #include "mateq/lu_rcond.h"
@@ -103,19 +104,37 @@ SubspaceSolution riccati_from_pencil(const Eigen::Ref<const Matrix>& L,
   demand(L.rows() % 2 == 0, kWhere, "L must be 2n×2n, got " + shape_string(L.rows(), L.cols()));
   demand_shape(M, L.rows(), L.cols(), kWhere, "M");
   SubspaceSolution r;
-  const OrderedQZ s = ordered_qz(L, M, domain);
+  // Discrete time: QZ on the reciprocal pencil M − μL (μ = 1/λ, the same right deflating
+  // subspaces) selecting |μ| > 1, as SLICOT SB02OD does. QZ tends to deflate the symplectic
+  // pencil's small eigenvalues at the bottom; on the reciprocal pencil they come out on top and
+  // the reordering does a fraction of the swaps (measured: half the total time at 2n = 60).
+  const bool reciprocal = domain == TimeDomain::kDiscrete;
+  OrderedQZ s =
+      reciprocal
+          ? ordered_qz(
+                M, L,
+                [](double ar, double ai, double b) { return std::hypot(ar, ai) > std::abs(b); },
+                /*left_vectors=*/false)
+          : ordered_qz(L, M, stable_pencil_selector(domain), false);
   if (s.status != Status::kSolved) {
     r.status = s.status;
     r.message = s.message;
     return r;
   }
   r.eigenvalues = s.eigenvalues;
+  if (reciprocal) {
+    constexpr double kInf = std::numeric_limits<double>::infinity();
+    for (Eigen::Index j = 0; j < r.eigenvalues.size(); ++j) {
+      const Complex alpha(s.alphar[j], s.alphai[j]);
+      r.eigenvalues[j] = alpha != 0.0 ? Complex(s.beta[j], 0.0) / alpha : Complex(kInf, 0.0);
+    }
+  }
   const double lnorm = L.cwiseAbs().colwise().sum().maxCoeff();
   const double mnorm = M.cwiseAbs().colwise().sum().maxCoeff();
   const double scale = (lnorm > 0.0 && mnorm > 0.0) ? lnorm / mnorm : 1.0;
   r.stability_margin = boundary_margin(s.eigenvalues, domain, scale);
   graph_solution(s.Z.leftCols(s.selected), s.selected, domain, options, r);
-  if (qz != nullptr) *qz = s;
+  if (qz != nullptr) *qz = std::move(s);
   return r;
 }
 

@@ -61,7 +61,9 @@ SubspaceSolution riccati_from_hamiltonian(const Eigen::Ref<const Matrix>& H,
 /// of CARE when R is ill-conditioned and for the symplectic pencil of DARE (Van Dooren 1981;
 /// SLICOT SB02OD). Continuous: Re λ < 0; discrete: |λ| < 1.
 /// `qz`, when given, receives the ordered generalised Schur form (for callers that need more of
-/// the deflating subspace, e.g. the gain of a CARE with singular R).
+/// the deflating subspace, e.g. the gain of a CARE with singular R). In discrete time it is the
+/// form of the reciprocal pencil M − μL (μ = 1/λ), which has the same Z and orders faster. Its Q is
+/// not computed (0×0).
 SubspaceSolution riccati_from_pencil(const Eigen::Ref<const Matrix>& L,
                                      const Eigen::Ref<const Matrix>& M, TimeDomain domain,
                                      const SubspaceOptions& options = {}, OrderedQZ* qz = nullptr);

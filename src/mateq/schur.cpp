@@ -90,7 +90,7 @@ OrderedQZ ordered_qz(const Eigen::Ref<const Matrix>& A, const Eigen::Ref<const M
 }
 
 OrderedQZ ordered_qz(const Eigen::Ref<const Matrix>& A, const Eigen::Ref<const Matrix>& E,
-                     const PencilEigenvalueSelector& select) {
+                     const PencilEigenvalueSelector& select, bool left_vectors) {
   constexpr const char* kWhere = "ordered_qz";
   demand_square(A, kWhere, "A");
   demand_shape(E, A.rows(), A.cols(), kWhere, "E");
@@ -100,7 +100,7 @@ OrderedQZ ordered_qz(const Eigen::Ref<const Matrix>& A, const Eigen::Ref<const M
   const int n = to_int(A.rows());
   r.S = A;
   r.T = E;
-  r.Q.resize(n, n);
+  if (left_vectors) r.Q.resize(n, n);
   r.Z.resize(n, n);
   r.alphar.resize(n);
   r.alphai.resize(n);
@@ -112,14 +112,17 @@ OrderedQZ ordered_qz(const Eigen::Ref<const Matrix>& A, const Eigen::Ref<const M
   }
   int sdim = 0, info = 0, lwork = -1;
   double wq = 0;
-  const int ld = n;
-  lapack::dgges_("V", "V", "N", nullptr, &n, r.S.data(), &ld, r.T.data(), &ld, &sdim,
-                 r.alphar.data(), r.alphai.data(), r.beta.data(), r.Q.data(), &ld, r.Z.data(), &ld,
-                 &wq, &lwork, nullptr, &info, 1, 1, 1);
+  const int ld = n, ldq = left_vectors ? n : 1;
+  const char* jobvsl = left_vectors ? "V" : "N";
+  double qdummy = 0;
+  double* qdata = left_vectors ? r.Q.data() : &qdummy;
+  lapack::dgges_(jobvsl, "V", "N", nullptr, &n, r.S.data(), &ld, r.T.data(), &ld, &sdim,
+                 r.alphar.data(), r.alphai.data(), r.beta.data(), qdata, &ldq, r.Z.data(), &ld, &wq,
+                 &lwork, nullptr, &info, 1, 1, 1);
   lwork = std::max({query_size(wq), 8 * n + 16, 4 * n + 16});
   std::vector<double> work(static_cast<std::size_t>(lwork));
-  lapack::dgges_("V", "V", "N", nullptr, &n, r.S.data(), &ld, r.T.data(), &ld, &sdim,
-                 r.alphar.data(), r.alphai.data(), r.beta.data(), r.Q.data(), &ld, r.Z.data(), &ld,
+  lapack::dgges_(jobvsl, "V", "N", nullptr, &n, r.S.data(), &ld, r.T.data(), &ld, &sdim,
+                 r.alphar.data(), r.alphai.data(), r.beta.data(), qdata, &ldq, r.Z.data(), &ld,
                  work.data(), &lwork, nullptr, &info, 1, 1, 1);
   if (info != 0) {
     r.message = "ordered_qz: QZ algorithm (dgges) failed, info " + std::to_string(info);
@@ -131,12 +134,12 @@ OrderedQZ ordered_qz(const Eigen::Ref<const Matrix>& A, const Eigen::Ref<const M
     if (r.alphai[j] > 0.0 && (sel[j] || sel[j + 1])) sel[j] = sel[j + 1] = 1;
   }
   const int ijob = 0;
-  const lapack::Logical want = 1;
+  const lapack::Logical want = 1, wantq = left_vectors ? 1 : 0;
   int m = 0, liwork = 1, iwork = 0;
   double pl = 0, pr = 0, dif[2] = {0, 0};
-  lapack::dtgsen_(&ijob, &want, &want, sel.data(), &n, r.S.data(), &ld, r.T.data(), &ld,
-                  r.alphar.data(), r.alphai.data(), r.beta.data(), r.Q.data(), &ld, r.Z.data(), &ld,
-                  &m, &pl, &pr, dif, work.data(), &lwork, &iwork, &liwork, &info);
+  lapack::dtgsen_(&ijob, &wantq, &want, sel.data(), &n, r.S.data(), &ld, r.T.data(), &ld,
+                  r.alphar.data(), r.alphai.data(), r.beta.data(), qdata, &ldq, r.Z.data(), &ld, &m,
+                  &pl, &pr, dif, work.data(), &lwork, &iwork, &liwork, &info);
   if (info != 0) {
     r.message = "ordered_qz: reordering (dtgsen) failed: eigenvalues too close to swap, info " +
                 std::to_string(info);

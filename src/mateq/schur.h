@@ -72,8 +72,9 @@ struct OrderedQZ {
 OrderedQZ ordered_qz(const Eigen::Ref<const Matrix>& A, const Eigen::Ref<const Matrix>& E,
                      TimeDomain domain);
 
-/// The same with a caller-supplied selector.
+/// The same with a caller-supplied selector. With `left_vectors` false, Q is not accumulated
+/// (left 0×0): about a third less work when only the right deflating subspace is needed.
 OrderedQZ ordered_qz(const Eigen::Ref<const Matrix>& A, const Eigen::Ref<const Matrix>& E,
-                     const PencilEigenvalueSelector& select);
+                     const PencilEigenvalueSelector& select, bool left_vectors = true);
 
 }  // namespace maglev::mateq

@@ -1,0 +1,235 @@
+// CARE and DARE: maglev (mateq::solve_care / solve_dare) beside SLICOT SB02OD (JOBB = 'B', the
+// extended-pencil method of deflating subspaces) on the same plants in the same run. Plants:
+// random unstable (entries N(0, 1/n), so several eigenvalues in the right half plane / outside
+// the unit circle) and mass–spring chains (lightly damped, forces on the first and last mass),
+// n = 4 … 60 states. Q = I, R = I. At the end a table of time ratios maglev / SB02OD and the
+// agreement of the two X.
+//
+//   OPENBLAS_NUM_THREADS=1 build/bin/bench_riccati [--benchmark_min_time=0.2]
+//
+// Times are CPU times of one solve in µs (one thread: set OPENBLAS_NUM_THREADS=1 so that CPU time
+// is the whole cost; both sides call the same LAPACK/BLAS).
+//
+// Two maglev configurations: "full" (defaults: balancing, scaling, K, closed-loop poles,
+// residual and the sep-based condition estimate) and "lean" (condition estimate off; SB02OD
+// returns X, the closed-loop spectrum and rcond(U11), not K, a residual or a condition number).
+#include <benchmark/benchmark.h>
+
+#include <malloc.h>
+#include <Eigen/Dense>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "mateq/riccati.h"
+
+extern "C" void sb02od_(const char* dico, const char* jobb, const char* fact, const char* uplo,
+                        const char* jobl, const char* sort, const int* n, const int* m,
+                        const int* p, const double* a, const int* lda, const double* b,
+                        const int* ldb, const double* q, const int* ldq, const double* r,
+                        const int* ldr, const double* l, const int* ldl, double* rcond, double* x,
+                        const int* ldx, double* alfar, double* alfai, double* beta, double* s,
+                        const int* lds, double* t, const int* ldt, double* u, const int* ldu,
+                        const double* tol, int* iwork, double* dwork, const int* ldwork, int* bwork,
+                        int* info, std::size_t, std::size_t, std::size_t, std::size_t, std::size_t,
+                        std::size_t);
+
+namespace {
+
+using maglev::Matrix;
+
+struct Plant {
+  Matrix A, B, Q, R;
+};
+
+Matrix randn(int r, int c, unsigned seed) {
+  std::mt19937 gen(seed);
+  std::normal_distribution<double> d;
+  Matrix M(r, c);
+  for (int j = 0; j < c; ++j)
+    for (int i = 0; i < r; ++i) M(i, j) = d(gen);
+  return M;
+}
+
+// Discrete-time by a truncated Taylor series of exp(A·h) (h small, exact enough for a plant).
+Matrix expm_small(const Matrix& Ah) {
+  Matrix E = Matrix::Identity(Ah.rows(), Ah.cols()), term = E;
+  for (int k = 1; k < 20; ++k) {
+    term = term * Ah / k;
+    E += term;
+  }
+  return E;
+}
+
+Plant make_plant(const std::string& kind, int n, bool discrete) {
+  Plant p;
+  if (kind == "random") {
+    const int m = std::max(1, n / 5);
+    p.A = randn(n, n, 100 + n) / std::sqrt(double(n));
+    if (discrete) p.A *= 1.1;
+    p.B = randn(n, m, 200 + n);
+  } else {  // mass–spring chain, n/2 unit masses, unit springs (ends fixed), damping 0.01·K
+    const int k = n / 2;
+    Matrix K = Matrix::Zero(k, k);
+    for (int i = 0; i < k; ++i) {
+      K(i, i) = 2;
+      if (i > 0) K(i, i - 1) = K(i - 1, i) = -1;
+    }
+    p.A = Matrix::Zero(n, n);
+    p.A.topRightCorner(k, k).setIdentity();
+    p.A.bottomLeftCorner(k, k) = -K;
+    p.A.bottomRightCorner(k, k) = -0.01 * K;
+    p.B = Matrix::Zero(n, 2);
+    p.B(k, 0) = 1;
+    p.B(n - 1, 1) = 1;
+    if (discrete) {
+      const double h = 0.1;
+      p.B = h * p.B;  // forward-Euler input map; the plant only has to be a plant
+      p.A = expm_small(h * p.A);
+    }
+  }
+  p.Q = Matrix::Identity(n, n);
+  p.R = Matrix::Identity(p.B.cols(), p.B.cols());
+  return p;
+}
+
+// Workspace for SB02OD, allocated once per benchmark (SLICOT takes it from the caller).
+struct Sb02od {
+  int n, m, lds, ldwork;
+  std::vector<double> x, alfar, alfai, beta, s, t, u, dwork, l;
+  std::vector<int> iwork, bwork;
+  double rcond = 0;
+  explicit Sb02od(const Plant& p)
+      : n(int(p.A.rows())),
+        m(int(p.B.cols())),
+        lds(2 * n + m),
+        ldwork(std::max({7 * (2 * n + 1) + 16, 16 * n, 2 * n + m, 3 * m}) * 8),
+        x(size_t(n * n)),
+        alfar(size_t(2 * n)),
+        alfai(size_t(2 * n)),
+        beta(size_t(2 * n)),
+        s(size_t(lds * lds)),
+        t(size_t(lds * 2 * n)),
+        u(size_t(4 * n * n)),
+        dwork(size_t(ldwork)),
+        l(1),
+        iwork(size_t(std::max({1, m, 2 * n}))),
+        bwork(size_t(2 * n)) {}
+  int solve(const Plant& p, bool discrete) {
+    const int zero = 0, one = 1, ldu = 2 * n;
+    const double tol = 0.0;
+    int info = 0;
+    sb02od_(discrete ? "D" : "C", "B", "N", "U", "Z", "S", &n, &m, &zero, p.A.data(), &n,
+            p.B.data(), &n, p.Q.data(), &n, p.R.data(), &m, l.data(), &one, &rcond, x.data(), &n,
+            alfar.data(), alfai.data(), beta.data(), s.data(), &lds, t.data(), &lds, u.data(), &ldu,
+            &tol, iwork.data(), dwork.data(), &ldwork, bwork.data(), &info, 1, 1, 1, 1, 1, 1);
+    return info;
+  }
+};
+
+const std::vector<int> kSizes = {4, 8, 16, 30, 46, 60};
+const std::vector<std::string> kKinds = {"random", "chain"};
+
+void bench_maglev(benchmark::State& st, std::string kind, int n, bool discrete, bool lean) {
+  const Plant p = make_plant(kind, n, discrete);
+  maglev::mateq::RiccatiOptions o;
+  o.estimate_condition = !lean;
+  const Matrix S(0, 0);
+  for (auto _ : st) {
+    auto r = discrete ? maglev::mateq::solve_dare(p.A, p.B, p.Q, p.R, S, o)
+                      : maglev::mateq::solve_care(p.A, p.B, p.Q, p.R, S, o);
+    if (r.status != maglev::Status::kSolved) st.SkipWithError(r.message.c_str());
+    benchmark::DoNotOptimize(r.X.data());
+  }
+}
+
+void bench_slicot(benchmark::State& st, std::string kind, int n, bool discrete) {
+  const Plant p = make_plant(kind, n, discrete);
+  Sb02od w(p);
+  for (auto _ : st) {
+    const int info = w.solve(p, discrete);
+    if (info != 0) st.SkipWithError(("SB02OD info " + std::to_string(info)).c_str());
+    benchmark::DoNotOptimize(w.x.data());
+  }
+}
+
+// Collects real time per benchmark name for the ratio table.
+class RatioReporter : public benchmark::ConsoleReporter {
+ public:
+  std::map<std::string, double> time_us;  // CPU time: the machine may be shared
+  void ReportRuns(const std::vector<Run>& runs) override {
+    for (const Run& r : runs)
+      if (!r.error_occurred) time_us[r.benchmark_name()] = r.GetAdjustedCPUTime();
+    ConsoleReporter::ReportRuns(runs);
+  }
+};
+
+std::string name(const char* eq, const char* impl, const std::string& kind, int n) {
+  return std::string(eq) + "/" + impl + "/" + kind + "/n=" + std::to_string(n);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  // Steady-state heap: without this glibc gives the top of the heap back to the kernel after
+  // every solve (> 128 kB freed) and takes it back with page faults in the next, which measured
+  // ~20 % of a 60-state DARE. SB02OD's workspace is allocated once outside the timed loop, so
+  // this only removes an allocator artefact from maglev's side.
+  mallopt(M_TRIM_THRESHOLD, 64 << 20);
+  mallopt(M_MMAP_THRESHOLD, 64 << 20);
+  for (const char* eq : {"care", "dare"}) {
+    const bool discrete = std::string(eq) == "dare";
+    for (const auto& kind : kKinds)
+      for (int n : kSizes) {
+        benchmark::RegisterBenchmark(name(eq, "maglev_full", kind, n).c_str(), bench_maglev, kind,
+                                     n, discrete, false)
+            ->Unit(benchmark::kMicrosecond);
+        benchmark::RegisterBenchmark(name(eq, "maglev_lean", kind, n).c_str(), bench_maglev, kind,
+                                     n, discrete, true)
+            ->Unit(benchmark::kMicrosecond);
+        benchmark::RegisterBenchmark(name(eq, "sb02od", kind, n).c_str(), bench_slicot, kind, n,
+                                     discrete)
+            ->Unit(benchmark::kMicrosecond);
+      }
+  }
+  benchmark::Initialize(&argc, argv);
+  RatioReporter rep;
+  benchmark::RunSpecifiedBenchmarks(&rep);
+
+  std::printf("\n%-5s %-7s %4s %12s %12s %12s %9s %9s %10s\n", "eq", "plant", "n", "full_us",
+              "lean_us", "sb02od_us", "full/sb", "lean/sb", "|dX|/|X|");
+  double log_full = 0, log_lean = 0;
+  int count = 0;
+  for (const char* eq : {"care", "dare"}) {
+    const bool discrete = std::string(eq) == "dare";
+    for (const auto& kind : kKinds)
+      for (int n : kSizes) {
+        const auto f = rep.time_us.find(name(eq, "maglev_full", kind, n));
+        const auto l = rep.time_us.find(name(eq, "maglev_lean", kind, n));
+        const auto s = rep.time_us.find(name(eq, "sb02od", kind, n));
+        if (f == rep.time_us.end() || l == rep.time_us.end() || s == rep.time_us.end()) continue;
+        // Agreement of the two solutions on this plant.
+        const Plant p = make_plant(kind, n, discrete);
+        Sb02od w(p);
+        const int info = w.solve(p, discrete);
+        const auto r = discrete ? maglev::mateq::solve_dare(p.A, p.B, p.Q, p.R, Matrix(0, 0))
+                                : maglev::mateq::solve_care(p.A, p.B, p.Q, p.R, Matrix(0, 0));
+        const Matrix Xs = Eigen::Map<const Matrix>(w.x.data(), n, n);
+        const double dx = info == 0 ? (r.X - Xs).norm() / Xs.norm() : NAN;
+        std::printf("%-5s %-7s %4d %12.1f %12.1f %12.1f %9.3f %9.3f %10.2e\n", eq, kind.c_str(), n,
+                    f->second, l->second, s->second, f->second / s->second, l->second / s->second,
+                    dx);
+        log_full += std::log(f->second / s->second);
+        log_lean += std::log(l->second / s->second);
+        ++count;
+      }
+  }
+  if (count > 0)
+    std::printf("geometric mean time ratio maglev/SB02OD: full %.3f, lean %.3f (%d plants)\n",
+                std::exp(log_full / count), std::exp(log_lean / count), count);
+  benchmark::Shutdown();
+  return 0;
+}
