@@ -56,10 +56,10 @@ RiccatiProblem riccati_problem_from_json(const Json& j, std::string_view where) 
   p.B = matrix_from_json(j.at("B"), key_where(where, "B"), n, m);
   demand_shape_named(p.B, n, m, where, "B", "n rows from A, m columns from R");
   p.Q = matrix_from_json(j.at("Q"), key_where(where, "Q"), n, n);
-  demand_shape_named(p.Q, n, n, where, "Q", "n×n from A");
+  demand_shape_named(p.Q, n, n, where, "Q", "n x n from A");
   if (j.contains("S")) {
     p.S = matrix_from_json(j.at("S"), key_where(where, "S"), n, m);
-    demand_shape_named(p.S, n, m, where, "S", "n×m from A and R");
+    demand_shape_named(p.S, n, m, where, "S", "n x m from A and R");
   } else {
     p.S = Matrix::Zero(n, m);
   }
