@@ -266,6 +266,29 @@ void finish(const Problem& p, bool discrete, const RiccatiOptions& options, Ricc
   }
 }
 
+// A closed-loop eigenvalue closer to the boundary than √ε (relative) is what a defective
+// boundary eigenvalue of the Hamiltonian / pencil (an unobservable mode on the imaginary axis
+// or unit circle, e.g.) looks like after rounding: it splits to ±O(√ε). When the estimated
+// error of the solution (condition · ε) is at least that distance, stability of A − BK is not
+// certified and no stabilising solution is claimed.
+void certify_margin(bool discrete, const RiccatiOptions& options, RiccatiResult& r) {
+  if (!has_solution(r.status) || !(r.stability_margin < kNearBoundaryMargin)) return;
+  const char* boundary = discrete ? "unit circle" : "imaginary axis";
+  const double uncertainty = r.condition_estimate * kEps;
+  if (std::isfinite(r.condition_estimate) && uncertainty >= r.stability_margin) {
+    r.status = Status::kNoStabilizingSolution;
+    r.message = std::string("closed-loop eigenvalue within ") + format_double(r.stability_margin) +
+                " (relative) of the " + boundary + ", below what the conditioning (estimate " +
+                format_double(r.condition_estimate) +
+                ") resolves: no stabilising solution can be certified (e.g. a mode on the " +
+                boundary + " that Q does not see)";
+  } else if (!std::isfinite(r.condition_estimate) && options.estimate_condition == false) {
+    r.status = Status::kSolvedInaccurately;
+    r.message = std::string("closed-loop eigenvalue within ") + format_double(r.stability_margin) +
+                " (relative) of the " + boundary + ": stability is not certified";
+  }
+}
+
 // CARE by the Hamiltonian of the equivalent equation without cross term:
 // Ã = A − B R⁻¹Sᵀ, G = B R⁻¹Bᵀ, Q̃ = Q − S R⁻¹Sᵀ; H = [Ã, −σG; −Q̃/σ, −Ãᵀ], X = σ·X̃.
 void care_hamiltonian(const Problem& p, const RiccatiOptions& options, RiccatiResult& r) {
@@ -388,6 +411,7 @@ RiccatiResult solve_riccati(const Problem& p, bool discrete, Eigen::Index m_user
     r.K = r.K * d.asDiagonal();
   }
   finish(p, discrete, options, r);
+  certify_margin(discrete, options, r);
   if (m_user == 0) r.K = Matrix(0, n);
   return r;
 }

@@ -46,6 +46,13 @@ inline constexpr double kDefaultRiccatiResidualTolerance = 1e-8;
 /// cond(R)·ε relative accuracy; at 1e-6 that is ~2e-10, inside the 1e-8 asked of X.
 inline constexpr double kDefaultHamiltonianMinRcondR = 1e-6;
 
+/// √ε: a closed-loop eigenvalue nearer the boundary than this (relative, as
+/// SubspaceSolution::stability_margin) is certified stable only when the estimated error of X
+/// (condition_estimate·ε) is smaller than its distance; otherwise kNoStabilizingSolution
+/// (without a condition estimate: kSolvedInaccurately). A defective boundary eigenvalue splits
+/// to ±O(√ε) in rounding and is told apart from a slow stable pole this way.
+inline constexpr double kNearBoundaryMargin = 1.4901161193847656e-08;
+
 struct RiccatiOptions {
   RiccatiMethod method = RiccatiMethod::kAuto;
   bool scale = true;               ///< the scalar cost scaling described above

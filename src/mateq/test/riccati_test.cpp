@@ -386,7 +386,30 @@ TEST(Riccati, DefectiveImaginaryAxisPairIsNotSolved) {
   const Matrix A = rows(2, 2, {0, 1, -1, 0}), B = rows(2, 1, {0, 1});
   const RiccatiResult r =
       solve_care(A, B, Matrix::Zero(2, 2), Matrix::Identity(1, 1), Matrix(0, 0));
-  EXPECT_NE(r.status, Status::kSolved) << "X = " << r.X << " margin " << r.stability_margin;
+  EXPECT_EQ(r.status, Status::kNoStabilizingSolution)
+      << "X = " << r.X << " margin " << r.stability_margin;
+  // The same in random state coordinates with a stable, observed third mode: the Hamiltonian is
+  // no longer block-triangular and the defective pair comes out at Re λ ~ −1e-9 with a residual
+  // of 1e-15 — only the condition estimate (~1e11) shows that stability is not resolved.
+  std::mt19937 gen(3);
+  std::normal_distribution<double> nd;
+  for (int trial = 0; trial < 5; ++trial) {
+    SCOPED_TRACE("trial " + std::to_string(trial));
+    Matrix A3 = Matrix::Zero(3, 3);
+    A3(0, 1) = 1;
+    A3(1, 0) = -1;
+    A3(2, 2) = -1;
+    const Matrix B3 = rows(3, 1, {0, 1, 1});
+    const Matrix Q3 = Eigen::Vector3d(0, 0, 1).asDiagonal();
+    Matrix T(3, 3);
+    for (int i = 0; i < 9; ++i) T.data()[i] = nd(gen);
+    const Matrix Ti = T.inverse();
+    const RiccatiResult rt = solve_care(Ti * A3 * T, Ti * B3, T.transpose() * Q3 * T,
+                                        Matrix::Identity(1, 1), Matrix(0, 0));
+    EXPECT_EQ(rt.status, Status::kNoStabilizingSolution)
+        << "margin " << rt.stability_margin << " cond " << rt.condition_estimate;
+    EXPECT_NE(rt.message.find("imaginary axis"), std::string::npos) << rt.message;
+  }
 }
 
 TEST(Riccati, InvalidInputNamesTheMatrix) {
