@@ -157,7 +157,8 @@ HinfNormResult hinf_norm(const lti::StateSpace& sys, const HinfNormOptions& opti
     r.frequency = 0.0;
     return r;
   }
-  if (n == 0) {
+  if (n == 0 || sys.B().isZero(0.0) || sys.C().isZero(0.0)) {
+    // No dynamics reach the output: G ≡ D whatever the poles (as AB13DD does for B = 0, C = 0).
     r.status = Status::kSolved;
     r.message = "static gain";
     r.norm = sigma_d;

@@ -1,0 +1,387 @@
+// Tests of norms::hinf_norm: analytic peaks (ω = 0, ∞, π/Ts, sharp resonances), invariants
+// (grid lower bound, refined grid maximum, invariance under state/IO transformations and the
+// norm-preserving bilinear map), badly scaled systems, the published cases in tests/data/hinfnorm.
+#include "norms/hinf_norm.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <numbers>
+#include <random>
+#include <string>
+
+#include "core/errors.h"
+#include "core/json_io.h"
+#include "lti/system_json.h"
+
+namespace maglev::norms {
+namespace {
+
+using lti::StateSpace;
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kPi = std::numbers::pi;
+// The promise of hinf_norm at the default tol: γ̂ ≤ ‖G‖∞ ≤ (1 + 1e-6) γ̂.
+constexpr double kTol = 1e-6;
+// A computed σ̄ carries a relative rounding error of a few ε·cond(jωI − A); the test systems
+// have cond ≲ 1e4, so 1e-10 separates rounding from a real shortfall.
+constexpr double kRounding = 1e-10;
+
+// σ̄(G(jω)) / σ̄(G(e^{jωTs})) by a dense LU and a full SVD: independent of the Hessenberg
+// evaluator inside hinf_norm.
+double sigma_dense(const StateSpace& s, double w) {
+  if (!s.is_discrete() && std::isinf(w)) return Eigen::JacobiSVD<Matrix>(s.D()).singularValues()(0);
+  const Complex z = s.is_discrete() ? std::polar(1.0, w * s.Ts()) : Complex(0.0, w);
+  const auto n = s.nx();
+  ComplexMatrix M = z * ComplexMatrix::Identity(n, n) - s.A().cast<Complex>();
+  const ComplexMatrix G = s.D().cast<Complex>() +
+                          s.C().cast<Complex>() * M.fullPivLu().solve(s.B().cast<Complex>());
+  return Eigen::JacobiSVD<ComplexMatrix>(G).singularValues()(0);
+}
+
+// The maximum of σ̄ over a dense grid (log-spaced over [wlo, whi], plus 0 and the top), refined
+// by golden-section search around the best few grid points.
+std::pair<double, double> refined_grid_max(const StateSpace& s, double wlo, double whi,
+                                           int points = 3000) {
+  std::vector<double> w{0.0};
+  for (int i = 0; i < points; ++i)
+    w.push_back(wlo * std::pow(whi / wlo, static_cast<double>(i) / (points - 1)));
+  std::vector<double> g(w.size());
+  for (std::size_t i = 0; i < w.size(); ++i) g[i] = sigma_dense(s, w[i]);
+  double best = -1, wbest = 0;
+  for (std::size_t i = 0; i < w.size(); ++i) {
+    if (g[i] > best) {
+      best = g[i];
+      wbest = w[i];
+    }
+  }
+  // Refine around the 5 best local maxima.
+  std::vector<std::size_t> idx;
+  for (std::size_t i = 1; i + 1 < w.size(); ++i)
+    if (g[i] >= g[i - 1] && g[i] >= g[i + 1]) idx.push_back(i);
+  std::sort(idx.begin(), idx.end(), [&](auto a, auto b) { return g[a] > g[b]; });
+  if (idx.size() > 5) idx.resize(5);
+  const double phi = 0.5 * (std::sqrt(5.0) - 1.0);
+  for (auto i : idx) {
+    double a = w[i - 1], b = w[i + 1];
+    for (int k = 0; k < 100 && b - a > 1e-14 * b; ++k) {
+      const double x1 = b - phi * (b - a), x2 = a + phi * (b - a);
+      if (sigma_dense(s, x1) > sigma_dense(s, x2))
+        b = x2;
+      else
+        a = x1;
+    }
+    const double v = sigma_dense(s, 0.5 * (a + b));
+    if (v > best) {
+      best = v;
+      wbest = 0.5 * (a + b);
+    }
+  }
+  return {best, wbest};
+}
+
+StateSpace second_order(double wn, double zeta) {
+  // ω_n² / (s² + 2ζω_n s + ω_n²) in controllable canonical form.
+  Matrix A(2, 2), B(2, 1), C(1, 2), D(1, 1);
+  A << 0, 1, -wn * wn, -2 * zeta * wn;
+  B << 0, 1;
+  C << wn * wn, 0;
+  D << 0;
+  return StateSpace(A, B, C, D);
+}
+
+// The bilinear (Tustin) map with α = 2/Ts preserves the peak gain exactly and maps the peak
+// frequency ω_c to ω_d = (2/Ts)·atan(ω_c·Ts/2).
+StateSpace tustin(const StateSpace& c, double Ts) {
+  const double a = 2.0 / Ts;
+  const auto n = c.nx();
+  const Matrix I = Matrix::Identity(n, n);
+  const Eigen::PartialPivLU<Matrix> lu(a * I - c.A());
+  const Matrix Ad = lu.solve(a * I + c.A());
+  const Matrix Bd = std::sqrt(2 * a) * lu.solve(c.B());
+  const Matrix Cd = std::sqrt(2 * a) * c.C() * lu.inverse();
+  const Matrix Dd = c.D() + c.C() * lu.solve(c.B());
+  return StateSpace(Ad, Bd, Cd, Dd, Ts);
+}
+
+Matrix random_matrix(Eigen::Index r, Eigen::Index c, std::mt19937_64& g) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  Matrix M(r, c);
+  for (Eigen::Index j = 0; j < c; ++j)
+    for (Eigen::Index i = 0; i < r; ++i) M(i, j) = u(g);
+  return M;
+}
+
+// A random stable system whose poles have damping ≥ ~0.05 (the grid can resolve its peaks).
+StateSpace random_stable(Eigen::Index n, Eigen::Index m, Eigen::Index p, std::mt19937_64& g,
+                         bool with_d) {
+  Matrix A = random_matrix(n, n, g);
+  const Eigen::VectorXcd ev = Eigen::EigenSolver<Matrix>(A, false).eigenvalues();
+  double shift = -kInf;
+  for (Eigen::Index i = 0; i < n; ++i)
+    shift = std::max(shift, ev(i).real() + 0.05 * std::abs(ev(i).imag()));
+  A -= (shift + 0.1) * Matrix::Identity(n, n);
+  Matrix D = with_d ? Matrix(random_matrix(p, m, g)) : Matrix(Matrix::Zero(p, m));
+  return StateSpace(A, random_matrix(n, m, g), random_matrix(p, n, g), D);
+}
+
+TEST(HinfNorm, FirstOrderPeaksAtZero) {
+  // 3/(s + 2): |G(jω)| = 3/√(ω² + 4), maximum 1.5 at ω = 0 (analytic).
+  const StateSpace s(Matrix::Constant(1, 1, -2.0), Matrix::Constant(1, 1, 1.0),
+                     Matrix::Constant(1, 1, 3.0), Matrix::Zero(1, 1));
+  const auto r = hinf_norm(s);
+  ASSERT_EQ(r.status, Status::kSolved) << r.message;
+  EXPECT_NEAR(r.norm, 1.5, kTol * 1.5);
+  EXPECT_EQ(r.frequency, 0.0);
+  EXPECT_TRUE(r.stable);
+}
+
+TEST(HinfNorm, SharpResonanceDamping1e6) {
+  // ω_n²/(s² + 2ζω_n s + ω_n²): peak 1/(2ζ√(1 − ζ²)) at ω_n√(1 − 2ζ²) (analytic), ζ = 1e-6 gives
+  // 5e5 in a band of relative width ~2e-6 that no frequency grid would find.
+  for (double wn : {1e-3, 1.0, 7.0, 1e4}) {
+    const double zeta = 1e-6;
+    const auto r = hinf_norm(second_order(wn, zeta));
+    ASSERT_EQ(r.status, Status::kSolved) << r.message;
+    const double peak = 1.0 / (2 * zeta * std::sqrt(1 - zeta * zeta));
+    EXPECT_NEAR(r.norm, peak, kTol * peak) << "wn = " << wn;
+    // The frequency is within the half-power band ±ζω_n of the peak.
+    EXPECT_NEAR(r.frequency, wn * std::sqrt(1 - 2 * zeta * zeta), zeta * wn) << "wn = " << wn;
+  }
+}
+
+TEST(HinfNorm, ResonanceInBadlyScaledCoordinates) {
+  // The same resonance after x → T x with T = diag(1e6, 1e-6) (state scaling) and with the
+  // output scaled by 1e-8: the norm is scaled by 1e-8 and nothing else changes.
+  const double wn = 3.0, zeta = 1e-6;
+  const StateSpace s = second_order(wn, zeta);
+  Matrix T = Matrix::Zero(2, 2);
+  T(0, 0) = 1e6;
+  T(1, 1) = 1e-6;
+  const Matrix Ti = T.inverse();
+  const StateSpace bad(Ti * s.A() * T, Ti * s.B(), 1e-8 * s.C() * T, s.D());
+  const auto r = hinf_norm(bad);
+  ASSERT_EQ(r.status, Status::kSolved) << r.message;
+  const double peak = 1e-8 / (2 * zeta * std::sqrt(1 - zeta * zeta));
+  EXPECT_NEAR(r.norm, peak, kTol * peak);
+}
+
+TEST(HinfNorm, AllPassHasUnitNorm) {
+  // (s − a)/(s + a) = 1 − 2a/(s + a): |G(jω)| = 1 for every ω (analytic).
+  for (double a : {1e-4, 1.0, 1e5}) {
+    const StateSpace s(Matrix::Constant(1, 1, -a), Matrix::Constant(1, 1, 1.0),
+                       Matrix::Constant(1, 1, -2.0 * a), Matrix::Constant(1, 1, 1.0));
+    const auto r = hinf_norm(s);
+    ASSERT_TRUE(has_solution(r.status)) << r.message;
+    EXPECT_NEAR(r.norm, 1.0, kTol) << "a = " << a;
+    EXPECT_NEAR(sigma_dense(s, r.frequency), r.norm, kRounding);
+  }
+}
+
+TEST(HinfNorm, PeakAtInfinityIsSigmaMaxOfD) {
+  // s/(s + 1): |G(jω)| = ω/√(1 + ω²) < 1 for every finite ω, supremum 1 as ω → ∞ (analytic).
+  const StateSpace s(Matrix::Constant(1, 1, -1.0), Matrix::Constant(1, 1, 1.0),
+                     Matrix::Constant(1, 1, -1.0), Matrix::Constant(1, 1, 1.0));
+  const auto r = hinf_norm(s);
+  ASSERT_EQ(r.status, Status::kSolved) << r.message;
+  EXPECT_EQ(r.norm, 1.0);
+  EXPECT_EQ(r.frequency, kInf);
+  // MIMO: D = [[3, 0], [0, 4]] plus a strictly proper part that lowers the gain at finite ω:
+  // G = D − diag(1/(s+1), 2/(s+2)) → |G11| = |3s+2|/|s+1| < 3, |G22| = |4s+6|/|s+2| < 4.
+  Matrix A(2, 2), B = Matrix::Identity(2, 2), C(2, 2), D(2, 2);
+  A << -1, 0, 0, -2;
+  C << -1, 0, 0, -2;
+  D << 3, 0, 0, 4;
+  const auto r2 = hinf_norm(StateSpace(A, B, C, D));
+  ASSERT_EQ(r2.status, Status::kSolved) << r2.message;
+  EXPECT_EQ(r2.norm, 4.0);
+  EXPECT_EQ(r2.frequency, kInf);
+}
+
+TEST(HinfNorm, DiscretePeakAtNyquist) {
+  // G(z) = 1/(z + 0.5), Ts = 0.1: |G(e^{jθ})| = 1/|e^{jθ} + 0.5| is largest at θ = π, where it
+  // is 1/0.5 = 2 (analytic); the frequency is π/Ts.
+  const StateSpace s(Matrix::Constant(1, 1, -0.5), Matrix::Constant(1, 1, 1.0),
+                     Matrix::Constant(1, 1, 1.0), Matrix::Zero(1, 1), 0.1);
+  const auto r = hinf_norm(s);
+  ASSERT_EQ(r.status, Status::kSolved) << r.message;
+  EXPECT_NEAR(r.norm, 2.0, kTol * 2.0);
+  EXPECT_NEAR(r.frequency, kPi / 0.1, 1e-9);
+  // G(z) = 1/(z − 0.5) peaks at θ = 0 with 2.
+  const StateSpace s0(Matrix::Constant(1, 1, 0.5), Matrix::Constant(1, 1, 1.0),
+                      Matrix::Constant(1, 1, 1.0), Matrix::Zero(1, 1), 0.1);
+  const auto r0 = hinf_norm(s0);
+  ASSERT_EQ(r0.status, Status::kSolved) << r0.message;
+  EXPECT_NEAR(r0.norm, 2.0, kTol * 2.0);
+  EXPECT_EQ(r0.frequency, 0.0);
+}
+
+TEST(HinfNorm, DiscreteSharpResonanceThroughTustin) {
+  // The bilinear map preserves the peak gain, so the discrete twin of the ζ = 1e-6 resonance
+  // has the same analytic peak, at ω_d = (2/Ts)·atan(ω_peak·Ts/2).
+  const double wn = 5.0, zeta = 1e-6, Ts = 0.05;
+  const StateSpace d = tustin(second_order(wn, zeta), Ts);
+  const auto r = hinf_norm(d);
+  ASSERT_EQ(r.status, Status::kSolved) << r.message;
+  const double peak = 1.0 / (2 * zeta * std::sqrt(1 - zeta * zeta));
+  EXPECT_NEAR(r.norm, peak, kTol * peak);
+  const double wd = 2.0 / Ts * std::atan(wn * std::sqrt(1 - 2 * zeta * zeta) * Ts / 2.0);
+  EXPECT_NEAR(r.frequency, wd, 10 * zeta * wn);
+  EXPECT_TRUE(r.stable);
+}
+
+TEST(HinfNorm, MimoBlockDiagonalTakesTheLargerPeak) {
+  // diag(1/(s + 1), ω_n²/(s² + 2ζω_n s + ω_n²)) with ζ = 0.1, ω_n = 2: σ̄ is the larger of the
+  // two gains, so the norm is max(1, 1/(2ζ√(1−ζ²))) = 5.0252 at ω_n√(1 − 2ζ²) (analytic).
+  // Mixing inputs and outputs with orthogonal U, V leaves the singular values unchanged.
+  const double wn = 2.0, zeta = 0.1;
+  Matrix A = Matrix::Zero(3, 3), B = Matrix::Zero(3, 2), C = Matrix::Zero(2, 3);
+  A(0, 0) = -1;
+  A(1, 2) = 1;
+  A(2, 1) = -wn * wn;
+  A(2, 2) = -2 * zeta * wn;
+  B(0, 0) = 1;
+  B(2, 1) = 1;
+  C(0, 0) = 1;
+  C(1, 1) = wn * wn;
+  std::mt19937_64 g(11);
+  const Matrix U = random_matrix(2, 2, g).householderQr().householderQ();
+  const Matrix V = random_matrix(2, 2, g).householderQr().householderQ();
+  const StateSpace s(A, B * V, U * C, Matrix::Zero(2, 2));
+  const auto r = hinf_norm(s);
+  ASSERT_EQ(r.status, Status::kSolved) << r.message;
+  const double peak = 1.0 / (2 * zeta * std::sqrt(1 - zeta * zeta));
+  EXPECT_NEAR(r.norm, peak, kTol * peak);
+  EXPECT_NEAR(r.frequency, wn * std::sqrt(1 - 2 * zeta * zeta), 1e-3);
+}
+
+TEST(HinfNorm, RandomSystemsBoundTheGridAndMatchItsRefinedMaximum) {
+  // Invariants: the norm is an upper bound of σ̄ on a dense grid, within tol of the refined grid
+  // maximum, and σ̄ at the returned frequency equals the returned norm.
+  std::mt19937_64 g(2024);
+  for (int trial = 0; trial < 12; ++trial) {
+    const Eigen::Index n = 1 + trial % 7, m = 1 + trial % 3, p = 1 + (trial / 3) % 3;
+    const StateSpace s = random_stable(n, m, p, g, trial % 2 == 0);
+    const auto r = hinf_norm(s);
+    ASSERT_EQ(r.status, Status::kSolved) << r.message;
+    const auto [gmax, wmax] = refined_grid_max(s, 1e-3, 1e3);
+    const double best = std::max(gmax, sigma_dense(s, kInf));
+    EXPECT_GE(r.norm * (1 + kRounding), best) << "trial " << trial;
+    EXPECT_LE(r.norm, best * (1 + kTol)) << "trial " << trial << " grid peak at " << wmax;
+    EXPECT_NEAR(sigma_dense(s, r.frequency), r.norm, kRounding * r.norm) << "trial " << trial;
+  }
+}
+
+TEST(HinfNorm, InvariantUnderStateTransformationAndBilinearMap) {
+  std::mt19937_64 g(5);
+  for (int trial = 0; trial < 6; ++trial) {
+    const StateSpace s = random_stable(6, 2, 2, g, true);
+    const auto r = hinf_norm(s);
+    ASSERT_EQ(r.status, Status::kSolved);
+    // Badly scaled coordinates: T = diag(10^k), k from −6 to 6, times a random orthogonal Q.
+    Matrix T = random_matrix(6, 6, g).householderQr().householderQ();
+    for (int i = 0; i < 6; ++i) T.col(i) *= std::pow(10.0, -6.0 + 2.4 * i);
+    const Matrix Ti = T.inverse();
+    const auto rt = hinf_norm(StateSpace(Ti * s.A() * T, Ti * s.B(), s.C() * T, s.D()));
+    ASSERT_EQ(rt.status, Status::kSolved) << rt.message;
+    EXPECT_NEAR(rt.norm, r.norm, 2 * kTol * r.norm) << "trial " << trial;
+    const auto rd = hinf_norm(tustin(s, 0.2));
+    ASSERT_EQ(rd.status, Status::kSolved) << rd.message;
+    EXPECT_NEAR(rd.norm, r.norm, 2 * kTol * r.norm) << "trial " << trial;
+  }
+}
+
+TEST(HinfNorm, ScaledGainsScaleTheNorm) {
+  // ‖cG‖∞ = |c|·‖G‖∞ for c from 1e-12 to 1e12: the level set is relative.
+  const StateSpace s = second_order(2.0, 0.05);
+  const double base = hinf_norm(s).norm;
+  for (double c : {1e-12, 1e-6, 1e6, 1e12}) {
+    const auto r = hinf_norm(StateSpace(s.A(), s.B(), c * s.C(), c * s.D()));
+    ASSERT_EQ(r.status, Status::kSolved) << r.message;
+    EXPECT_NEAR(r.norm / c, base, kTol * base) << "c = " << c;
+  }
+}
+
+TEST(HinfNorm, UnstableSystemsReportThePeakGainAndStableFalse) {
+  // 1/(s − 1): |G(jω)| = 1/√(ω² + 1), the L∞ norm 1 at ω = 0, unstable.
+  const StateSpace s(Matrix::Constant(1, 1, 1.0), Matrix::Constant(1, 1, 1.0),
+                     Matrix::Constant(1, 1, 1.0), Matrix::Zero(1, 1));
+  const auto r = hinf_norm(s);
+  ASSERT_EQ(r.status, Status::kSolved) << r.message;
+  EXPECT_FALSE(r.stable);
+  EXPECT_NEAR(r.norm, 1.0, kTol);
+  // Poles on the axis: 1/s at ω = 0 and 1/(s² + 4) at ω = 2 have infinite peak gain.
+  const StateSpace integ(Matrix::Zero(1, 1), Matrix::Constant(1, 1, 1.0),
+                         Matrix::Constant(1, 1, 1.0), Matrix::Zero(1, 1));
+  const auto ri = hinf_norm(integ);
+  EXPECT_EQ(ri.norm, kInf);
+  EXPECT_EQ(ri.frequency, 0.0);
+  EXPECT_FALSE(ri.stable);
+  const auto ro = hinf_norm(second_order(2.0, 0.0));
+  EXPECT_EQ(ro.norm, kInf);
+  EXPECT_NEAR(ro.frequency, 2.0, 1e-12);
+  // Discrete pole at z = −1.
+  const StateSpace dz(Matrix::Constant(1, 1, -1.0), Matrix::Constant(1, 1, 1.0),
+                      Matrix::Constant(1, 1, 1.0), Matrix::Zero(1, 1), 0.5);
+  const auto rd = hinf_norm(dz);
+  EXPECT_EQ(rd.norm, kInf);
+  EXPECT_NEAR(rd.frequency, kPi / 0.5, 1e-12);
+}
+
+TEST(HinfNorm, StaticAndEmptySystems) {
+  Matrix D(1, 2);
+  D << 3, 4;
+  const auto r = hinf_norm(StateSpace::gain(D));
+  EXPECT_EQ(r.status, Status::kSolved);
+  EXPECT_NEAR(r.norm, 5.0, 1e-15);
+  EXPECT_EQ(r.frequency, 0.0);
+  // B = 0: G ≡ D = 0, although A = [[−1, −1], [−1, −1]] has a pole at 0 (not reachable).
+  const StateSpace z(Matrix::Constant(2, 2, -1.0), Matrix::Zero(2, 1), Matrix::Ones(1, 2),
+                     Matrix::Zero(1, 1));
+  const auto rz = hinf_norm(z);
+  EXPECT_EQ(rz.status, Status::kSolved);
+  EXPECT_EQ(rz.norm, 0.0);
+  EXPECT_EQ(rz.frequency, 0.0);
+}
+
+TEST(HinfNorm, ToleranceOutOfRangeIsInvalidInput) {
+  const StateSpace s = second_order(1.0, 0.5);
+  EXPECT_THROW(hinf_norm(s, {0.0, 60}), InvalidInput);
+  EXPECT_THROW(hinf_norm(s, {0.2, 60}), InvalidInput);
+  EXPECT_THROW(hinf_norm(s, {-1e-6, 60}), InvalidInput);
+  EXPECT_THROW(hinf_norm(s, {1e-6, 0}), InvalidInput);
+}
+
+TEST(HinfNorm, LooseToleranceStillBracketsTheNorm) {
+  // tol = 0.1: γ̂ ≤ ‖G‖∞ ≤ 1.1 γ̂ (the stopping test), here with the analytic peak of ζ = 0.01.
+  const double zeta = 0.01, peak = 1.0 / (2 * zeta * std::sqrt(1 - zeta * zeta));
+  const auto r = hinf_norm(second_order(1.0, zeta), {0.1, 60});
+  ASSERT_EQ(r.status, Status::kSolved);
+  EXPECT_LE(r.norm, peak * (1 + kRounding));
+  EXPECT_GE(r.norm * 1.1, peak);
+}
+
+// The published cases (tests/data/hinfnorm/README.md names their sources).
+class PublishedCase : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(PublishedCase, NormWithin1e6) {
+  const std::string dir = std::string(MAGLEV_TEST_DATA) + "/hinfnorm/" + GetParam();
+  const StateSpace s = lti::read_system_file(dir + "/sys.json");
+  const Json e = read_json_file(dir + "/expected.json");
+  const double norm = e.at("norm").get<double>(), freq = e.at("frequency").get<double>();
+  const auto r = hinf_norm(s);
+  ASSERT_EQ(r.status, Status::kSolved) << r.message;
+  EXPECT_NEAR(r.norm, norm, kTol * norm);
+  // The published frequencies carry 7–10 digits; the peaks are flat to that level.
+  EXPECT_NEAR(r.frequency, freq, 1e-5 * std::max(1.0, freq));
+  EXPECT_TRUE(r.stable);
+}
+
+INSTANTIATE_TEST_SUITE_P(HinfNorm, PublishedCase,
+                         ::testing::Values("controlsystems_issue1014_sensitivity", "octave_tests",
+                                           "pycontrol_sysnorm", "slicot_ab13dd_ab13cd"));
+
+}  // namespace
+}  // namespace maglev::norms
