@@ -91,8 +91,8 @@ SlicotResult ab13dd(const StateSpace& s, double tol) {
   const char* jobd = D.isZero(0.0) ? "Z" : "D";
   int info = 0;
   ab13dd_("C", "I", "S", jobd, &n, &m, &p, fpeak, A.data(), &n, &E, &one, B.data(), &n, C.data(),
-          &p, D.data(), &p, gpeak, &tol, iwork.data(), dwork.data(), &ldwork, cwork.data(),
-          &lcwork, &info);
+          &p, D.data(), &p, gpeak, &tol, iwork.data(), dwork.data(), &ldwork, cwork.data(), &lcwork,
+          &info);
   const double norm = gpeak[1] == 0.0 ? INFINITY : gpeak[0] / gpeak[1];
   const double freq = fpeak[1] == 0.0 ? INFINITY : fpeak[0] / fpeak[1];
   return {norm, freq, info};
@@ -105,8 +105,10 @@ struct Plant {
 
 std::vector<Plant> plants() {
   std::vector<Plant> v;
-  for (int n : {4, 8, 16, 30, 60}) v.push_back({"random_n" + std::to_string(n), random_plant(n, 1000u + n)});
-  for (int n : {4, 8, 16, 30, 60}) v.push_back({"chain_n" + std::to_string(n), mass_spring_chain(n)});
+  for (int n : {4, 8, 16, 30, 60})
+    v.push_back({"random_n" + std::to_string(n), random_plant(n, 1000u + n)});
+  for (int n : {4, 8, 16, 30, 60})
+    v.push_back({"chain_n" + std::to_string(n), mass_spring_chain(n)});
   return v;
 }
 
@@ -122,10 +124,10 @@ int main(int argc, char** argv) {
   for (const auto& pl : ps) {
     const auto mine = maglev::norms::hinf_norm(pl.sys, {kTol, 60});
     const auto ref = ab13dd(pl.sys, kTol);
-    std::printf("%-12s maglev %.12g at %.8g (%d it, %s) | AB13DD %.12g at %.8g (info %d) | rel diff %.2e\n",
-                pl.name.c_str(), mine.norm, mine.frequency, mine.iterations,
-                mine.message.c_str(), ref.norm, ref.frequency, ref.info,
-                std::abs(mine.norm - ref.norm) / ref.norm);
+    std::printf(
+        "%-12s maglev %.12g at %.8g (%d it, %s) | AB13DD %.12g at %.8g (info %d) | rel diff %.2e\n",
+        pl.name.c_str(), mine.norm, mine.frequency, mine.iterations, mine.message.c_str(), ref.norm,
+        ref.frequency, ref.info, std::abs(mine.norm - ref.norm) / ref.norm);
     benchmark::RegisterBenchmark(("maglev/" + pl.name).c_str(), [&pl](benchmark::State& st) {
       for (auto _ : st) benchmark::DoNotOptimize(maglev::norms::hinf_norm(pl.sys, {kTol, 60}));
     });
@@ -151,7 +153,8 @@ int main(int argc, char** argv) {
     log_sum += std::log(ratio);
     ++count;
   }
-  if (count > 0) std::printf("ratio geometric mean %.3f over %d plants\n", std::exp(log_sum / count), count);
+  if (count > 0)
+    std::printf("ratio geometric mean %.3f over %d plants\n", std::exp(log_sum / count), count);
   benchmark::Shutdown();
   return 0;
 }

@@ -64,8 +64,7 @@ double FrequencyEvaluator::sigma_max(double w) {
   for (Eigen::Index k = n - 1; k >= 0; --k) {
     const Complex piv = M_(k, k);
     if (piv == Complex(0.0)) return std::numeric_limits<double>::infinity();
-    if (k + 1 < n)
-      X_.row(k) -= M_.row(k).tail(n - k - 1) * X_.bottomRows(n - k - 1);
+    if (k + 1 < n) X_.row(k) -= M_.row(k).tail(n - k - 1) * X_.bottomRows(n - k - 1);
     X_.row(k) /= piv;
   }
   G_.noalias() = Cq_ * X_;

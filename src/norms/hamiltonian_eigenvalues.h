@@ -27,7 +27,9 @@ class SquaredHamiltonianEigenvalues {
   /// False when the QR iteration failed.
   bool compute(const Matrix& F, const Matrix& G, const Matrix& Q);
   /// ν_i, i < n.
-  Complex nu(Eigen::Index i) const { return Complex(wr_[static_cast<std::size_t>(i)], wi_[static_cast<std::size_t>(i)]); }
+  Complex nu(Eigen::Index i) const {
+    return Complex(wr_[static_cast<std::size_t>(i)], wi_[static_cast<std::size_t>(i)]);
+  }
   /// ‖W‖₁ of the last W = H² (the scale of the rounding errors in ν).
   double w_norm() const { return w_norm_; }
 

@@ -27,11 +27,11 @@ constexpr double kPoleOnAxisFactor = 100.0;
 
 // Eigenvalues of H(γ) (pencil) accepted as lying on the axis (circle): |Re μ| ≤ kAxisRelTol·|μ|
 // + kAxisAbsFactor·ε·‖H‖ (continuous: the same test on ν = μ², |Im ν| ≤ 2·kAxisRelTol·|ν| +
-// kAxisAbsFactor·ε·‖H²‖ with Re ν ≤ 0). A simple imaginary eigenvalue moves off the axis by O(ε‖H‖κ) under
-// the unstructured QR iteration, a nearly double one (two crossings close together, as near a
-// sharp peak) by O(√ε‖H‖) ≈ 1e-8‖H‖. Missing either would stop the iteration below the peak,
-// while accepting a spurious one only costs one σ̄ evaluation (its midpoints cannot lower γ_lb),
-// so the test is deliberately loose.
+// kAxisAbsFactor·ε·‖H²‖ with Re ν ≤ 0). A simple imaginary eigenvalue moves off the axis by
+// O(ε‖H‖κ) under the unstructured QR iteration, a nearly double one (two crossings close together,
+// as near a sharp peak) by O(√ε‖H‖) ≈ 1e-8‖H‖. Missing either would stop the iteration below the
+// peak, while accepting a spurious one only costs one σ̄ evaluation (its midpoints cannot lower
+// γ_lb), so the test is deliberately loose.
 constexpr double kAxisRelTol = 1e-5;
 constexpr double kAxisAbsFactor = 1e3;
 
@@ -108,8 +108,7 @@ struct LevelSetData {
 // Fills the blocks of H(γ) (continuous) as in the header, F = A − B R⁻¹DᵀC, G12 = −γ B R⁻¹ Bᵀ,
 // G21 = γ Cᵀ S⁻¹ C, with R = DᵀD − γ²I and S = DDᵀ − γ²I both negative definite because
 // γ > σ̄(D) (so −R and −S have Cholesky factors).
-void hamiltonian_blocks(const LevelSetData& d, double gamma, Matrix& F, Matrix& G12,
-                        Matrix& G21) {
+void hamiltonian_blocks(const LevelSetData& d, double gamma, Matrix& F, Matrix& G12, Matrix& G21) {
   const auto m = d.D.cols(), p = d.D.rows();
   const Matrix minusR = gamma * gamma * Matrix::Identity(m, m) - d.DtD;
   const Matrix minusS = gamma * gamma * Matrix::Identity(p, p) - d.DDt;
@@ -133,8 +132,8 @@ double sigma_max_at(const lti::StateSpace& sys, double omega) {
   Eigen::PartialPivLU<ComplexMatrix> lu(M);
   const double rcond = lu.rcond();
   if (!(rcond > kEps)) return kInf;
-  const ComplexMatrix G = sys.D().cast<Complex>() + sys.C().cast<Complex>() *
-                                                        lu.solve(sys.B().cast<Complex>());
+  const ComplexMatrix G =
+      sys.D().cast<Complex>() + sys.C().cast<Complex>() * lu.solve(sys.B().cast<Complex>());
   return detail::sigma_max(G);
 }
 
@@ -184,8 +183,8 @@ HinfNormResult hinf_norm(const lti::StateSpace& sys, const HinfNormOptions& opti
     const Complex lam = poles(i);
     const double margin = discrete ? 1.0 - std::abs(lam) : -lam.real();
     if (!(margin > 0.0)) r.stable = false;
-    if (std::abs(margin) <= (discrete ? kPoleOnAxisFactor * kEps * std::max(1.0, a_norm)
-                                      : pole_tol)) {
+    if (std::abs(margin) <=
+        (discrete ? kPoleOnAxisFactor * kEps * std::max(1.0, a_norm) : pole_tol)) {
       r.status = Status::kSolved;
       r.stable = false;
       r.norm = kInf;
@@ -305,7 +304,8 @@ HinfNormResult hinf_norm(const lti::StateSpace& sys, const HinfNormOptions& opti
         for (Eigen::Index i = 0; i < n; ++i) {
           const Complex nu = ham_eig.nu(i);
           if (nu.imag() < 0.0) continue;  // its conjugate gives the same frequency
-          if (nu.real() <= abs_tol && std::abs(nu.imag()) <= 2.0 * kAxisRelTol * std::abs(nu) + abs_tol)
+          if (nu.real() <= abs_tol &&
+              std::abs(nu.imag()) <= 2.0 * kAxisRelTol * std::abs(nu) + abs_tol)
             axis.push_back(std::sqrt(std::max(0.0, -nu.real())));
         }
       }
@@ -322,8 +322,7 @@ HinfNormResult hinf_norm(const lti::StateSpace& sys, const HinfNormOptions& opti
         const double abs_tol = kAxisAbsFactor * kEps * scale;
         for (Eigen::Index i = 0; i < 2 * n; ++i) {
           const Complex z = gen_eig.eigenvalue(i);
-          if (!std::isfinite(z.real()) || !std::isfinite(z.imag()) || std::abs(z) == 0.0)
-            continue;
+          if (!std::isfinite(z.real()) || !std::isfinite(z.imag()) || std::abs(z) == 0.0) continue;
           if (z.imag() < 0.0) continue;
           const Complex s = std::log(z);  // Re s = log|z|, Im s = θ ∈ [0, π]
           if (std::abs(s.real()) <= kAxisRelTol * std::abs(s) + abs_tol) axis.push_back(s.imag());

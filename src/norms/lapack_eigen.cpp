@@ -34,7 +34,8 @@ ComplexVector hessenberg_eigenvalues(const Matrix& H) {
           &lwork, &info);
   if (info != 0) return ComplexVector(0);
   ComplexVector ev(n);
-  for (int i = 0; i < n; ++i) ev(i) = Complex(wr[static_cast<std::size_t>(i)], wi[static_cast<std::size_t>(i)]);
+  for (int i = 0; i < n; ++i)
+    ev(i) = Complex(wr[static_cast<std::size_t>(i)], wi[static_cast<std::size_t>(i)]);
   return ev;
 }
 

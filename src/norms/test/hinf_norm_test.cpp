@@ -36,8 +36,8 @@ double sigma_dense(const StateSpace& s, double w) {
   const Complex z = s.is_discrete() ? std::polar(1.0, w * s.Ts()) : Complex(0.0, w);
   const auto n = s.nx();
   ComplexMatrix M = z * ComplexMatrix::Identity(n, n) - s.A().cast<Complex>();
-  const ComplexMatrix G = s.D().cast<Complex>() +
-                          s.C().cast<Complex>() * M.fullPivLu().solve(s.B().cast<Complex>());
+  const ComplexMatrix G =
+      s.D().cast<Complex>() + s.C().cast<Complex>() * M.fullPivLu().solve(s.B().cast<Complex>());
   return Eigen::JacobiSVD<ComplexMatrix>(G).singularValues()(0);
 }
 
