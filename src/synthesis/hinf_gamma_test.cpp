@@ -1,0 +1,193 @@
+#include "synthesis/hinf_gamma_test.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "synthesis/hinf_riccati.h"
+
+namespace maglev::synthesis {
+namespace {
+
+constexpr double kEps = std::numeric_limits<double>::epsilon();
+// X ⪰ 0 to working accuracy: λ_min(X) ≥ −kPsdRelative·λ_max(X) − (noise floor). X from an
+// invariant subspace carries relative errors of about ε·cond(U11); 1e-8 (√ε) accepts a genuine
+// PSD X with zero eigenvalues (uncontrollable modes) and rejects an indefinite one, whose negative
+// eigenvalue is of the order of its positive ones near the feasibility boundary.
+constexpr double kPsdRelative = 1e-8;
+
+struct Partition {
+  Eigen::Index n, nw, nu, nz, ny;
+};
+
+Partition partition(const GeneralizedPlant& P) {
+  return {P.nx(), P.nw(), P.nu(), P.nz(), P.ny()};
+}
+
+std::string number(double x) {
+  std::ostringstream os;
+  os.precision(6);
+  os << x;
+  return os.str();
+}
+
+// Smallest and largest eigenvalue of the symmetric part of X, and a factor S with SᵀS = X⁺ (X
+// with its negative eigenvalues dropped), used for ρ(XY) = λ_max(S Y Sᵀ).
+struct SymmetricFactor {
+  double lambda_min = 0.0, lambda_max = 0.0;
+  Matrix S;
+};
+
+SymmetricFactor symmetric_factor(const Matrix& X) {
+  SymmetricFactor f;
+  if (X.rows() == 0) return f;
+  Eigen::SelfAdjointEigenSolver<Matrix> es(0.5 * (X + X.transpose()));
+  const Vector& d = es.eigenvalues();
+  f.lambda_min = d(0);
+  f.lambda_max = d(d.size() - 1);
+  f.S = d.cwiseMax(0.0).cwiseSqrt().asDiagonal() * es.eigenvectors().transpose();
+  return f;
+}
+
+bool is_psd(const SymmetricFactor& f, double noise) {
+  return f.lambda_min >= -(kPsdRelative * std::max(f.lambda_max, 0.0) + noise);
+}
+
+}  // namespace
+
+std::string_view to_string(GammaFailure f) {
+  switch (f) {
+    case GammaFailure::kNone: return "feasible";
+    case GammaFailure::kParrott: return "gamma at or below the Parrott bound of D11";
+    case GammaFailure::kXHamiltonian: return "no stabilising X (Hamiltonian H)";
+    case GammaFailure::kXIndefinite: return "X is not positive semidefinite";
+    case GammaFailure::kYHamiltonian: return "no stabilising Y (Hamiltonian J)";
+    case GammaFailure::kYIndefinite: return "Y is not positive semidefinite";
+    case GammaFailure::kCoupling: return "rho(XY) >= gamma^2";
+  }
+  return "unknown";
+}
+
+double parrott_bound(const GeneralizedPlant& P) {
+  const auto [n, nw, nu, nz, ny] = partition(P);
+  (void)n;
+  const auto D11 = P.D11();
+  const Matrix top = D11.topRows(nz - nu);    // [D1111 D1112]
+  const Matrix left = D11.leftCols(nw - ny);  // [D1111; D1121]
+  double b = 0.0;
+  if (top.size() > 0) b = std::max(b, Eigen::JacobiSVD<Matrix>(top).singularValues()(0));
+  if (left.size() > 0) b = std::max(b, Eigen::JacobiSVD<Matrix>(left).singularValues()(0));
+  return b;
+}
+
+GammaTest test_gamma(const GeneralizedPlant& P, double gamma) {
+  const auto [n, nw, nu, nz, ny] = partition(P);
+  GammaTest t;
+  t.gamma = gamma;
+  const double g2 = gamma * gamma;
+  auto fail = [&t](GammaFailure f, const std::string& detail) {
+    t.failure = f;
+    t.message = std::string(to_string(f)) + (detail.empty() ? "" : ": " + detail);
+    return t;
+  };
+  if (!(gamma > parrott_bound(P))) return fail(GammaFailure::kParrott, "");
+  const Matrix& A = P.A();
+  const Matrix& B = P.system().B();
+  const Matrix& C = P.system().C();
+  const auto C1 = P.C1();
+  const auto B1 = P.B1();
+
+  // X: R = D1•ᵀD1• − diag(γ²I, 0); Riccati data Ā = A − BR⁻¹D1•ᵀC1, G = BR⁻¹Bᵀ,
+  // Q̄ = C1ᵀ(I − D1•R⁻¹D1•ᵀ)C1.
+  const Matrix D1r = P.system().D().topRows(nz);  // [D11 D12]
+  Matrix R = D1r.transpose() * D1r;
+  R.topLeftCorner(nw, nw).diagonal().array() -= g2;
+  Eigen::PartialPivLU<Matrix> Rlu(R);
+  const Matrix RiDC = Rlu.solve(D1r.transpose() * C1);  // R⁻¹ D1•ᵀ C1
+  const Matrix RiBt = Rlu.solve(B.transpose());         // R⁻¹ Bᵀ
+  const Matrix Ax = A - B * RiDC;
+  const Matrix Gx = B * RiBt;
+  const Matrix Qx = C1.transpose() * C1 - (C1.transpose() * D1r) * RiDC;
+  HamiltonianSolution xs = stabilizing_riccati(Ax, 0.5 * (Gx + Gx.transpose()),
+                                               0.5 * (Qx + Qx.transpose()));
+  if (!xs.ok) return fail(GammaFailure::kXHamiltonian, xs.why);
+  const SymmetricFactor fx = symmetric_factor(xs.X);
+  const double noise_x = static_cast<double>(n) * kEps * Qx.norm() /
+                         std::max(Ax.norm(), std::numeric_limits<double>::min());
+  if (!is_psd(fx, noise_x))
+    return fail(GammaFailure::kXIndefinite, "lambda_min(X) = " + number(fx.lambda_min) +
+                                                ", lambda_max(X) = " + number(fx.lambda_max));
+
+  // Y: R̃ = D•1D•1ᵀ − diag(γ²I, 0); dual data Ā = Aᵀ − CᵀR̃⁻¹D•1B1ᵀ, G = CᵀR̃⁻¹C,
+  // Q̄ = B1(I − D•1ᵀR̃⁻¹D•1)B1ᵀ.
+  const Matrix Dc1 = P.system().D().leftCols(nw);  // [D11; D21]
+  Matrix Rt = Dc1 * Dc1.transpose();
+  Rt.topLeftCorner(nz, nz).diagonal().array() -= g2;
+  Eigen::PartialPivLU<Matrix> Rtlu(Rt);
+  const Matrix RtiDB = Rtlu.solve(Dc1 * B1.transpose());  // R̃⁻¹ D•1 B1ᵀ
+  const Matrix RtiC = Rtlu.solve(C);                      // R̃⁻¹ C
+  const Matrix Ay = A.transpose() - C.transpose() * RtiDB;
+  const Matrix Gy = C.transpose() * RtiC;
+  const Matrix Qy = B1 * B1.transpose() - (B1 * Dc1.transpose()) * RtiDB;
+  HamiltonianSolution ys = stabilizing_riccati(Ay, 0.5 * (Gy + Gy.transpose()),
+                                               0.5 * (Qy + Qy.transpose()));
+  if (!ys.ok) return fail(GammaFailure::kYHamiltonian, ys.why);
+  const SymmetricFactor fy = symmetric_factor(ys.X);
+  const double noise_y = static_cast<double>(n) * kEps * Qy.norm() /
+                         std::max(Ay.norm(), std::numeric_limits<double>::min());
+  if (!is_psd(fy, noise_y))
+    return fail(GammaFailure::kYIndefinite, "lambda_min(Y) = " + number(fy.lambda_min) +
+                                                ", lambda_max(Y) = " + number(fy.lambda_max));
+
+  t.X = std::move(xs.X);
+  t.Y = std::move(ys.X);
+  // ρ(XY) = λ_max(S Y Sᵀ) with SᵀS = X: XY is similar to a PSD matrix, so its spectral radius is
+  // a symmetric eigenvalue, computed stably.
+  double rho = 0.0;
+  if (n > 0) {
+    const Matrix M = fx.S * t.Y * fx.S.transpose();
+    rho = Eigen::SelfAdjointEigenSolver<Matrix>(0.5 * (M + M.transpose()),
+                                                Eigen::EigenvaluesOnly)
+              .eigenvalues()
+              .maxCoeff();
+    rho = std::max(rho, 0.0);
+  }
+  t.coupling = rho / g2;
+  t.F = -(RiDC + RiBt * t.X);
+  t.L = -(RtiDB + RtiC * t.Y).transpose();
+  if (!(t.coupling < 1.0))
+    return fail(GammaFailure::kCoupling, "rho(XY)/gamma^2 = " + number(t.coupling));
+  return t;
+}
+
+lti::StateSpace central_controller(const GeneralizedPlant& P, const GammaTest& t) {
+  const auto [n, nw, nu, nz, ny] = partition(P);
+  const double g2 = t.gamma * t.gamma;
+  const auto D11 = P.D11();
+  const Matrix D1111 = D11.topLeftCorner(nz - nu, nw - ny);
+  const Matrix D1112 = D11.topRightCorner(nz - nu, ny);
+  const Matrix D1121 = D11.bottomLeftCorner(nu, nw - ny);
+  const Matrix D1122 = D11.bottomRightCorner(nu, ny);
+  Matrix Dk = -D1122;
+  if (D1111.rows() > 0 && D1121.size() > 0 && D1112.size() > 0) {
+    Matrix M = -D1111 * D1111.transpose();
+    M.diagonal().array() += g2;
+    Dk -= D1121 * D1111.transpose() * M.partialPivLu().solve(D1112);
+  }
+  const Matrix F12 = t.F.middleRows(nw - ny, ny);
+  const Matrix F2 = t.F.bottomRows(nu);
+  const Matrix L12 = t.L.middleCols(nz - nu, nu);
+  const Matrix L2 = t.L.rightCols(ny);
+  // Z = (I − γ⁻²YX)⁻¹ applied by solving (I − γ⁻²YX) W = (·).
+  Matrix IYX = -(t.Y * t.X) / g2;
+  IYX.diagonal().array() += 1.0;
+  Eigen::PartialPivLU<Matrix> Zlu(IYX);
+  const Matrix C2F = P.C2() + F12;
+  const Matrix Bk = Zlu.solve(-L2 + (P.B2() + L12) * Dk);
+  const Matrix Ck = F2 - Dk * C2F;
+  const Matrix Ak = P.A() + P.system().B() * t.F - Bk * C2F;
+  return lti::StateSpace(Ak, Bk, Ck, Dk, 0.0);
+}
+
+}  // namespace maglev::synthesis

@@ -1,0 +1,68 @@
+#pragma once
+/// @file H∞ synthesis by the two-Riccati (Glover–Doyle / DGKF) formulas with γ-iteration
+/// (PAPER.md eq. 10–14): the smallest γ, to a relative tolerance, for which a stabilising
+/// controller K with ‖F_l(P, K)‖∞ < γ exists, and the central controller for it.
+///
+/// The pipeline, each step in its own header and separately tested:
+///   1. discrete plant → continuous by the bilinear map (synthesis/bilinear.h);
+///   2. assumptions (A1)–(A4) (synthesis/hinf_assumptions.h), the failing one named;
+///   3. normalisation of D12, D21, loop shift of D22, state balancing
+///      (synthesis/hinf_normalization.h);
+///   4. γ-iteration on the feasibility test (a)–(d) of synthesis/hinf_gamma_test.h: bracket the
+///      optimum, then a safeguarded secant on log ρ(XY)/γ² in log γ with bisection fallback;
+///   5. the central controller at the smallest feasible γ tested, transformed back;
+///   6. the certificate, computed on the original plant: closed-loop poles (eigenvalues of
+///      F_l(P, K)) stable and ‖F_l(P, K)‖∞ ≤ γ by the Hamiltonian H∞-norm algorithm. A γ whose
+///      controller fails it is treated as infeasible and the iteration resumes above it.
+/// References: Glover & Doyle, Syst. Control Lett. 11 (1988); Doyle, Glover, Khargonekar &
+/// Francis, IEEE TAC 34 (1989); Zhou, Doyle & Glover, "Robust and Optimal Control" (1996)
+/// ch. 16–17; Safonov, Limebeer & Chiang, Int. J. Control 50 (1989).
+#include <limits>
+#include <string>
+
+#include "core/status.h"
+#include "core/types.h"
+#include "lti/state_space.h"
+#include "synthesis/generalized_plant.h"
+#include "synthesis/hinf_assumptions.h"
+
+namespace maglev::synthesis {
+
+struct HinfOptions {
+  /// Upper end of the search; +∞: found automatically (doubling decades from a first guess up to
+  /// 1e15·scale). If no γ ≤ gmax is feasible: Status::kInfeasible.
+  double gmax = std::numeric_limits<double>::infinity();
+  /// Lower end of the search (≥ 0). The optimum is reported as gmin if gmin is already feasible.
+  double gmin = 0.0;
+  /// Relative tolerance on γ: the γ returned is within (1 + tol) of the optimum.
+  double tol = 1e-4;
+  /// Feasibility tests allowed (each one: two Hamiltonian Schur decompositions).
+  int max_iterations = 200;
+  /// Diagonal power-of-two state scaling before the Riccati solves.
+  bool balance = true;
+};
+
+struct HinfResult {
+  /// kSolved; kAssumptionViolated (the message and `assumption` name which); kInfeasible (no
+  /// γ ≤ gmax); kNumericalFailure (e.g. no certified controller, bilinear map undefined,
+  /// iteration limit).
+  Status status = Status::kNumericalFailure;
+  std::string message;
+  HinfAssumption assumption = HinfAssumption::kNone;
+  lti::StateSpace K;  ///< u = K y, same Ts as the plant
+  double gamma = std::numeric_limits<double>::quiet_NaN();
+  Matrix X, Y;  ///< Riccati solutions at γ (of the continuous, normalised problem, unbalanced)
+  double closed_loop_norm = std::numeric_limits<double>::quiet_NaN();  ///< ‖F_l(P, K)‖∞
+  /// Max real part of the closed-loop poles (discrete plants: of ln(z)/Ts, so < 0 ⇔ stable).
+  double closed_loop_max_pole_real = std::numeric_limits<double>::quiet_NaN();
+  bool closed_loop_stable = false;
+  int iterations = 0;  ///< feasibility tests performed
+  /// True when the optimum is degenerate: γ_opt = 0, the closed loop numerically zero.
+  bool degenerate = false;
+};
+
+/// Solves the H∞ problem for P (continuous or discrete). InvalidInput only for invalid options
+/// (tol ∉ (0, 1), gmin < 0, gmax ≤ gmin, max_iterations < 1); every outcome is a Status.
+HinfResult hinf_synthesis(const GeneralizedPlant& P, const HinfOptions& options = {});
+
+}  // namespace maglev::synthesis
