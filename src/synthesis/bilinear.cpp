@@ -27,7 +27,7 @@ std::optional<lti::StateSpace> bilinear_to_continuous(const lti::StateSpace& d) 
   const double r2 = std::sqrt(2.0);
   const Matrix invB = lu->solve(d.B());  // (I + A)⁻¹ B
   // C (I + A)⁻¹ = ((I + A)ᵀ⁻¹ Cᵀ)ᵀ
-  const Matrix Cinv = lu->transpose().solve(d.C().transpose()).transpose();
+  const Matrix Cinv = d.C() * lu->inverse();
   Matrix Ac = lu->solve(d.A() - I);
   return lti::StateSpace(std::move(Ac), r2 * invB, r2 * Cinv, d.D() - d.C() * invB, 0.0);
 }
@@ -39,7 +39,7 @@ std::optional<lti::StateSpace> bilinear_to_discrete(const lti::StateSpace& c, do
   if (!lu) return std::nullopt;
   const double r2 = std::sqrt(2.0);
   const Matrix invB = lu->solve(c.B());
-  const Matrix Cinv = lu->transpose().solve(c.C().transpose()).transpose();
+  const Matrix Cinv = c.C() * lu->inverse();
   Matrix Ad = lu->solve(I + c.A());
   return lti::StateSpace(std::move(Ad), r2 * invB, r2 * Cinv, c.D() + c.C() * invB, Ts);
 }

@@ -10,7 +10,6 @@
 namespace maglev::synthesis {
 namespace {
 
-constexpr double kEps = std::numeric_limits<double>::epsilon();
 // X ⪰ 0 to working accuracy: λ_min(X) ≥ −kPsdRelative·λ_max(X) − (noise floor). X from an
 // invariant subspace carries relative errors of about ε·cond(U11); 1e-8 (√ε) accepts a genuine
 // PSD X with zero eigenvalues (uncontrollable modes) and rejects an indefinite one, whose negative
@@ -52,6 +51,18 @@ SymmetricFactor symmetric_factor(const Matrix& X) {
 
 bool is_psd(const SymmetricFactor& f, double noise) {
   return f.lambda_min >= -(kPsdRelative * std::max(f.lambda_max, 0.0) + noise);
+}
+
+// The size a Riccati solution has when its data are not cancelling: ‖Q0‖ over the rate scale of
+// the equation, Q0 = C1ᵀC1 (X) or B1B1ᵀ (Y) before the R⁻¹ terms are subtracted. When those terms
+// cancel Q0 (X or Y is then zero), the computed solution is rounding of this size; X(γ) only
+// grows as γ falls and loses definiteness through infinity (Zhou et al. §16.9), never through a
+// small negative eigenvalue, so a floor of kPsdRelative times this scale cannot admit a genuinely
+// indefinite X.
+double natural_scale(const Matrix& Q0, const Matrix& A, const Matrix& G) {
+  const double q = Q0.norm();
+  const double rate = std::max({A.norm(), std::sqrt(q * G.norm()), 1e-300});
+  return q / rate;
 }
 
 }  // namespace
@@ -113,9 +124,8 @@ GammaTest test_gamma(const GeneralizedPlant& P, double gamma) {
                                                0.5 * (Qx + Qx.transpose()));
   if (!xs.ok) return fail(GammaFailure::kXHamiltonian, xs.why);
   const SymmetricFactor fx = symmetric_factor(xs.X);
-  const double noise_x = static_cast<double>(n) * kEps * Qx.norm() /
-                         std::max(Ax.norm(), std::numeric_limits<double>::min());
-  if (!is_psd(fx, noise_x))
+  const Matrix C1tC1 = C1.transpose() * C1;
+  if (!is_psd(fx, std::max(xs.noise_floor, kPsdRelative * natural_scale(C1tC1, Ax, Gx))))
     return fail(GammaFailure::kXIndefinite, "lambda_min(X) = " + number(fx.lambda_min) +
                                                 ", lambda_max(X) = " + number(fx.lambda_max));
 
@@ -134,9 +144,8 @@ GammaTest test_gamma(const GeneralizedPlant& P, double gamma) {
                                                0.5 * (Qy + Qy.transpose()));
   if (!ys.ok) return fail(GammaFailure::kYHamiltonian, ys.why);
   const SymmetricFactor fy = symmetric_factor(ys.X);
-  const double noise_y = static_cast<double>(n) * kEps * Qy.norm() /
-                         std::max(Ay.norm(), std::numeric_limits<double>::min());
-  if (!is_psd(fy, noise_y))
+  const Matrix B1B1t = B1 * B1.transpose();
+  if (!is_psd(fy, std::max(ys.noise_floor, kPsdRelative * natural_scale(B1B1t, Ay, Gy))))
     return fail(GammaFailure::kYIndefinite, "lambda_min(Y) = " + number(fy.lambda_min) +
                                                 ", lambda_max(Y) = " + number(fy.lambda_max));
 

@@ -60,7 +60,9 @@ class GammaSearch {
 
   GammaTest test(double gamma) {
     ++iterations_;
-    return test_gamma(Pn_, gamma);
+    GammaTest t = test_gamma(Pn_, gamma);
+    if (opt_.on_test) opt_.on_test(t);
+    return t;
   }
   int iterations() const { return iterations_; }
   bool budget_left() const { return iterations_ < opt_.max_iterations; }

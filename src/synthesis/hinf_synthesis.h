@@ -17,6 +17,7 @@
 /// References: Glover & Doyle, Syst. Control Lett. 11 (1988); Doyle, Glover, Khargonekar &
 /// Francis, IEEE TAC 34 (1989); Zhou, Doyle & Glover, "Robust and Optimal Control" (1996)
 /// ch. 16–17; Safonov, Limebeer & Chiang, Int. J. Control 50 (1989).
+#include <functional>
 #include <limits>
 #include <string>
 
@@ -25,6 +26,7 @@
 #include "lti/state_space.h"
 #include "synthesis/generalized_plant.h"
 #include "synthesis/hinf_assumptions.h"
+#include "synthesis/hinf_gamma_test.h"
 
 namespace maglev::synthesis {
 
@@ -40,6 +42,8 @@ struct HinfOptions {
   int max_iterations = 200;
   /// Diagonal power-of-two state scaling before the Riccati solves.
   bool balance = true;
+  /// Called after every feasibility test (for tests and diagnostics); may be empty.
+  std::function<void(const GammaTest&)> on_test;
 };
 
 struct HinfResult {
