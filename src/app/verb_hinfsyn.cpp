@@ -48,8 +48,6 @@ const bool registered = maglev::app::register_verb(
            throw InvalidInput(range_error("--ncon", o->ncon, sys.nu(), "inputs", o->file));
          if (o->nmeas < 1 || o->nmeas >= sys.ny())
            throw InvalidInput(range_error("--nmeas", o->nmeas, sys.ny(), "outputs", o->file));
-         if (!std::isfinite(o->gmax) && o->gmax < 0)
-           throw InvalidInput("--gmax must be a positive number, command line");
          const synthesis::GeneralizedPlant P(sys, o->nmeas, o->ncon);
          synthesis::HinfOptions opt;
          opt.gmax = o->gmax;

@@ -15,7 +15,10 @@ struct ClosedLoopCertificate {
   bool stable = false;      ///< every pole in the open left half-plane (open unit disc)
   /// Max real part of the poles; discrete: of ln(z)/Ts, so that < 0 ⇔ stable in both cases.
   double max_pole_real = std::numeric_limits<double>::quiet_NaN();
-  double hinf_norm = std::numeric_limits<double>::quiet_NaN();  ///< ‖T‖∞ (peak gain)
+  double hinf_norm = std::numeric_limits<double>::quiet_NaN();  ///< ‖T‖∞ (peak gain), lower end
+  /// Upper end of the norm's bracket: ‖T‖∞ ≤ hinf_norm_upper (norms/hinf_norm.h guarantees
+  /// γ̂ ≤ ‖T‖∞ ≤ (1 + 2 tol) γ̂); the certificate compares this one with γ.
+  double hinf_norm_upper = std::numeric_limits<double>::quiet_NaN();
   lti::StateSpace closed_loop;
 };
 

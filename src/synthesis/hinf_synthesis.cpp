@@ -228,7 +228,7 @@ HinfResult hinf_synthesis(const GeneralizedPlant& P, const HinfOptions& opt) {
         why = "closed loop not well-posed";
       else if (!cert->stable)
         why = "closed loop unstable (max pole real part " + number(cert->max_pole_real) + ")";
-      else if (!(cert->hinf_norm <= best.gamma))
+      else if (!(cert->hinf_norm_upper <= best.gamma))
         why = "closed-loop norm " + number(cert->hinf_norm) + " above gamma " +
               number(best.gamma);
     }

@@ -1,0 +1,98 @@
+// H∞ synthesis: maglev's hinf_synthesis beside SLICOT's SB10AD, same run, same plants (4 to 60
+// states, bench/hinf_bench_plants.h), same γ tolerance: maglev relative 1e-4 (default), SB10AD
+// GTOL = 1e-4·γ (its tolerance is absolute). SB10AD starts its bisection at 10·γ_opt, a
+// feasible start handed to it for free (maglev finds its own bracket). After the runs the
+// program prints, per plant, both γ's and the time ratio maglev/SB10AD, and the geometric mean.
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "hinf_bench_plants.h"
+#include "slicot_hinf.h"
+#include "synthesis/hinf_synthesis.h"
+
+namespace {
+
+using maglev::bench::NamedPlant;
+
+std::vector<NamedPlant>& plants() {
+  static std::vector<NamedPlant> p = maglev::bench::benchmark_plants();
+  return p;
+}
+std::map<std::string, double> gamma_maglev, gamma_slicot;
+
+void BM_maglev(benchmark::State& state, std::size_t i) {
+  const auto& P = plants()[i].plant;
+  maglev::synthesis::HinfResult r;
+  for (auto _ : state) {
+    r = maglev::synthesis::hinf_synthesis(P);
+    benchmark::DoNotOptimize(r.gamma);
+  }
+  gamma_maglev[plants()[i].name] = r.gamma;
+  state.counters["gamma"] = r.gamma;
+  state.counters["tests"] = r.iterations;
+  if (r.status != maglev::Status::kSolved) state.SkipWithError(r.message.c_str());
+}
+
+void BM_sb10ad(benchmark::State& state, std::size_t i, double gamma_opt) {
+  const auto& P = plants()[i].plant;
+  maglev::bench::SlicotWork w;
+  maglev::bench::SlicotController r;
+  for (auto _ : state) {
+    r = maglev::bench::sb10ad(P, 10.0 * gamma_opt, 1e-4 * gamma_opt, w);
+    benchmark::DoNotOptimize(r.gamma);
+  }
+  gamma_slicot[plants()[i].name] = r.info == 0 ? r.gamma : NAN;
+  state.counters["gamma"] = r.gamma;
+  state.counters["info"] = r.info;
+}
+
+class Collector : public benchmark::ConsoleReporter {
+ public:
+  std::map<std::string, double> seconds;
+  void ReportRuns(const std::vector<Run>& runs) override {
+    for (const auto& r : runs)
+      if (!r.error_occurred) seconds[r.benchmark_name()] = r.GetAdjustedRealTime();
+    ConsoleReporter::ReportRuns(runs);
+  }
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  for (std::size_t i = 0; i < plants().size(); ++i) {
+    // The optimum from maglev (certified; the cross-check program verifies it against SB10FD).
+    const double g = maglev::synthesis::hinf_synthesis(plants()[i].plant).gamma;
+    const std::string& name = plants()[i].name;
+    benchmark::RegisterBenchmark(("maglev/" + name).c_str(), BM_maglev, i)
+        ->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark(("sb10ad/" + name).c_str(), BM_sb10ad, i, g)
+        ->Unit(benchmark::kMillisecond);
+  }
+  benchmark::Initialize(&argc, argv);
+  Collector rep;
+  benchmark::RunSpecifiedBenchmarks(&rep);
+  double log_sum = 0.0;
+  int count = 0;
+  std::printf("\n%-14s %6s %14s %14s %10s %10s %8s\n", "plant", "states", "gamma maglev",
+              "gamma SB10AD", "maglev ms", "SB10AD ms", "ratio");
+  for (const auto& p : plants()) {
+    const auto a = rep.seconds.find("maglev/" + p.name), b = rep.seconds.find("sb10ad/" + p.name);
+    if (a == rep.seconds.end() || b == rep.seconds.end()) continue;
+    const double ratio = a->second / b->second;
+    log_sum += std::log(ratio);
+    ++count;
+    std::printf("%-14s %6ld %14.8g %14.8g %10.3f %10.3f %8.3f\n", p.name.c_str(),
+                static_cast<long>(p.plant.nx()), gamma_maglev[p.name], gamma_slicot[p.name],
+                a->second, b->second, ratio);
+  }
+  if (count > 0)
+    std::printf("geometric mean of maglev/SB10AD time over %d plants: %.3f\n", count,
+                std::exp(log_sum / count));
+  benchmark::Shutdown();
+  return 0;
+}
