@@ -86,11 +86,11 @@ double relative_deviation_siso(DiscreteFilter& f, const lti::StateSpace& s,
 TEST(DiscreteFilter, Eq16ControllerMatchesTheLongDoubleRecurrenceInEveryRealisation) {
   const lti::StateSpace kd = zoh(kx_continuous(), 1e-4);
   const auto u = random_input(5000, 1, 42);
-  // Rounding in the double recurrence: each step adds ~n·ε relative to the state's size, and
-  // the filter's slow poles (|z| ≈ 0.998, settling ~500 steps) accumulate ~1e3 of them; the
-  // change of coordinates adds κ(T)·ε. 1e-9 leaves two orders of margin over what we measure
-  // (~1e-12 for scaled/balanced, ~1e-11 as given).
-  constexpr double kRecurrenceTol = 1e-9;
+  // Rounding in the double recurrence: ~n·ε per step relative to the state, accumulated over
+  // the slow poles' memory (|z| ≈ 0.998, ~500 steps), plus κ(T)·ε from the change of
+  // coordinates. Measured: 2.7e-15 as given and scaled, 3.3e-14 balanced; 1e-12 leaves a margin
+  // of 30 over the worst.
+  constexpr double kRecurrenceTol = 1e-12;
   for (Realisation r : {Realisation::kAsGiven, Realisation::kScaled, Realisation::kBalanced}) {
     DiscreteFilter f;
     f.configure(kd, {r, false});
@@ -104,9 +104,10 @@ TEST(DiscreteFilter, Eq16ControllerMatchesTheLongDoubleRecurrenceInEveryRealisat
 TEST(DiscreteFilter, SteadyStateIsTheDcGainOfEq16) {
   // ZOH keeps the DC gain: K_x(0) = 50e9/21e9 = 2.380952380952381. The discretised matrices
   // themselves (Eigen's exp of a companion form with entries up to 2.1e10) carry a relative
-  // error of ~2e-8 in the DC gain (measured), hence kZohTol. Against the DC gain of the
-  // computed discrete system, C (I − A)⁻¹ B in long double, every realisation agrees to
-  // ~κ(I − A)·ε; κ(I − A) of the as-given companion form is ~1e6 (kDcTol = 1e-9 is 10× that).
+  // error of 1.9e-8 in the DC gain (measured), hence kZohTol. Against the DC gain of the
+  // computed discrete system, C (I − A)⁻¹ B in long double, the realisations agree to within
+  // what we measure (0 as given and scaled, 5e-15 balanced; the worst-case bound κ(I − A)·ε is
+  // 5e-5 as given, κ = 2.5e11, but 1.5e-13 scaled and 1.3e-14 balanced, κ = 668 and 59).
   constexpr double kZohTol = 1e-7;
   constexpr double kDcTol = 1e-9;
   const lti::StateSpace kd = zoh(kx_continuous(), 1e-4);
@@ -158,6 +159,14 @@ TEST(DiscreteFilter, ScalingKeepsTheMarkovParametersAndImprovesBalance) {
     return hi / lo;
   };
   EXPECT_LT(spread(s), spread(kd));
+  // and the steady-state solve (I − A)⁻¹B is well conditioned after scaling: κ(I − A) is 2.5e11
+  // as given and 668 scaled (measured with this SVD)
+  auto kappa = [](const Matrix& a) {
+    Eigen::JacobiSVD<Matrix> svd(Matrix::Identity(a.rows(), a.cols()) - a);
+    return svd.singularValues()(0) / svd.singularValues()(a.rows() - 1);
+  };
+  EXPECT_GT(kappa(kd.A()), 1e10);
+  EXPECT_LT(kappa(s.A()), 1e4);
 }
 
 TEST(DiscreteFilter, BalancedRealisationHasEqualDiagonalGramians) {
