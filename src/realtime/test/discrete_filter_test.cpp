@@ -13,6 +13,9 @@
 #include <vector>
 
 #include "core/errors.h"
+#include "lti/discretize.h"
+#include "lti/simulate.h"
+#include "lti/transfer_function.h"
 
 namespace maglev::rt {
 namespace {
@@ -98,6 +101,37 @@ TEST(DiscreteFilter, Eq16ControllerMatchesTheLongDoubleRecurrenceInEveryRealisat
     EXPECT_EQ(f.nx(), 4u);
     EXPECT_LT(relative_deviation_siso(f, kd, u), kRecurrenceTol)
         << "realisation " << static_cast<int>(r);
+  }
+}
+
+TEST(DiscreteFilter, MatchesLtiLsimOnEq16DiscretisedByTustin) {
+  // The same controller built from its transfer function by lti (tf → ss, c2d tustin prewarped
+  // at 100 rad/s as a design would) and simulated by lti::lsim: the runner must reproduce
+  // lsim's output. Both run the same recurrence in double on the same matrices; the balanced
+  // runner differs by its change of coordinates (measured 3e-14 above on the ZOH form).
+  Vector num(4), den(5);
+  num << 100, 50e3, 10e6, 50e9;
+  den << 1, 81e2, 20e5, 21e7, 21e9;
+  const double h = 1e-4;
+  const lti::StateSpace kd = lti::c2d(lti::to_state_space(lti::TransferFunction::siso(num, den)), h,
+                                      lti::DiscretizationMethod::kTustin, 100.0);
+  const auto u = random_input(3000, 1, 11);
+  Vector t(3000);
+  Matrix um(3000, 1);
+  for (Eigen::Index k = 0; k < 3000; ++k) {
+    t(k) = static_cast<double>(k) * h;
+    um(k, 0) = u[static_cast<std::size_t>(k)][0];
+  }
+  const lti::SimulationResult ref = lti::lsim(kd, t, um);
+  constexpr double kLsimTol = 1e-12;  // relative to max |y|, as kRecurrenceTol
+  const double scale = ref.y.cwiseAbs().maxCoeff();
+  for (Realisation r : {Realisation::kAsGiven, Realisation::kScaled, Realisation::kBalanced}) {
+    DiscreteFilter f;
+    f.configure(kd, {r, false});
+    double worst = 0.0;
+    for (Eigen::Index k = 0; k < 3000; ++k)
+      worst = std::max(worst, std::fabs(f.step(um(k, 0)) - ref.y(k, 0)));
+    EXPECT_LT(worst, kLsimTol * scale) << "realisation " << static_cast<int>(r);
   }
 }
 
