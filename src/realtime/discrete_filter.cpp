@@ -181,8 +181,8 @@ void DiscreteFilter::configure(const lti::StateSpace& sys, const DiscreteFilterO
       }
     }
   }
-  x_.assign(n_, 0.0);
-  xn_.assign(n_, 0.0);
+  xs_.assign(2 * n_, 0.0);
+  cur_ = 0;
   y_delayed_.assign(p_, 0.0);
   y_scratch_.assign(p_, 0.0);
 }
@@ -192,8 +192,8 @@ double DiscreteFilter::step(double u) noexcept {
   const double* a = a_.data();
   const double* b = b_.data();
   const double* c = c_.data();
-  double* x = x_.data();
-  double* xn = xn_.data();
+  const double* x = x_cur();
+  double* xn = x_next();
   // same order of summation as the MIMO path, so both give bitwise the same result
   double y = 0.0;
   for (std::size_t j = 0; j < n_; ++j) y += c[j] * x[j];
@@ -204,13 +204,13 @@ double DiscreteFilter::step(double u) noexcept {
     for (std::size_t j = 0; j < n_; ++j) s += ai[j] * x[j];
     xn[i] = s + b[i * m_] * u;
   }
-  std::swap(x_, xn_);
+  cur_ = n_ - cur_;
   if (delay_) std::swap(y, y_delayed_[0]);
   return y;
 }
 
 void DiscreteFilter::step(std::span<const double> u, std::span<double> y) noexcept {
-  const double* x = x_.data();
+  const double* x = x_cur();
   double* yo = delay_ ? y_scratch_.data() : y.data();
   for (std::size_t i = 0; i < p_; ++i) {
     double s = 0.0;
@@ -220,7 +220,7 @@ void DiscreteFilter::step(std::span<const double> u, std::span<double> y) noexce
     for (std::size_t j = 0; j < m_; ++j) s += di[j] * u[j];
     yo[i] = s;
   }
-  double* xn = xn_.data();
+  double* xn = x_next();
   for (std::size_t i = 0; i < n_; ++i) {
     double s = 0.0;
     const double* ai = a_.data() + i * n_;
@@ -229,7 +229,7 @@ void DiscreteFilter::step(std::span<const double> u, std::span<double> y) noexce
     for (std::size_t j = 0; j < m_; ++j) s += bi[j] * u[j];
     xn[i] = s;
   }
-  std::swap(x_, xn_);
+  cur_ = n_ - cur_;
   if (delay_) {
     for (std::size_t i = 0; i < p_; ++i) y[i] = y_delayed_[i];
     std::swap(y_delayed_, y_scratch_);
@@ -237,7 +237,8 @@ void DiscreteFilter::step(std::span<const double> u, std::span<double> y) noexce
 }
 
 void DiscreteFilter::reset() noexcept {
-  std::fill(x_.begin(), x_.end(), 0.0);
+  std::fill(xs_.begin(), xs_.end(), 0.0);
+  cur_ = 0;
   std::fill(y_delayed_.begin(), y_delayed_.end(), 0.0);
 }
 
@@ -246,12 +247,12 @@ bool DiscreteFilter::initialise_steady_state(std::span<const double> u) noexcept
   for (std::size_t i = 0; i < n_; ++i) {
     double s = 0.0;
     for (std::size_t j = 0; j < m_; ++j) s += ss_[i * m_ + j] * u[j];
-    x_[i] = s;
+    x_cur()[i] = s;
   }
   // the delayed output, too, starts at the steady-state output y = C x + D u
   for (std::size_t i = 0; i < p_; ++i) {
     double s = 0.0;
-    for (std::size_t j = 0; j < n_; ++j) s += c_[i * n_ + j] * x_[j];
+    for (std::size_t j = 0; j < n_; ++j) s += c_[i * n_ + j] * x_cur()[j];
     for (std::size_t j = 0; j < m_; ++j) s += d_[i * m_ + j] * u[j];
     y_delayed_[i] = s;
   }

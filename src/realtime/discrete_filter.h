@@ -74,7 +74,7 @@ class DiscreteFilter {
   /// The realisation actually run (after the change of coordinates), for inspection and tests.
   lti::StateSpace realisation() const;
   /// The state in the runner's coordinates.
-  std::span<const double> state() const noexcept { return {x_.data(), n_}; }
+  std::span<const double> state() const noexcept { return {x_cur(), n_}; }
 
  private:
   std::size_t n_ = 0, m_ = 0, p_ = 0;
@@ -84,7 +84,14 @@ class DiscreteFilter {
   // row-major copies
   std::vector<double> a_, b_, c_, d_;
   std::vector<double> ss_;  ///< (I − A)⁻¹ B, n×m row-major, when has_steady_state_
-  std::vector<double> x_, xn_, y_delayed_, y_scratch_;
+  /// x[k] and x[k+1] side by side (2n); `cur_` (0 or n) says which half holds x[k]. An offset,
+  /// not a pointer, so that copies of the filter stay independent.
+  std::vector<double> xs_;
+  std::size_t cur_ = 0;
+  std::vector<double> y_delayed_, y_scratch_;
+  double* x_cur() noexcept { return xs_.data() + cur_; }
+  const double* x_cur() const noexcept { return xs_.data() + cur_; }
+  double* x_next() noexcept { return xs_.data() + (n_ - cur_); }
 };
 
 }  // namespace maglev::rt

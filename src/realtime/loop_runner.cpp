@@ -3,6 +3,7 @@
 #include <pthread.h>
 #include <sched.h>
 #include <sys/mman.h>
+#include <sys/prctl.h>
 #include <time.h>
 
 #include <algorithm>
@@ -106,6 +107,9 @@ void prefault_stack() noexcept {
 
 void loop_body(LoopJob& job) noexcept {
   prefault_stack();
+  // A normal (SCHED_OTHER) thread's timers are coalesced by up to 50 µs of "timer slack"; a
+  // control loop wants its wake-ups on time (SCHED_FIFO threads have none anyway).
+  prctl(PR_SET_TIMERSLACK, 1UL, 0UL, 0UL, 0UL);
   Controller& ctrl = *job.controller;
   IoPort& io = *job.io;
   const LoopConfig& cfg = *job.cfg;

@@ -325,3 +325,27 @@ TEST(DiscreteFilter, StaticGain) {
 
 }  // namespace
 }  // namespace maglev::rt
+
+namespace maglev::rt {
+namespace {
+
+TEST(DiscreteFilter, CopiesAreIndependent) {
+  // Controllers hold filters by value (arrays of six): a copy must own its state.
+  const lti::StateSpace kd = zoh(kx_continuous(), 1e-4);
+  DiscreteFilter a;
+  a.configure(kd);
+  a.step(1.0);
+  a.step(-0.5);
+  DiscreteFilter b = a;  // same state
+  const double ya = a.step(0.25);
+  EXPECT_EQ(b.step(0.25), ya);
+  a.step(3.0);  // a moves on, b does not see it
+  DiscreteFilter c = b;
+  EXPECT_EQ(b.step(0.0), c.step(0.0));
+  std::vector<DiscreteFilter> moved;
+  moved.push_back(std::move(c));
+  EXPECT_EQ(moved[0].step(1.0), b.step(1.0));
+}
+
+}  // namespace
+}  // namespace maglev::rt
