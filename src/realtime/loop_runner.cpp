@@ -162,7 +162,7 @@ void loop_body(LoopJob& job) noexcept {
     if (late) ++job.late_wakeups;
     if (realtime && (compute_overrun || late)) {
       ++job.overruns;
-      ctrl.report_overrun();
+      if (cfg.trip_on_overrun) ctrl.report_overrun();
     }
     ++job.cycles_run;
     if (status == StepStatus::kTripped) {
@@ -233,6 +233,7 @@ LoopReport LoopRunner::run(Controller& controller, IoPort& io) {
   report.pacing = cfg_.pacing;
   report.cycles_planned = cycles_;
   report.cpu = cfg_.cpu;
+  report.trip_on_overrun = cfg_.trip_on_overrun;
   const bool realtime = cfg_.pacing == Pacing::kRealTime;
 
   const double ts = controller.sample_time();
@@ -346,6 +347,7 @@ Json to_json(const LoopReport& r) {
               {"overruns", r.overruns},
               {"compute_overruns", r.compute_overruns},
               {"late_wakeups", r.late_wakeups},
+              {"trip_on_overrun", r.trip_on_overrun},
               {"tripped_cycles", r.tripped_cycles},
               {"trip_reason", to_string(r.trip_reason)},
               {"first_trip_cycle", r.first_trip_cycle},

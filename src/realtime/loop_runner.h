@@ -58,6 +58,9 @@ struct LoopConfig {
   bool lock_memory = true;     ///< mlockall when permitted
   int cpu = -1;                ///< pin the loop thread to this CPU (≥ 0), −1 = no affinity
   bool stop_on_trip = false;   ///< end the run at the first cycle the controller reports kTripped
+  /// Report each overrun to controller.report_overrun() (which trips it). false only counts them:
+  /// for measuring timing on a machine that is not real-time capable, never on the machine.
+  bool trip_on_overrun = true;
   bool print_warnings = true;  ///< print fall-back warnings on stderr (always kept in the report)
   /// Per-cycle samples kept for the percentiles (min/max/mean/overruns count every cycle).
   std::int64_t max_recorded_cycles = 4'000'000;
@@ -85,6 +88,7 @@ struct LoopReport {
   std::int64_t overruns = 0;                   ///< cycles reported to the controller
   std::int64_t compute_overruns = 0;           ///< compute time > period
   std::int64_t late_wakeups = 0;               ///< woke after the next deadline
+  bool trip_on_overrun = true;                 ///< LoopConfig::trip_on_overrun of the run
   std::int64_t tripped_cycles = 0;             ///< cycles whose step returned kTripped
   TripReason trip_reason = TripReason::kNone;  ///< controller.trip_reason() at the end
   std::int64_t first_trip_cycle = -1;

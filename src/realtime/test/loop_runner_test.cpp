@@ -186,6 +186,27 @@ TEST(LoopRunner, ASlowCycleIsAnOverrunThatTripsTheController) {
   EXPECT_TRUE(io.monotonic_);
 }
 
+TEST(LoopRunner, OverrunsCanBeCountedWithoutTripping) {
+  LoopConfig c;
+  c.rate_hz = 1000.0;
+  c.duration_s = 0.03;
+  c.realtime_priority = 0;
+  c.lock_memory = false;
+  c.print_warnings = false;
+  c.trip_on_overrun = false;
+  LoopRunner runner;
+  runner.configure(c);
+  EchoController ctrl(1e-3);
+  ctrl.slow_down(10, std::chrono::microseconds(2500));
+  RecordingPort io;
+  const LoopReport r = runner.run(ctrl, io);
+  EXPECT_GE(r.overruns, 1);
+  EXPECT_EQ(ctrl.overruns_, 0);
+  EXPECT_EQ(r.trip_reason, TripReason::kNone);
+  EXPECT_EQ(r.tripped_cycles, 0);
+  EXPECT_FALSE(to_json(r)["trip_on_overrun"].get<bool>());
+}
+
 TEST(LoopRunner, StopOnTrip) {
   LoopConfig c;
   c.rate_hz = 2000.0;
