@@ -13,6 +13,9 @@
 #include <vector>
 
 #include "core/errors.h"
+#include "lti/discretize.h"
+#include "lti/simulate.h"
+#include "lti/transfer_function.h"
 
 namespace maglev::rt {
 namespace {
@@ -86,11 +89,11 @@ double relative_deviation_siso(DiscreteFilter& f, const lti::StateSpace& s,
 TEST(DiscreteFilter, Eq16ControllerMatchesTheLongDoubleRecurrenceInEveryRealisation) {
   const lti::StateSpace kd = zoh(kx_continuous(), 1e-4);
   const auto u = random_input(5000, 1, 42);
-  // Rounding in the double recurrence: each step adds ~n·ε relative to the state's size, and
-  // the filter's slow poles (|z| ≈ 0.998, settling ~500 steps) accumulate ~1e3 of them; the
-  // change of coordinates adds κ(T)·ε. 1e-9 leaves two orders of margin over what we measure
-  // (~1e-12 for scaled/balanced, ~1e-11 as given).
-  constexpr double kRecurrenceTol = 1e-9;
+  // Rounding in the double recurrence: ~n·ε per step relative to the state, accumulated over
+  // the slow poles' memory (|z| ≈ 0.998, ~500 steps), plus κ(T)·ε from the change of
+  // coordinates. Measured: 2.7e-15 as given and scaled, 3.3e-14 balanced; 1e-12 leaves a margin
+  // of 30 over the worst.
+  constexpr double kRecurrenceTol = 1e-12;
   for (Realisation r : {Realisation::kAsGiven, Realisation::kScaled, Realisation::kBalanced}) {
     DiscreteFilter f;
     f.configure(kd, {r, false});
@@ -101,12 +104,44 @@ TEST(DiscreteFilter, Eq16ControllerMatchesTheLongDoubleRecurrenceInEveryRealisat
   }
 }
 
+TEST(DiscreteFilter, MatchesLtiLsimOnEq16DiscretisedByTustin) {
+  // The same controller built from its transfer function by lti (tf → ss, c2d tustin prewarped
+  // at 100 rad/s as a design would) and simulated by lti::lsim: the runner must reproduce
+  // lsim's output. Both run the same recurrence in double on the same matrices; the balanced
+  // runner differs by its change of coordinates (measured 3e-14 above on the ZOH form).
+  Vector num(4), den(5);
+  num << 100, 50e3, 10e6, 50e9;
+  den << 1, 81e2, 20e5, 21e7, 21e9;
+  const double h = 1e-4;
+  const lti::StateSpace kd = lti::c2d(lti::to_state_space(lti::TransferFunction::siso(num, den)), h,
+                                      lti::DiscretizationMethod::kTustin, 100.0);
+  const auto u = random_input(3000, 1, 11);
+  Vector t(3000);
+  Matrix um(3000, 1);
+  for (Eigen::Index k = 0; k < 3000; ++k) {
+    t(k) = static_cast<double>(k) * h;
+    um(k, 0) = u[static_cast<std::size_t>(k)][0];
+  }
+  const lti::SimulationResult ref = lti::lsim(kd, t, um);
+  constexpr double kLsimTol = 1e-12;  // relative to max |y|, as kRecurrenceTol
+  const double scale = ref.y.cwiseAbs().maxCoeff();
+  for (Realisation r : {Realisation::kAsGiven, Realisation::kScaled, Realisation::kBalanced}) {
+    DiscreteFilter f;
+    f.configure(kd, {r, false});
+    double worst = 0.0;
+    for (Eigen::Index k = 0; k < 3000; ++k)
+      worst = std::max(worst, std::fabs(f.step(um(k, 0)) - ref.y(k, 0)));
+    EXPECT_LT(worst, kLsimTol * scale) << "realisation " << static_cast<int>(r);
+  }
+}
+
 TEST(DiscreteFilter, SteadyStateIsTheDcGainOfEq16) {
   // ZOH keeps the DC gain: K_x(0) = 50e9/21e9 = 2.380952380952381. The discretised matrices
   // themselves (Eigen's exp of a companion form with entries up to 2.1e10) carry a relative
-  // error of ~2e-8 in the DC gain (measured), hence kZohTol. Against the DC gain of the
-  // computed discrete system, C (I − A)⁻¹ B in long double, every realisation agrees to
-  // ~κ(I − A)·ε; κ(I − A) of the as-given companion form is ~1e6 (kDcTol = 1e-9 is 10× that).
+  // error of 1.9e-8 in the DC gain (measured), hence kZohTol. Against the DC gain of the
+  // computed discrete system, C (I − A)⁻¹ B in long double, the realisations agree to within
+  // what we measure (0 as given and scaled, 5e-15 balanced; the worst-case bound κ(I − A)·ε is
+  // 5e-5 as given, κ = 2.5e11, but 1.5e-13 scaled and 1.3e-14 balanced, κ = 668 and 59).
   constexpr double kZohTol = 1e-7;
   constexpr double kDcTol = 1e-9;
   const lti::StateSpace kd = zoh(kx_continuous(), 1e-4);
@@ -158,6 +193,14 @@ TEST(DiscreteFilter, ScalingKeepsTheMarkovParametersAndImprovesBalance) {
     return hi / lo;
   };
   EXPECT_LT(spread(s), spread(kd));
+  // and the steady-state solve (I − A)⁻¹B is well conditioned after scaling: κ(I − A) is 2.5e11
+  // as given and 668 scaled (measured with this SVD)
+  auto kappa = [](const Matrix& a) {
+    Eigen::JacobiSVD<Matrix> svd(Matrix::Identity(a.rows(), a.cols()) - a);
+    return svd.singularValues()(0) / svd.singularValues()(a.rows() - 1);
+  };
+  EXPECT_GT(kappa(kd.A()), 1e10);
+  EXPECT_LT(kappa(s.A()), 1e4);
 }
 
 TEST(DiscreteFilter, BalancedRealisationHasEqualDiagonalGramians) {
@@ -278,6 +321,30 @@ TEST(DiscreteFilter, StaticGain) {
   EXPECT_EQ(f.nx(), 0u);
   EXPECT_EQ(f.step(2.0), 5.0);
   EXPECT_EQ(f.steady_state_output(2.0), 5.0);
+}
+
+}  // namespace
+}  // namespace maglev::rt
+
+namespace maglev::rt {
+namespace {
+
+TEST(DiscreteFilter, CopiesAreIndependent) {
+  // Controllers hold filters by value (arrays of six): a copy must own its state.
+  const lti::StateSpace kd = zoh(kx_continuous(), 1e-4);
+  DiscreteFilter a;
+  a.configure(kd);
+  a.step(1.0);
+  a.step(-0.5);
+  DiscreteFilter b = a;  // same state
+  const double ya = a.step(0.25);
+  EXPECT_EQ(b.step(0.25), ya);
+  a.step(3.0);  // a moves on, b does not see it
+  DiscreteFilter c = b;
+  EXPECT_EQ(b.step(0.0), c.step(0.0));
+  std::vector<DiscreteFilter> moved;
+  moved.push_back(std::move(c));
+  EXPECT_EQ(moved[0].step(1.0), b.step(1.0));
 }
 
 }  // namespace
