@@ -1,0 +1,83 @@
+#include "sim/simulated_manipulator.h"
+
+#include <cmath>
+
+namespace maglev::sim {
+
+SimulatedManipulator::SimulatedManipulator(const DesignModel& model, const SimConfig& sim,
+                                           const DisturbanceConfig& disturbance, double Ts)
+    : cfg_(sim), plant_(model, sim, Ts), strings_(disturbance, Ts), Ts_(Ts) {
+  for (int i = 0; i < rt::kAxes; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    ks_[k] = model[k].ks;
+    sigma_[k] = i < 3 ? sim.sensor_noise_m : sim.sensor_noise_rad;
+  }
+  full_scale_ = sim.adc_full_scale_v;
+  lsb_ = sim.adc_bits > 0 ? 2.0 * full_scale_ / std::ldexp(1.0, sim.adc_bits) : 0.0;
+}
+
+void SimulatedManipulator::begin(const PathSpec& path, bool disturbance,
+                                 std::uint64_t seed) noexcept {
+  path_ = path;
+  disturbance_ = disturbance;
+  noise_rng_.reseed(derive_seed(seed, 1));
+  string_rng_.reseed(derive_seed(seed, 2));
+  plant_.reset();
+  strings_.reset(string_rng_);
+  pending_ = {};
+  applied_ = {};
+  ref_ = {};
+  next_k_ = 0;
+}
+
+void SimulatedManipulator::read(std::int64_t k, double t, rt::AxisVector& y,
+                                rt::Reference& ref) noexcept {
+  while (next_k_ < k) advance_one_sample();  // overrun gap: last command held
+  for (int i = 0; i < rt::kAxes; ++i) {
+    const auto a = static_cast<std::size_t>(i);
+    double v = ks_[a] * (plant_.position(i) + sigma_[a] * noise_rng_.normal());
+    v = std::clamp(v, -full_scale_, full_scale_);
+    if (lsb_ > 0.0) v = lsb_ * std::nearbyint(v / lsb_);  // mid-tread ADC
+    y[a] = v;
+  }
+  evaluate_path(path_, t, ref_);
+  ref = ref_;
+}
+
+void SimulatedManipulator::write(std::int64_t k, double t, const rt::AxisVector& u) noexcept {
+  (void)t;
+  rt::AxisVector v = u;
+  for (double& x : v)
+    if (!std::isfinite(x)) x = 0.0;  // a DAC cannot output NaN
+  plant_.saturate(v);
+  if (cfg_.computation_delay_samples == 1) {
+    applied_ = pending_;
+    pending_ = v;
+  } else {
+    applied_ = v;
+  }
+  if (next_k_ > k) return;  // sample already advanced (a repeated write)
+  advance_one_sample();
+  // From here on the delayed command is the held one (overrun gaps hold it too).
+  if (cfg_.computation_delay_samples == 1) applied_ = pending_;
+}
+
+void SimulatedManipulator::advance_one_sample() noexcept {
+  const double* x = plant_.state().data();
+  for (int s = 0; s < plant_.substeps(); ++s) {
+    rt::AxisVector acc{};
+    plant_.add_gap_acceleration(acc);
+    if (disturbance_) strings_.add_acceleration(x, x + rt::kAxes, acc);
+    plant_.substep(applied_, acc);
+  }
+  if (disturbance_) strings_.advance(string_rng_);
+  ++next_k_;
+}
+
+rt::AxisVector SimulatedManipulator::string_force() const noexcept {
+  if (!disturbance_) return {};
+  const double* x = plant_.state().data();
+  return strings_.generalised_force(x, x + rt::kAxes);
+}
+
+}  // namespace maglev::sim

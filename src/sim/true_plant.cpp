@@ -1,0 +1,90 @@
+#include "sim/true_plant.h"
+
+#include <cmath>
+#include <numbers>
+#include <unsupported/Eigen/MatrixFunctions>
+
+#include "core/checks.h"
+
+namespace maglev::sim {
+
+Matrix zoh_discretise(const Matrix& A, const Matrix& B, double h) {
+  const Eigen::Index n = A.rows(), m = B.cols();
+  Matrix M = Matrix::Zero(n + m, n + m);
+  M.topLeftCorner(n, n) = A * h;
+  M.topRightCorner(n, m) = B * h;
+  const Matrix E = M.exp();  // Padé with scaling and squaring (Higham 2005), Eigen unsupported
+  return E.topRows(n);
+}
+
+TruePlant::TruePlant(const DesignModel& model, const SimConfig& c, double Ts) {
+  demand(std::isfinite(Ts) && Ts > 0, "TruePlant", "sample time must be positive");
+  constexpr int n = rt::kAxes;
+  A_ = Matrix::Zero(kStates, kStates);
+  Bu_ = Matrix::Zero(kStates, n);
+  Ba_ = Matrix::Zero(kStates, n);
+  const double tau = 1.0 / (2.0 * std::numbers::pi * c.amplifier_bandwidth_hz);
+  for (int i = 0; i < n; ++i) {
+    const AxisModel& ax = model[static_cast<std::size_t>(i)];
+    demand(std::isfinite(ax.a0) && std::isfinite(ax.a1) && std::isfinite(ax.b), "TruePlant",
+           "model entries must be finite");
+    demand(ax.b > 0 && ax.ka > 0 && ax.ks > 0, "TruePlant",
+           "force gain, amplifier gain and sensor gain must be positive");
+    force_gain_[static_cast<std::size_t>(i)] = (1.0 + c.force_gain_error) * ax.b;
+    A_(i, n + i) = 1.0;
+    A_(n + i, i) = -(1.0 + c.stiffness_error) * ax.a0;
+    A_(n + i, n + i) = -(1.0 + c.damping_error) * ax.a1;
+    for (int j = 0; j < n; ++j)
+      A_(n + i, 2 * n + j) = force_gain_[static_cast<std::size_t>(i)] * (i == j ? 1.0 : c.cross_coupling);
+    A_(2 * n + i, 2 * n + i) = -1.0 / tau;
+    Bu_(2 * n + i, i) = ax.ka / tau;
+    Ba_(n + i, i) = 1.0;
+    // Rotations move the actuator gaps by lever_arm·angle.
+    gap_scale_[static_cast<std::size_t>(i)] = (i < 3 ? 1.0 : c.lever_arm_m) / c.gap_nominal_m;
+  }
+  gap_exponent_ = c.gap_force_exponent;
+  // ½[(1 − δ)^-n + (1 + δ)^-n] = Σ_k C(n + 2k − 1, 2k) δ^{2k}: the odd terms of the two binomial
+  // series cancel. gap_series_[t] is the coefficient of δ^{2(t+1)}.
+  double coef = 1.0;
+  for (int k = 1; k <= 2 * kGapTerms; ++k) {
+    coef *= (gap_exponent_ + k - 1) / k;
+    if (k % 2 == 0) gap_series_[static_cast<std::size_t>(k / 2 - 1)] = coef;
+  }
+  limit_ = c.command_limit_v;
+  substeps_ = c.substeps;
+  h_ = Ts / c.substeps;
+  Matrix B(kStates, 2 * n);
+  B << Bu_, Ba_;
+  const Matrix PG = zoh_discretise(A_, B, h_);
+  Phi_ = PG.leftCols(kStates);
+  Gamma_ = PG.rightCols(2 * n);
+}
+
+void TruePlant::saturate(rt::AxisVector& u) const noexcept {
+  for (double& v : u) v = std::clamp(v, -limit_, limit_);
+}
+
+void TruePlant::add_gap_acceleration(rt::AxisVector& acc) const noexcept {
+  if (gap_exponent_ == 0.0) return;
+  for (int i = 0; i < rt::kAxes; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    // |δ/g0| < 1 is guaranteed while the controller keeps q within range (1 mm < g0).
+    const double d = x_[i] * gap_scale_[k];
+    const double d2 = d * d;
+    // g(δ) − 1 = Σ_{k≥1} c_k δ^{2k} by Horner (the constant term 1 removed).
+    double s = gap_series_[kGapTerms - 1];
+    for (int t = kGapTerms - 2; t >= 0; --t) s = s * d2 + gap_series_[static_cast<std::size_t>(t)];
+    acc[k] += force_gain_[k] * (s * d2) * x_[2 * rt::kAxes + i];
+  }
+}
+
+void TruePlant::substep(const rt::AxisVector& u, const rt::AxisVector& acc) noexcept {
+  Eigen::Matrix<double, 2 * rt::kAxes, 1> w;
+  for (int i = 0; i < rt::kAxes; ++i) {
+    w[i] = u[static_cast<std::size_t>(i)];
+    w[rt::kAxes + i] = acc[static_cast<std::size_t>(i)];
+  }
+  x_ = (Phi_ * x_ + Gamma_ * w).eval();
+}
+
+}  // namespace maglev::sim
