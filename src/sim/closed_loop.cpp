@@ -9,9 +9,9 @@ namespace maglev::sim {
 
 const char* trace_column_name(int c) {
   static const char* const names[kTraceColumns] = {
-      "t_s",   "ref_x_m", "ref_y_m", "x_m",     "y_m",     "ex_m",     "ey_m",     "ex_model_m", "ey_model_m",
-      "u_x_v", "u_y_v",   "z_m",     "psi_rad", "phi_rad", "theta_rad", "string_fx_n", "string_fy_n",
-      "string_fz_n"};
+      "t_s",     "ref_x_m",    "ref_y_m",    "x_m",         "y_m",         "ex_m",
+      "ey_m",    "ex_model_m", "ey_model_m", "u_x_v",       "u_y_v",       "z_m",
+      "psi_rad", "phi_rad",    "theta_rad",  "string_fx_n", "string_fy_n", "string_fz_n"};
   return (c >= 0 && c < kTraceColumns) ? names[c] : "?";
 }
 
@@ -118,7 +118,8 @@ RunResult run_closed_loop(rt::Controller& controller, SimulatedManipulator& mach
       reported = k + 1;
     }
   }
-  if (control.progress != nullptr) control.progress->fetch_add(k - reported, std::memory_order_relaxed);
+  if (control.progress != nullptr)
+    control.progress->fetch_add(k - reported, std::memory_order_relaxed);
   res.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   res.steps = k;
   res.vs_path = acc_path.stats();

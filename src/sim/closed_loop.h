@@ -29,21 +29,38 @@ struct RunSpec {
   double duration_s = 2.0;
   double transient_s = 1.0;  ///< errors before this are not in the statistics
   bool disturbance = false;
-  std::uint64_t seed = 1;   ///< the run's own stream seed (SimConfig::seed + scenario)
-  int record_every = 10;    ///< trace decimation: one row every N samples (≥ 1)
+  std::uint64_t seed = 1;  ///< the run's own stream seed (SimConfig::seed + scenario)
+  int record_every = 10;   ///< trace decimation: one row every N samples (≥ 1)
 };
 
 /// Columns of a trace row.
 enum TraceColumn : int {
-  kTime, kRefX, kRefY, kPosX, kPosY, kErrX, kErrY, kModelErrX, kModelErrY, kCmdX, kCmdY,
-  kPosZ, kPosPsi, kPosPhi, kPosTheta, kForceX, kForceY, kForceZ, kTraceColumns
+  kTime,
+  kRefX,
+  kRefY,
+  kPosX,
+  kPosY,
+  kErrX,
+  kErrY,
+  kModelErrX,
+  kModelErrY,
+  kCmdX,
+  kCmdY,
+  kPosZ,
+  kPosPsi,
+  kPosPhi,
+  kPosTheta,
+  kForceX,
+  kForceY,
+  kForceZ,
+  kTraceColumns
 };
 /// CSV header names of the columns (SI: s, m, V, N).
 const char* trace_column_name(int c);
 
 struct ErrorStats {
-  double rms_x = 0, rms_y = 0;    ///< m
-  double max_x = 0, max_y = 0;    ///< max |e|, m
+  double rms_x = 0, rms_y = 0;  ///< m
+  double max_x = 0, max_y = 0;  ///< max |e|, m
   std::int64_t samples = 0;
 };
 
@@ -62,7 +79,7 @@ struct RunResult {
 };
 
 struct RunControl {
-  const std::atomic<bool>* stop = nullptr;      ///< ends the run at the next sample when true
+  const std::atomic<bool>* stop = nullptr;        ///< ends the run at the next sample when true
   std::atomic<std::int64_t>* progress = nullptr;  ///< incremented by the samples done
 };
 

@@ -49,8 +49,8 @@ DisturbanceConfig read_disturbance_config(const toml::table* section, const std:
   // Anchor and attachment must not coincide (a string of zero length has no direction).
   const double dr = c.anchor_radius_m - c.ring_radius_m;
   if (dr * dr + c.anchor_height_m * c.anchor_height_m < 1.0e-6)
-    throw InvalidInput("strings shorter than 1 mm (anchor at the ring), disturbance.anchor_radius_m in " +
-                       where);
+    throw InvalidInput(
+        "strings shorter than 1 mm (anchor at the ring), disturbance.anchor_radius_m in " + where);
   return c;
 }
 

@@ -3,9 +3,9 @@
 /// actuator and the loop timing) and [disturbance] (the elastic strings of PAPER.md Fig. 6).
 /// Plain structs with defaults; every default is stated with its source or reasoning in
 /// config/default.toml and docs/experiments.md. Units SI unless the name says otherwise.
+#include <toml++/toml.h>
 #include <cstdint>
 #include <string>
-#include <toml++/toml.h>
 
 namespace maglev::sim {
 
@@ -17,7 +17,7 @@ struct SimConfig {
   std::uint64_t seed = 20240917;
   /// Sub-steps per sample over which the gap nonlinearity and the string forces are held
   /// constant; the linear part is exact for any value (zoh of the matrix exponential).
-  int substeps = 4;
+  int substeps = 2;
   /// Samples between the measurement and the command taking effect, modelled by the simulator.
   /// 1: y(k) → u applied over [t(k+1), t(k+2)) (computation delay of one sample, SYSTEM.md);
   /// 0: applied over [t(k), t(k+1)). Not a key of [sim]: the composition sets it to

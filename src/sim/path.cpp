@@ -15,21 +15,32 @@ PathKind path_kind_from_string(const std::string& s) {
 
 std::string to_string(PathKind k) {
   switch (k) {
-    case PathKind::kCircle: return "circle";
-    case PathKind::kStep: return "step";
-    case PathKind::kHold: return "hold";
+    case PathKind::kCircle:
+      return "circle";
+    case PathKind::kStep:
+      return "step";
+    case PathKind::kHold:
+      return "hold";
   }
   return "?";
 }
 
 void evaluate_path(const PathSpec& path, double t, rt::Reference& ref) noexcept {
+  const double wt = path.omega_rad_s * t;
+  evaluate_path(path, t, std::cos(wt), std::sin(wt), ref);
+}
+
+void evaluate_path(const PathSpec& path, double t, double c, double s,
+                   rt::Reference& ref) noexcept {
   ref = rt::Reference{};
   switch (path.kind) {
-    case PathKind::kHold: return;
+    case PathKind::kHold:
+      return;
     case PathKind::kStep:
       if (t >= 0.0) ref.position[static_cast<std::size_t>(path.step_axis)] = path.step_m;
       return;
-    case PathKind::kCircle: break;
+    case PathKind::kCircle:
+      break;
   }
   // Radius blend ρ(τ) and its time derivatives.
   double rho = 1.0, drho = 0.0, ddrho = 0.0;
@@ -41,7 +52,6 @@ void evaluate_path(const PathSpec& path, double t, rt::Reference& ref) noexcept 
     ddrho = 60.0 * tau * (1.0 - 3.0 * tau + 2.0 * t2) / (T * T);
   }
   const double w = path.omega_rad_s, R = path.radius_m;
-  const double c = std::cos(w * t), s = std::sin(w * t);
   ref.position[rt::kX] = R * rho * c;
   ref.position[rt::kY] = R * rho * s;
   ref.velocity[rt::kX] = R * (drho * c - rho * w * s);

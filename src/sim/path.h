@@ -28,5 +28,9 @@ struct PathSpec {
 
 /// p(t), ṗ(t), p̈(t). No allocation.
 void evaluate_path(const PathSpec& path, double t, rt::Reference& ref) noexcept;
+/// The same with cos ωt, sin ωt supplied by the caller (a circle evaluated on a fixed grid can
+/// rotate them by a recurrence instead of calling the trigonometric functions every sample).
+void evaluate_path(const PathSpec& path, double t, double cos_wt, double sin_wt,
+                   rt::Reference& ref) noexcept;
 
 }  // namespace maglev::sim

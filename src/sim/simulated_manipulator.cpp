@@ -6,7 +6,7 @@ namespace maglev::sim {
 
 SimulatedManipulator::SimulatedManipulator(const DesignModel& model, const SimConfig& sim,
                                            const DisturbanceConfig& disturbance, double Ts)
-    : cfg_(sim), plant_(model, sim, Ts), strings_(disturbance, Ts), Ts_(Ts) {
+    : cfg_(sim), plant_(model, sim, Ts), strings_(disturbance, Ts * kIrregularityEvery), Ts_(Ts) {
   for (int i = 0; i < rt::kAxes; ++i) {
     const auto k = static_cast<std::size_t>(i);
     ks_[k] = model[k].ks;
@@ -28,6 +28,9 @@ void SimulatedManipulator::begin(const PathSpec& path, bool disturbance,
   applied_ = {};
   ref_ = {};
   next_k_ = 0;
+  phase_k_ = -1;
+  cos_step_ = std::cos(path.omega_rad_s * Ts_);
+  sin_step_ = std::sin(path.omega_rad_s * Ts_);
 }
 
 void SimulatedManipulator::read(std::int64_t k, double t, rt::AxisVector& y,
@@ -40,7 +43,20 @@ void SimulatedManipulator::read(std::int64_t k, double t, rt::AxisVector& y,
     if (lsb_ > 0.0) v = lsb_ * std::nearbyint(v / lsb_);  // mid-tread ADC
     y[a] = v;
   }
-  evaluate_path(path_, t, ref_);
+  if (path_.kind == PathKind::kCircle) {
+    if (k == phase_k_ + 1 && k % kResync != 0) {
+      const double c = cos_wt_ * cos_step_ - sin_wt_ * sin_step_;
+      sin_wt_ = sin_wt_ * cos_step_ + cos_wt_ * sin_step_;
+      cos_wt_ = c;
+    } else {
+      cos_wt_ = std::cos(path_.omega_rad_s * t);
+      sin_wt_ = std::sin(path_.omega_rad_s * t);
+    }
+    phase_k_ = k;
+    evaluate_path(path_, t, cos_wt_, sin_wt_, ref_);
+  } else {
+    evaluate_path(path_, t, ref_);
+  }
   ref = ref_;
 }
 
@@ -64,14 +80,15 @@ void SimulatedManipulator::write(std::int64_t k, double t, const rt::AxisVector&
 
 void SimulatedManipulator::advance_one_sample() noexcept {
   const double* x = plant_.state().data();
+  plant_.hold_command(applied_);
   for (int s = 0; s < plant_.substeps(); ++s) {
     rt::AxisVector acc{};
     plant_.add_gap_acceleration(acc);
     if (disturbance_) strings_.add_acceleration(x, x + rt::kAxes, acc);
-    plant_.substep(applied_, acc);
+    plant_.advance(acc);
   }
-  if (disturbance_) strings_.advance(string_rng_);
   ++next_k_;
+  if (disturbance_ && next_k_ % kIrregularityEvery == 0) strings_.advance(string_rng_);
 }
 
 rt::AxisVector SimulatedManipulator::string_force() const noexcept {

@@ -108,7 +108,8 @@ rt::AxisVector StringDisturbance::generalised_force(const double* q,
 void StringDisturbance::add_acceleration(const double* q, const double* qd,
                                          rt::AxisVector& acc) const noexcept {
   const rt::AxisVector f = generalised_force(q, qd);
-  for (int i = 0; i < 3; ++i) acc[static_cast<std::size_t>(i)] += f[static_cast<std::size_t>(i)] * inv_mass_;
+  for (int i = 0; i < 3; ++i)
+    acc[static_cast<std::size_t>(i)] += f[static_cast<std::size_t>(i)] * inv_mass_;
   for (int i = 3; i < 6; ++i)
     acc[static_cast<std::size_t>(i)] += f[static_cast<std::size_t>(i)] * inv_inertia_;
 }

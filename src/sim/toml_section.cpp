@@ -133,7 +133,8 @@ void TomlSection::text_list(std::string_view key, std::vector<std::string>& out,
   std::vector<std::string> v;
   for (std::size_t k = 0; k < a->size(); ++k) {
     const auto* s = a->get(k)->as_string();
-    if (s == nullptr) fail(key, "wrong type of entry " + std::to_string(k) + " (expected a string)");
+    if (s == nullptr)
+      fail(key, "wrong type of entry " + std::to_string(k) + " (expected a string)");
     bool ok = false;
     std::string list;
     for (auto al : allowed) {
@@ -154,7 +155,8 @@ void TomlSection::finish() const {
   }
 }
 
-void refuse_unknown_sections(const toml::table& root, std::initializer_list<std::string_view> allowed,
+void refuse_unknown_sections(const toml::table& root,
+                             std::initializer_list<std::string_view> allowed,
                              const std::string& where) {
   for (auto&& [k, v] : root) {
     (void)v;

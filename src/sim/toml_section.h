@@ -2,11 +2,11 @@
 /// @file Strict reading of one TOML section into a plain struct: every key has a type and a range,
 /// an unknown key, a wrong type or an out-of-range value throws InvalidInput naming the key
 /// ("<what>, <section>.<key> in <file>"), as INTERFACES.md asks (exit 2).
+#include <toml++/toml.h>
 #include <initializer_list>
 #include <set>
 #include <string>
 #include <string_view>
-#include <toml++/toml.h>
 
 namespace maglev::sim {
 
@@ -26,7 +26,8 @@ class TomlSection {
   /// A boolean.
   void boolean(std::string_view key, bool& out);
   /// A string, one of `allowed` (when not empty).
-  void text(std::string_view key, std::string& out, std::initializer_list<std::string_view> allowed);
+  void text(std::string_view key, std::string& out,
+            std::initializer_list<std::string_view> allowed);
   /// A non-empty array of real numbers, each in [lo, hi], at most `max_size` long.
   void number_list(std::string_view key, std::vector<double>& out, double lo, double hi,
                    std::size_t max_size);
@@ -50,7 +51,8 @@ class TomlSection {
 };
 
 /// Refuses a top-level key of `root` that is not in `allowed` (a section name or a value).
-void refuse_unknown_sections(const toml::table& root, std::initializer_list<std::string_view> allowed,
+void refuse_unknown_sections(const toml::table& root,
+                             std::initializer_list<std::string_view> allowed,
                              const std::string& where);
 
 /// The sub-table `name` of `root`, null when absent; InvalidInput when `name` is not a table.

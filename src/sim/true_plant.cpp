@@ -35,7 +35,8 @@ TruePlant::TruePlant(const DesignModel& model, const SimConfig& c, double Ts) {
     A_(n + i, i) = -(1.0 + c.stiffness_error) * ax.a0;
     A_(n + i, n + i) = -(1.0 + c.damping_error) * ax.a1;
     for (int j = 0; j < n; ++j)
-      A_(n + i, 2 * n + j) = force_gain_[static_cast<std::size_t>(i)] * (i == j ? 1.0 : c.cross_coupling);
+      A_(n + i, 2 * n + j) =
+          force_gain_[static_cast<std::size_t>(i)] * (i == j ? 1.0 : c.cross_coupling);
     A_(2 * n + i, 2 * n + i) = -1.0 / tau;
     Bu_(2 * n + i, i) = ax.ka / tau;
     Ba_(n + i, i) = 1.0;
@@ -53,11 +54,44 @@ TruePlant::TruePlant(const DesignModel& model, const SimConfig& c, double Ts) {
   limit_ = c.command_limit_v;
   substeps_ = c.substeps;
   h_ = Ts / c.substeps;
-  Matrix B(kStates, 2 * n);
-  B << Bu_, Ba_;
-  const Matrix PG = zoh_discretise(A_, B, h_);
-  Phi_ = PG.leftCols(kStates);
-  Gamma_ = PG.rightCols(2 * n);
+  // Factored exact map: one 3-state system per axis, [q q̇ i] with unit current-to-acceleration
+  // gain, current input scaled so that a unit input drives i to 1, plus the acceleration input.
+  alpha_ = std::exp(-h_ / tau);
+  for (int i = 0; i < n; ++i) {
+    Matrix A3 = Matrix::Zero(3, 3), B3 = Matrix::Zero(3, 2);
+    A3(0, 1) = 1.0;
+    A3(1, 0) = A_(n + i, i);
+    A3(1, 1) = A_(n + i, n + i);
+    A3(1, 2) = 1.0;
+    A3(2, 2) = -1.0 / tau;
+    B3(2, 0) = 1.0 / tau;
+    B3(1, 1) = 1.0;
+    const Matrix PG = zoh_discretise(A3, B3, h_);
+    auto& mp = map_[static_cast<std::size_t>(i)];
+    mp = {PG(0, 0), PG(0, 1), PG(1, 0), PG(1, 1), PG(0, 2),
+          PG(1, 2), PG(0, 3), PG(1, 3), PG(0, 4), PG(1, 4)};
+    ka_[static_cast<std::size_t>(i)] = model[static_cast<std::size_t>(i)].ka;
+  }
+  G_ = A_.block(n, 2 * n, n, n);
+}
+
+void TruePlant::hold_command(const rt::AxisVector& u) noexcept {
+  for (int i = 0; i < rt::kAxes; ++i)
+    held_current_[i] = ka_[static_cast<std::size_t>(i)] * u[static_cast<std::size_t>(i)];
+  held_force_ = G_ * held_current_;
+}
+
+void TruePlant::advance(const rt::AxisVector& acc) noexcept {
+  constexpr int n = rt::kAxes;
+  const Eigen::Matrix<double, n, 1> f0 = G_ * x_.segment<n>(2 * n);
+  for (int i = 0; i < n; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    const AxisMap& m = map_[k];
+    const double q = x_[i], v = x_[n + i];
+    x_[i] = m.p00 * q + m.p01 * v + m.psi0 * f0[i] + m.th0 * held_force_[i] + m.ga0 * acc[k];
+    x_[n + i] = m.p10 * q + m.p11 * v + m.psi1 * f0[i] + m.th1 * held_force_[i] + m.ga1 * acc[k];
+    x_[2 * n + i] = alpha_ * x_[2 * n + i] + (1.0 - alpha_) * held_current_[i];
+  }
 }
 
 void TruePlant::saturate(rt::AxisVector& u) const noexcept {
@@ -79,12 +113,8 @@ void TruePlant::add_gap_acceleration(rt::AxisVector& acc) const noexcept {
 }
 
 void TruePlant::substep(const rt::AxisVector& u, const rt::AxisVector& acc) noexcept {
-  Eigen::Matrix<double, 2 * rt::kAxes, 1> w;
-  for (int i = 0; i < rt::kAxes; ++i) {
-    w[i] = u[static_cast<std::size_t>(i)];
-    w[rt::kAxes + i] = acc[static_cast<std::size_t>(i)];
-  }
-  x_ = (Phi_ * x_ + Gamma_ * w).eval();
+  hold_command(u);
+  advance(acc);
 }
 
 }  // namespace maglev::sim

@@ -9,9 +9,17 @@
 ///        B = (1+ε_B) diag(b) (I + ε_x (11ᵀ − I)),
 ///   τ i̇ = K_a sat(u) − i,             τ = 1/(2π f_a).
 /// The linear part is integrated exactly for a held input (zero-order hold of the matrix
-/// exponential, computed once: Φ = e^{Ah}, Γ = ∫₀ʰ e^{As} ds B). a_extra (the gap nonlinearity
-/// and external forces) is held over each of the `substeps` sub-intervals h = Ts/substeps; the
-/// resulting error is O(h) in a_extra's rate of change and is bounded in the tests.
+/// exponential, computed once at configure time: Φ = e^{Ah}, Γ = ∫₀ʰ e^{As} ds B). a_extra (the
+/// gap nonlinearity and external forces) is held over each of the `substeps` sub-intervals
+/// h = Ts/substeps; the resulting error is O(h) in a_extra's rate of change and is bounded in
+/// the tests.
+///
+/// The exact map is applied in factored form (same numbers as the dense 18×18 Φ up to rounding,
+/// tested): the currents obey their own diagonal lag, i(t) = e^{−t/τ} i₀ + (1 − e^{−t/τ}) K_a u,
+/// so the force on the mechanics is f(t) = e^{−t/τ} G i₀ + (1 − e^{−t/τ}) G K_a u with
+/// G = B_true (I + coupling); each axis's 2-state mechanics then needs only the three response
+/// vectors of its own [q q̇ i] system, read off the matrix exponential of that 3×3 system.
+/// Cost per sub-step ≈ 36 + 60 multiply-adds instead of 18·30.
 #include <Eigen/Dense>
 #include <array>
 
@@ -42,7 +50,11 @@ class TruePlant {
   TruePlant(const DesignModel& model, const SimConfig& config, double Ts);
 
   /// Rest state: q = q̇ = 0, i = 0.
-  void reset() noexcept { x_.setZero(); }
+  void reset() noexcept {
+    x_.setZero();
+    held_current_.setZero();
+    held_force_.setZero();
+  }
   void set_state(const StateVector& x) noexcept { x_ = x; }
   const StateVector& state() const noexcept { return x_; }
   double position(int axis) const noexcept { return x_[axis]; }
@@ -54,13 +66,17 @@ class TruePlant {
 
   /// The gap nonlinearity as an extra acceleration at the present state:
   /// a_i = B_ii (g(δ_i) − 1) i_i, g(δ) = ½[(1 − δ/g0)^-n + (1 + δ/g0)^-n] (even, g(0) = 1),
-  /// evaluated by its even Taylor series to δ^(2·kGapTerms): for |δ/g0| ≤ 0.2 (q ≤ 1 mm with
-  /// g0 = 5 mm) and n ≤ 4 the truncation is below 1e-7 relative (tested).
+  /// evaluated by its even Taylor series to δ^(2·kGapTerms) = δ^12: for |δ/g0| ≤ 0.2 (q ≤ 1 mm
+  /// with g0 = 5 mm) and n ≤ 4 the truncation is below 1e-6 relative (tested).
   void add_gap_acceleration(rt::AxisVector& acc) const noexcept;
 
   /// Advances one sub-step h with the (already saturated) command u and extra acceleration
   /// `acc` held: x ← Φ x + Γ_u u + Γ_a acc. No allocation.
   void substep(const rt::AxisVector& u, const rt::AxisVector& acc) noexcept;
+  /// Sets the (saturated) command held over the following advance() calls: once per sample.
+  void hold_command(const rt::AxisVector& u) noexcept;
+  /// One sub-step with the held command and the acceleration `acc` held.
+  void advance(const rt::AxisVector& acc) noexcept;
 
   /// Continuous-time matrices: ẋ = A x + B_u u + B_a a_extra (for tests and analysis).
   const Matrix& A() const { return A_; }
@@ -71,13 +87,24 @@ class TruePlant {
 
  private:
   Matrix A_, Bu_, Ba_;
-  Eigen::Matrix<double, kStates, kStates> Phi_;
-  Eigen::Matrix<double, kStates, 2 * rt::kAxes> Gamma_;  // [Γ_u Γ_a]
+  // Factored exact map (see the file comment): per axis the mechanics' own transition Φ_m
+  // (2×2), the responses ψ to the decaying initial-current force, θ to the rising commanded
+  // force, γ to a held acceleration; α = e^{−h/τ}; G = B_true(I + coupling) (6×6).
+  struct AxisMap {
+    double p00, p01, p10, p11;
+    double psi0, psi1, th0, th1, ga0, ga1;
+  };
+  std::array<AxisMap, rt::kAxes> map_{};
+  Eigen::Matrix<double, rt::kAxes, rt::kAxes> G_;
+  std::array<double, rt::kAxes> ka_{};
+  Eigen::Matrix<double, rt::kAxes, 1> held_current_ = Eigen::Matrix<double, rt::kAxes, 1>::Zero();
+  Eigen::Matrix<double, rt::kAxes, 1> held_force_ = Eigen::Matrix<double, rt::kAxes, 1>::Zero();
+  double alpha_ = 0;
   StateVector x_ = StateVector::Zero();
   std::array<double, rt::kAxes> force_gain_{};  // diagonal of B
   std::array<double, rt::kAxes> gap_scale_{};   // δ/g0 per unit of q
   double gap_exponent_ = 0;
-  static constexpr int kGapTerms = 8;
+  static constexpr int kGapTerms = 6;
   std::array<double, kGapTerms> gap_series_{};
   double limit_ = 0;
   double h_ = 0;

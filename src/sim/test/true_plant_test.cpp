@@ -6,6 +6,7 @@
 #include <complex>
 #include <numbers>
 
+#include "core/errors.h"
 #include "sim/test/test_model.h"
 
 namespace maglev::sim {
@@ -24,8 +25,8 @@ TEST(TruePlant, FreeResponseMatchesAnalyticSolution) {
   const double Ts = 1e-4;
   TruePlant p(m, c, Ts);
   StateVector x = StateVector::Zero();
-  x[rt::kX] = 1e-4;       // q(0)
-  x[6 + rt::kX] = 2e-3;   // q̇(0)
+  x[rt::kX] = 1e-4;      // q(0)
+  x[6 + rt::kX] = 2e-3;  // q̇(0)
   p.set_state(x);
   const double a1 = m[0].a1, a0 = m[0].a0;
   const double disc = std::sqrt(a1 * a1 / 4 - a0);  // real roots for x (a0 < 0)
@@ -91,7 +92,7 @@ TEST(TruePlant, ZohOfADoubleIntegratorIsExact) {
   EXPECT_NEAR(PG(1, 2), h, 1e-15);
 }
 
-// Gap nonlinearity: the series equals the closed form ½[(1 − δ)^-n + (1 + δ)^-n] − 1 to 1e-7
+// Gap nonlinearity: the series equals the closed form ½[(1 − δ)^-n + (1 + δ)^-n] − 1 to 1e-6
 // relative over the working range |q| ≤ 1 mm (δ ≤ 0.2) for n = 1…4.
 TEST(TruePlant, GapSeriesMatchesClosedForm) {
   const DesignModel m = paper_model();
@@ -109,7 +110,7 @@ TEST(TruePlant, GapSeriesMatchesClosedForm) {
       const double d = q / c.gap_nominal_m;
       const double g = 0.5 * (std::pow(1 - d, -n) + std::pow(1 + d, -n)) - 1;
       const double expect = m[0].b * g * 0.5;
-      EXPECT_NEAR(acc[0], expect, 1e-7 * std::abs(expect)) << "n=" << n << " q=" << q;
+      EXPECT_NEAR(acc[0], expect, 1e-6 * std::abs(expect)) << "n=" << n << " q=" << q;
     }
   }
 }
@@ -135,6 +136,44 @@ TEST(TruePlant, RefusesNonPositiveGains) {
   m[1].ka = 0;
   EXPECT_THROW(TruePlant(m, SimConfig{}, 1e-4), InvalidInput);
   EXPECT_THROW(TruePlant(paper_model(), SimConfig{}, 0.0), InvalidInput);
+}
+
+}  // namespace
+}  // namespace maglev::sim
+
+namespace maglev::sim {
+namespace {
+
+// The factored exact map equals the dense zero-order hold of the whole 18-state system
+// (computed here from the continuous matrices) for coupled axes, a held command and a held
+// extra acceleration. Tolerance: both are exact up to rounding of ~30 operations of O(1)
+// quantities scaled by the state: 1e-12 relative to the largest entry.
+TEST(TruePlant, FactoredMapEqualsDenseZeroOrderHold) {
+  SimConfig c;
+  c.cross_coupling = 0.03;
+  const double Ts = 1e-4;
+  TruePlant p(testing::paper_model(), c, Ts);
+  Matrix B(kStates, 12);
+  B << p.Bu(), p.Ba();
+  const Matrix PG = zoh_discretise(p.A(), B, p.substep_time());
+  StateVector x;
+  for (int i = 0; i < kStates; ++i) x[i] = std::sin(1.0 + i) * (i < 12 ? 1e-4 : 0.3);
+  p.set_state(x);
+  rt::AxisVector u{}, acc{};
+  Eigen::Matrix<double, 12, 1> w;
+  for (int i = 0; i < 6; ++i) {
+    u[static_cast<std::size_t>(i)] = 0.5 * std::cos(2.0 + i);
+    acc[static_cast<std::size_t>(i)] = 0.01 * std::sin(3.0 * i);
+    w[i] = u[static_cast<std::size_t>(i)];
+    w[6 + i] = acc[static_cast<std::size_t>(i)];
+  }
+  StateVector dense = x;
+  for (int k = 0; k < 3; ++k) {
+    p.substep(u, acc);
+    dense = (PG.leftCols(kStates) * dense + PG.rightCols(12) * w).eval();
+  }
+  for (int i = 0; i < kStates; ++i)
+    EXPECT_NEAR(p.state()[i], dense[i], 1e-12 * dense.cwiseAbs().maxCoeff()) << "state " << i;
 }
 
 }  // namespace

@@ -1,0 +1,118 @@
+#include "sim/string_disturbance.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace maglev::sim {
+namespace {
+
+DisturbanceConfig no_irregularity() {
+  DisturbanceConfig c;
+  c.stiffness_variation = 0;
+  c.rest_length_variation_m = 0;
+  return c;
+}
+
+// At rest every string is stretched by the pretension: T = k·pretension (Hooke, analytic).
+TEST(StringDisturbance, RestTensionIsStiffnessTimesPretension) {
+  const DisturbanceConfig c = no_irregularity();
+  StringDisturbance d(c, 1e-4);
+  RandomStream rng(1);
+  d.reset(rng);
+  const double q[6] = {}, qd[6] = {};
+  for (int s = 0; s < c.strings; ++s)
+    EXPECT_NEAR(d.tension(s, q, qd), c.stiffness_n_per_m * c.pretension_m, 1e-12);
+  // Symmetric strings: no net horizontal force at rest, a net upward pull.
+  const rt::AxisVector f = d.generalised_force(q, qd);
+  EXPECT_NEAR(f[0], 0, 1e-15);
+  EXPECT_NEAR(f[1], 0, 1e-15);
+  EXPECT_GT(f[2], 0);
+}
+
+// Moving the ring towards string 0's anchor shortens it by more than its pretension: slack,
+// zero tension; string 2 (opposite) stretches further.
+TEST(StringDisturbance, SlackStringExertsNothing) {
+  const DisturbanceConfig c = no_irregularity();
+  StringDisturbance d(c, 1e-4);
+  RandomStream rng(1);
+  d.reset(rng);
+  const double q[6] = {0.5e-3, 0, 0, 0, 0, 0}, qd[6] = {};
+  EXPECT_EQ(d.tension(0, q, qd), 0.0);
+  EXPECT_GT(d.tension(2, q, qd), c.stiffness_n_per_m * c.pretension_m);
+}
+
+// A stretched string whose length shrinks fast: k·stretch + c·L̇ < 0 would push; it must not.
+TEST(StringDisturbance, DampingNeverPushes) {
+  DisturbanceConfig c = no_irregularity();
+  c.damping_ns_per_m = 5.0;
+  StringDisturbance d(c, 1e-4);
+  RandomStream rng(1);
+  d.reset(rng);
+  const double q[6] = {}, qd[6] = {1.0, 0, 0, 0, 0, 0};  // towards string 0's anchor
+  EXPECT_EQ(d.tension(0, q, qd), 0.0);
+}
+
+// Invariant over random poses, rates and irregular states: every string's tension is ≥ 0 and its
+// force points from the attachment point to the anchor (never a push). The net force is the sum
+// of pulls, so its power against the string directions is ≥ 0; checked string by string through
+// the one-string configuration.
+TEST(StringDisturbance, NeverPushesOverRandomStates) {
+  DisturbanceConfig c;
+  c.strings = 1;
+  c.damping_ns_per_m = 3.0;
+  StringDisturbance d(c, 1e-4);
+  RandomStream rng(42);
+  d.reset(rng);
+  int slack = 0, taut = 0;
+  for (int k = 0; k < 20000; ++k) {
+    d.advance(rng);
+    double q[6], qd[6];
+    for (int i = 0; i < 3; ++i) {
+      q[i] = 0.8e-3 * rng.uniform_pm1();
+      qd[i] = 0.05 * rng.uniform_pm1();
+      q[i + 3] = 5e-3 * rng.uniform_pm1();
+      qd[i + 3] = 0.5 * rng.uniform_pm1();
+    }
+    const double T = d.tension(0, q, qd);
+    ASSERT_GE(T, 0.0);
+    (T == 0.0 ? slack : taut)++;
+    const rt::AxisVector f = d.generalised_force(q, qd);
+    // Attachment point ≈ (c + R r): anchor − point has positive dot product with the force.
+    const double r = c.ring_radius_m;
+    const double p[3] = {q[0] + r, q[1] + q[5] * r, q[2] - q[4] * r};
+    const double a[3] = {c.anchor_radius_m, 0, c.anchor_height_m};
+    const double dot = f[0] * (a[0] - p[0]) + f[1] * (a[1] - p[1]) + f[2] * (a[2] - p[2]);
+    ASSERT_GE(dot, 0.0);
+  }
+  EXPECT_GT(slack, 100);  // the sample reaches both regimes
+  EXPECT_GT(taut, 100);
+}
+
+// The irregularity is a unit-variance Ornstein–Uhlenbeck process: the stiffness varies with
+// relative standard deviation σ_k (checked on 2·10^5 samples, 4 strings; tolerance 10 %: with
+// correlation time 0.3 s = 3000 samples the effective sample count is ≈ 270).
+TEST(StringDisturbance, StiffnessVariesWithTheConfiguredSpread) {
+  DisturbanceConfig c;
+  c.rest_length_variation_m = 0;
+  StringDisturbance d(c, 1e-4);
+  RandomStream rng(5);
+  d.reset(rng);
+  const double q[6] = {}, qd[6] = {};
+  double s = 0, s2 = 0;
+  const int n = 200000;
+  for (int k = 0; k < n; ++k) {
+    d.advance(rng);
+    for (int j = 0; j < 4; ++j) {
+      const double kk = d.tension(j, q, qd) / c.pretension_m / c.stiffness_n_per_m;
+      s += kk;
+      s2 += kk * kk;
+    }
+  }
+  const double mean = s / (4.0 * n), sd = std::sqrt(s2 / (4.0 * n) - mean * mean);
+  EXPECT_NEAR(mean, 1.0, 0.05);
+  EXPECT_NEAR(sd, c.stiffness_variation, 0.1 * c.stiffness_variation);
+}
+
+}  // namespace
+}  // namespace maglev::sim
