@@ -8,13 +8,12 @@
 namespace maglev::experiments {
 
 namespace {
-constexpr std::initializer_list<std::string_view> kControllerNames = {
-    "pid", "mrhinf", "mrhinf_preshaped", "mrhinf_synth"};
+#define MAGLEV_CONTROLLER_NAMES {"pid", "mrhinf", "mrhinf_preshaped", "mrhinf_synth"}
 
 ExperimentConfig read_experiment(const toml::table* t, const std::string& where) {
   ExperimentConfig c;
   sim::TomlSection s(t, "experiment", where);
-  s.text_list("controllers", c.controllers, kControllerNames);
+  s.text_list("controllers", c.controllers, MAGLEV_CONTROLLER_NAMES);
   s.number_list("omega_over_pi", c.omega_over_pi, 0.01, 100.0, 32);
   s.number("radius_m", c.radius_m, 1e-6, 0.9e-3);
   s.text("disturbance", c.disturbance, {"off", "on", "both"});
@@ -26,7 +25,7 @@ ExperimentConfig read_experiment(const toml::table* t, const std::string& where)
   s.boolean("figures", c.figures);
   s.number_list("sweep_ka_ks", c.sweep_ka_ks, 1.0, 1e6, 16);
   s.number_list("sweep_model_error", c.sweep_model_error, 0.0, 0.5, 16);
-  s.text_list("sweep_controllers", c.sweep_controllers, kControllerNames);
+  s.text_list("sweep_controllers", c.sweep_controllers, MAGLEV_CONTROLLER_NAMES);
   s.finish();
   if (c.transient_s < c.ramp_s)
     throw InvalidInput("transient shorter than the radius ramp, " + s.where("transient_s"));
@@ -36,7 +35,7 @@ ExperimentConfig read_experiment(const toml::table* t, const std::string& where)
 SimulateConfig read_simulate(const toml::table* t, const std::string& where) {
   SimulateConfig c;
   sim::TomlSection s(t, "simulate", where);
-  s.text("controller", c.controller, kControllerNames);
+  s.text("controller", c.controller, MAGLEV_CONTROLLER_NAMES);
   s.text("path", c.path, {"circle", "step", "hold"});
   s.number("omega_rad_s", c.omega_rad_s, 0.0, 1000.0);
   s.number("radius_m", c.radius_m, 0.0, 0.9e-3);

@@ -1,0 +1,23 @@
+#pragma once
+/// @file The reproduction's figures (PLplot, PNG + SVG): like the paper's Fig. 3/4/7/8 (e_x, e_y
+/// against time at each ω, PID against MR-H∞), Fig. 5/9/10 (RMS against ω), the Bode plots of
+/// the controllers (eq. 16 against the synthesised ones), the weights W_1, W_2 of eq. 15, the
+/// sensitivities of the loops, and the sweep.
+#include <atomic>
+#include <string>
+#include <vector>
+
+#include "experiments/config.h"
+#include "experiments/matrix.h"
+
+namespace maglev::experiments {
+
+/// Draws every figure into `dir`; returns the file names written (png and svg). Stops between
+/// figures when `stop` is raised.
+std::vector<std::string> draw_reproduction_figures(const Configuration& config,
+                                                   const MatrixResult& matrix,
+                                                   const MatrixResult* sweep,
+                                                   const std::string& dir,
+                                                   const std::atomic<bool>* stop);
+
+}  // namespace maglev::experiments

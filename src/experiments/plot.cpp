@@ -1,0 +1,163 @@
+#include "experiments/plot.h"
+
+#include <plplot/plstream.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <limits>
+#include <memory>
+#include <unistd.h>
+
+#include "core/errors.h"
+
+namespace maglev::experiments {
+
+std::vector<double> decimate(const std::vector<double>& v, std::size_t factor) {
+  if (factor <= 1) return v;
+  std::vector<double> out;
+  out.reserve(v.size() / factor + 1);
+  for (std::size_t i = 0; i < v.size(); i += factor) out.push_back(v[i]);
+  return out;
+}
+
+namespace {
+
+void set_palette(plstream& p) {
+  p.scol0(0, 255, 255, 255);  // background
+  p.scol0(1, 0, 0, 0);
+  p.scol0(2, 31, 119, 180);
+  p.scol0(3, 214, 39, 40);
+  p.scol0(4, 44, 160, 44);
+  p.scol0(5, 255, 127, 14);
+  p.scol0(6, 148, 103, 189);
+  p.scol0(7, 127, 127, 127);
+  p.scol0(8, 23, 190, 207);
+  p.scol0(9, 200, 200, 200);  // grid
+}
+
+struct Range {
+  double lo = std::numeric_limits<double>::infinity();
+  double hi = -std::numeric_limits<double>::infinity();
+  void add(double v) {
+    lo = std::min(lo, v);
+    hi = std::max(hi, v);
+  }
+  bool valid() const { return lo <= hi; }
+};
+
+double tx(double v, bool log) { return log ? std::log10(v) : v; }
+bool usable(double v, bool log) { return std::isfinite(v) && (!log || v > 0); }
+
+void draw_panel(plstream& p, const Panel& panel) {
+  Range xr, yr;
+  for (const auto& s : panel.series)
+    for (std::size_t i = 0; i < std::min(s.x.size(), s.y.size()); ++i)
+      if (usable(s.x[i], panel.log_x) && usable(s.y[i], panel.log_y)) {
+        xr.add(tx(s.x[i], panel.log_x));
+        yr.add(tx(s.y[i], panel.log_y));
+      }
+  if (!xr.valid()) xr = {0, 1};
+  if (!yr.valid()) yr = {0, 1};
+  if (xr.hi - xr.lo < 1e-12) xr = {xr.lo - 0.5, xr.hi + 0.5};
+  if (yr.hi - yr.lo < 1e-300 || (yr.hi - yr.lo) < 1e-9 * std::abs(yr.hi)) {
+    const double d = std::max(std::abs(yr.hi) * 0.1, 1e-12);
+    yr = {yr.lo - d, yr.hi + d};
+  }
+  const double pad = 0.05 * (yr.hi - yr.lo);
+  yr.lo -= pad;
+  yr.hi += pad;
+  p.adv(0);
+  p.vpor(0.12, 0.95, 0.14, 0.88);
+  p.wind(xr.lo, xr.hi, yr.lo, yr.hi);
+  p.col0(9);
+  p.width(0.5);
+  p.box(panel.log_x ? "ghlf" : "g", 0, 0, panel.log_y ? "ghlf" : "g", 0, 0);
+  p.col0(1);
+  p.width(1.0);
+  p.box(panel.log_x ? "bcnstl" : "bcnst", 0, 0, panel.log_y ? "bcnstvl" : "bcnstv", 0, 0);
+  p.lab(panel.xlabel.c_str(), panel.ylabel.c_str(), panel.title.c_str());
+  for (const auto& s : panel.series) {
+    std::vector<PLFLT> x, y;
+    for (std::size_t i = 0; i < std::min(s.x.size(), s.y.size()); ++i)
+      if (usable(s.x[i], panel.log_x) && usable(s.y[i], panel.log_y)) {
+        x.push_back(tx(s.x[i], panel.log_x));
+        y.push_back(tx(s.y[i], panel.log_y));
+      }
+    if (x.empty()) continue;
+    p.col0(s.color);
+    p.lsty(static_cast<PLINT>(s.style));
+    p.width(1.6);
+    p.line(static_cast<PLINT>(x.size()), x.data(), y.data());
+    if (s.markers) p.poin(static_cast<PLINT>(x.size()), x.data(), y.data(), 17);
+  }
+  p.lsty(1);
+  p.width(1.0);
+  if (panel.legend && !panel.series.empty()) {
+    const auto n = static_cast<PLINT>(panel.series.size());
+    std::vector<PLINT> opt(static_cast<std::size_t>(n)), colors(static_cast<std::size_t>(n)),
+        styles(static_cast<std::size_t>(n)), sym_colors(static_cast<std::size_t>(n)),
+        sym_numbers(static_cast<std::size_t>(n));
+    std::vector<PLFLT> widths(static_cast<std::size_t>(n), 1.6), sym_scales(static_cast<std::size_t>(n), 1.0);
+    std::vector<const char*> text(static_cast<std::size_t>(n)), symbols(static_cast<std::size_t>(n));
+    for (PLINT i = 0; i < n; ++i) {
+      const auto k = static_cast<std::size_t>(i);
+      const Series& s = panel.series[k];
+      opt[k] = PL_LEGEND_LINE | (s.markers ? PL_LEGEND_SYMBOL : 0);
+      colors[k] = s.color;
+      styles[k] = static_cast<PLINT>(s.style);
+      sym_colors[k] = s.color;
+      sym_numbers[k] = 1;
+      text[k] = s.label.c_str();
+      symbols[k] = "#(728)";
+    }
+    PLFLT w = 0, h = 0;
+    p.schr(0, 0.7);
+    p.legend(&w, &h, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX, PL_POSITION_TOP | PL_POSITION_LEFT |
+             PL_POSITION_INSIDE, 0.01, 0.01, 0.08, 0, 1, 1, 0, 0, n, opt.data(), 0.8, 0.9, 1.6, 0.0,
+             colors.data(), text.data(), nullptr, nullptr, nullptr, nullptr, colors.data(),
+             styles.data(), widths.data(), sym_colors.data(), sym_scales.data(),
+             sym_numbers.data(), symbols.data());
+    p.schr(0, 1.0);
+  }
+}
+
+void render(const Figure& f, const char* device, const std::string& file) {
+  auto p = std::make_unique<plstream>();
+  p->sdev(device);
+  p->sfnam(file.c_str());
+  const std::string geometry = std::to_string(f.width_px) + "x" + std::to_string(f.height_px);
+  p->setopt("geometry", geometry.c_str());
+  set_palette(*p);
+  p->init();
+  p->ssub(f.cols, f.rows);
+  p->schr(0, f.rows > 2 ? 0.85 : 1.0);
+  for (const Panel& panel : f.panels) draw_panel(*p, panel);
+  if (!f.title.empty()) {
+    p->ssub(1, 1);
+  }
+  p.reset();  // plend1: the file is flushed and closed here
+}
+
+}  // namespace
+
+void draw_figure(const Figure& f, const std::string& stem) {
+  for (const auto& [device, ext] : {std::pair{"pngcairo", ".png"}, std::pair{"svgcairo", ".svg"}}) {
+    const std::string target = stem + ext;
+    const std::string tmp = stem + ".tmp." + std::to_string(::getpid()) + ext;
+    render(f, device, tmp);
+    std::error_code ec;
+    if (!std::filesystem::exists(tmp, ec) || std::filesystem::file_size(tmp, ec) == 0) {
+      std::remove(tmp.c_str());
+      throw InvalidInput("cannot write figure, " + target);
+    }
+    std::filesystem::rename(tmp, target, ec);
+    if (ec) {
+      std::remove(tmp.c_str());
+      throw InvalidInput("cannot rename figure into place (" + ec.message() + "), " + target);
+    }
+  }
+}
+
+}  // namespace maglev::experiments

@@ -1,0 +1,51 @@
+#pragma once
+/// @file report.md of `maglev reproduce`: our ratios beside the paper's claims (PAPER section 4),
+/// the RMS tables, which MR-H∞ error the claims match, every modelling assumption, the sweep,
+/// the figures and the timing.
+#include <string>
+#include <vector>
+
+#include "experiments/config.h"
+#include "experiments/matrix.h"
+
+namespace maglev::experiments {
+
+struct ReportTiming {
+  double wall_s = 0;             ///< runs + files + figures, up to the report
+  double simulation_wall_s = 0;  ///< the runs
+  std::int64_t steps = 0;
+  double steps_per_s_per_core = 0;
+  int workers = 1;
+};
+
+/// One error measure of the comparison: a controller's error against the circle or against
+/// its reference-model trajectory.
+struct Measure {
+  std::string controller;
+  bool vs_model = false;
+  std::string label;  ///< as printed in the tables
+};
+/// The MR-H∞ measures compared with PID: eq. 16 vs circle, eq. 16 vs q_m, eq. 16 pre-shaped vs
+/// circle, synthesised vs circle, synthesised vs q_m (those whose controller is in the matrix).
+std::vector<Measure> mrhinf_measures(const ExperimentConfig& e);
+
+/// RMS (√((x²+y²)/2), m) of `m` at speed index w, disturbance d; NaN when not run.
+double measure_rms(const MatrixResult& r, const Measure& m, int w, bool d, int sweep_point = -1);
+
+/// How well a measure matches the paper's four claims (the report's verdict table).
+struct ClaimCheck {
+  bool grows_with_omega = false;       ///< RMS increases with ω (both disturbance cases)
+  bool undisturbed_ratio = false;      ///< ratio to PID ≈1 slow (0.8–1.25), ≈0.8 fast (0.6–0.95)
+  bool disturbed_ratio = false;        ///< ≈1 slow (0.8–1.25), ≈0.6 fast (0.4–0.8)
+  bool disturbance_growth = false;     ///< disturbed/undisturbed within 0.95–1.4 at every ω
+  int score() const {
+    return grows_with_omega + undisturbed_ratio + disturbed_ratio + disturbance_growth;
+  }
+};
+ClaimCheck check_claims(const MatrixResult& r, const Measure& m, int n_omega, int sweep_point = -1);
+
+std::string report_markdown(const Configuration& config, const MatrixResult& matrix,
+                            const MatrixResult* sweep, const std::vector<std::string>& figures,
+                            const ReportTiming& timing);
+
+}  // namespace maglev::experiments

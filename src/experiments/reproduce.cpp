@@ -1,0 +1,261 @@
+#include "experiments/reproduce.h"
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <numbers>
+#include <sstream>
+
+#include "core/atomic_file.h"
+#include "core/errors.h"
+#include "experiments/figures.h"
+#include "experiments/report.h"
+
+namespace maglev::experiments {
+
+double rms_xy(const sim::ErrorStats& s) {
+  return std::sqrt(0.5 * (s.rms_x * s.rms_x + s.rms_y * s.rms_y));
+}
+
+std::string run_stem(const RunCase& r) {
+  std::ostringstream os;
+  os << r.controller << "_w" << r.omega_rad_s / std::numbers::pi << "pi_"
+     << (r.disturbance ? "disturbed" : "undisturbed");
+  if (r.sweep_point >= 0) os << "_sweep" << r.sweep_point;
+  return os.str();
+}
+
+std::string trace_csv(const sim::RunResult& r, const std::string& comment) {
+  std::string out = "# " + comment + "\n";
+  for (int c = 0; c < sim::kTraceColumns; ++c) {
+    if (c) out += ',';
+    out += sim::trace_column_name(c);
+  }
+  out += '\n';
+  char buf[64];
+  for (std::int64_t k = 0; k < r.rows(); ++k) {
+    for (int c = 0; c < sim::kTraceColumns; ++c) {
+      const double v = r.trace[static_cast<std::size_t>(k * sim::kTraceColumns + c)];
+      std::snprintf(buf, sizeof buf, c == 0 ? "%.6f" : "%.9g", v);
+      if (c) out += ',';
+      out += buf;
+    }
+    out += '\n';
+  }
+  return out;
+}
+
+namespace {
+
+Json stats_um(const sim::ErrorStats& s, bool rms) {
+  return rms ? Json{{"ex", s.rms_x * 1e6}, {"ey", s.rms_y * 1e6}}
+             : Json{{"ex", s.max_x * 1e6}, {"ey", s.max_y * 1e6}};
+}
+
+Json toml_to_json(const toml::table& t) {
+  std::ostringstream os;
+  os << toml::json_formatter(t);
+  return Json::parse(os.str());
+}
+
+Json runs_json(const MatrixResult& m, bool with_csv) {
+  Json runs = Json::array();
+  for (const RunOutcome& o : m.runs) {
+    Json j{{"controller", o.run.controller},
+           {"omega", o.run.omega_rad_s},
+           {"disturbance", o.run.disturbance},
+           {"rms_um", stats_um(o.result.vs_path, true)},
+           {"max_abs_um", stats_um(o.result.vs_path, false)}};
+    if (o.has_model) {
+      j["rms_um_vs_model"] = stats_um(o.result.vs_model, true);
+      j["max_abs_um_vs_model"] = stats_um(o.result.vs_model, false);
+    }
+    j["rms_um_xy"] = rms_xy(o.result.vs_path) * 1e6;
+    j["seed"] = o.seed;
+    j["duration_s"] = o.duration_s;
+    j["measured_from_s"] = o.measured_from_s;
+    j["measured_samples"] = o.result.vs_path.samples;
+    j["tripped"] = o.result.tripped;
+    if (o.result.tripped) j["trip_time_s"] = o.result.trip_time_s;
+    if (!std::isnan(o.run.ka_ks_xy)) {
+      j["ka_ks_xy"] = o.run.ka_ks_xy;
+      j["model_error"] = o.run.model_error;
+    }
+    if (with_csv) j["csv"] = "runs/" + run_stem(o.run) + ".csv";
+    runs.push_back(std::move(j));
+  }
+  return runs;
+}
+
+}  // namespace
+
+Json results_json(const Configuration& config, const MatrixResult& matrix,
+                  const MatrixResult* sweep) {
+  Json params = toml_to_json(to_toml(config));
+  const double Ts = config.controller.sample_time();
+  params["derived"] = {
+      {"sample_time_s", Ts},
+      {"computation_delay_samples_in_simulator", config.sim.computation_delay_samples},
+      {"adc_step_v", config.sim.adc_bits > 0
+                         ? 2.0 * config.sim.adc_full_scale_v / std::ldexp(1.0, config.sim.adc_bits)
+                         : 0.0},
+      {"error_definition",
+       "e = p - q on the true position (no sensor noise), after measured_from_s, over whole "
+       "circle periods; rms_um_vs_model: q_m - q with q_m the controller's reference-model "
+       "trajectory aligned with the measurement of the same sample"},
+      {"seed_rule",
+       "each run's seed = derive_seed([sim] seed, scenario) with scenario = 2*omega_index + "
+       "disturbance + 1000*(sweep_point+1): the same for every controller"}};
+  Json j{{"parameters", params}, {"runs", runs_json(matrix, true)}};
+  if (sweep != nullptr) j["sweep_runs"] = runs_json(*sweep, false);
+  return j;
+}
+
+ReproduceSummary reproduce(const Configuration& config, const std::string& out_dir,
+                           const ReproduceOptions& options) {
+  const auto t0 = std::chrono::steady_clock::now();
+  ReproduceSummary sum;
+  std::atomic<std::int64_t> steps{0};
+  std::FILE* log = options.progress;
+  const std::vector<RunCase> cases = paper_matrix(config.experiment);
+  std::vector<RunCase> sweep_cases;
+  if (options.sweep) sweep_cases = sweep_matrix(config.experiment);
+  const int total = static_cast<int>(cases.size() + sweep_cases.size());
+  int finished = 0;
+  auto on_done = [&](const RunOutcome& o, int, int) {
+    ++finished;
+    if (log == nullptr) return;
+    std::fprintf(log, "[%3d/%3d] %-17s w=%6.3f rad/s %-11s rms ex %8.3f ey %8.3f um", finished,
+                 total, o.run.controller.c_str(), o.run.omega_rad_s,
+                 o.run.disturbance ? "disturbed" : "undisturbed", o.result.vs_path.rms_x * 1e6,
+                 o.result.vs_path.rms_y * 1e6);
+    if (o.has_model)
+      std::fprintf(log, "  vs q_m %7.3f %7.3f um", o.result.vs_model.rms_x * 1e6,
+                   o.result.vs_model.rms_y * 1e6);
+    if (o.run.sweep_point >= 0)
+      std::fprintf(log, "  [K_aK_s %.0f, dev %.0f%%]", o.run.ka_ks_xy, 100 * o.run.model_error);
+    if (o.result.tripped) std::fprintf(log, "  TRIPPED at %.4f s", o.result.trip_time_s);
+    std::fprintf(log, "\n");
+    std::fflush(log);
+  };
+  if (log) std::fprintf(log, "reproduce: %d runs on %d workers\n", total, config.experiment.workers);
+  MatrixControl control{options.stop, on_done, &steps};
+  const MatrixResult matrix = run_matrix(config, cases, options.factory, control);
+  MatrixResult sweep;
+  if (!matrix.stopped && options.sweep) sweep = run_matrix(config, sweep_cases, options.factory, control);
+  sum.simulation_wall_s = matrix.wall_s + sweep.wall_s;
+  sum.steps = matrix.steps + sweep.steps;
+  const double run_s = matrix.run_seconds + sweep.run_seconds;
+  sum.steps_per_s_per_core = run_s > 0 ? static_cast<double>(sum.steps) / run_s : 0;
+  sum.runs = total;
+  if (matrix.stopped || sweep.stopped) {
+    sum.stopped = true;
+    return sum;  // nothing written
+  }
+
+  ensure_directory(out_dir);
+  ensure_directory(out_dir + "/runs");
+  auto write = [&](const std::string& rel, const std::string& text) {
+    write_file_atomic(out_dir + "/" + rel, text);
+    sum.files.push_back(rel);
+  };
+  write("config_used.toml", to_toml_text(config));
+  for (const RunOutcome& o : matrix.runs) {
+    std::ostringstream c;
+    c << o.run.controller << ", omega " << o.run.omega_rad_s << " rad/s, "
+      << (o.run.disturbance ? "with" : "without") << " the string disturbance, seed " << o.seed
+      << "; one row every " << config.experiment.record_every << " samples (Ts "
+      << config.controller.sample_time() << " s); statistics from t = " << o.measured_from_s
+      << " s";
+    write("runs/" + run_stem(o.run) + ".csv", trace_csv(o.result, c.str()));
+  }
+  std::vector<std::string> figures;
+  if (config.experiment.figures) {
+    if (log) std::fprintf(log, "reproduce: figures\n");
+    ensure_directory(out_dir + "/figures");
+    figures = draw_reproduction_figures(config, matrix, options.sweep ? &sweep : nullptr,
+                                        out_dir + "/figures", options.stop);
+    if (options.stop != nullptr && options.stop->load()) {
+      sum.stopped = true;
+      return sum;
+    }
+    for (const auto& f : figures) sum.files.push_back("figures/" + f);
+  }
+  const auto t_end = std::chrono::steady_clock::now();
+  ReportTiming timing;
+  timing.wall_s = std::chrono::duration<double>(t_end - t0).count();
+  timing.simulation_wall_s = sum.simulation_wall_s;
+  timing.steps = sum.steps;
+  timing.steps_per_s_per_core = sum.steps_per_s_per_core;
+  timing.workers = config.experiment.workers;
+  Json results = results_json(config, matrix, options.sweep ? &sweep : nullptr);
+  results["timing"] = {{"wall_s_before_report", timing.wall_s},
+                       {"simulation_wall_s", timing.simulation_wall_s},
+                       {"controller_steps", timing.steps},
+                       {"steps_per_s_per_core", timing.steps_per_s_per_core},
+                       {"workers", timing.workers}};
+  write("results.json", dump_json(results, 1) + "\n");
+  write("report.md", report_markdown(config, matrix, options.sweep ? &sweep : nullptr, figures, timing));
+  sum.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return sum;
+}
+
+SimulateSummary simulate(const Configuration& config, const std::string& out_dir,
+                         const std::atomic<bool>* stop, const ControllerFactory& factory) {
+  const SimulateConfig& s = config.simulate;
+  RunController built = factory(s.controller, config.model, config.controller);
+  const double Ts = config.controller.sample_time();
+  sim::SimulatedManipulator machine(design_model(config.model), config.sim, config.disturbance, Ts);
+  sim::RunSpec spec;
+  spec.path.kind = sim::path_kind_from_string(s.path);
+  spec.path.radius_m = s.radius_m;
+  spec.path.omega_rad_s = s.omega_rad_s;
+  spec.path.ramp_s = s.ramp_s;
+  spec.path.step_axis = axis_index(s.step_axis, "simulate.step_axis");
+  spec.path.step_m = s.step_m;
+  spec.duration_s = s.duration_s;
+  spec.transient_s = s.transient_s;
+  spec.disturbance = s.disturbance;
+  spec.seed = sim::derive_seed(config.sim.seed, 999);
+  spec.record_every = s.record_every;
+  const sim::RunResult r = sim::run_closed_loop(*built.controller, machine, spec, built.model.get(),
+                                                {stop, nullptr});
+  SimulateSummary out;
+  if (r.stopped) {
+    out.stopped = true;
+    return out;
+  }
+  Json j{{"controller", s.controller},
+         {"path", s.path},
+         {"omega", s.omega_rad_s},
+         {"disturbance", s.disturbance},
+         {"duration_s", s.duration_s},
+         {"measured_from_s", s.transient_s},
+         {"seed", spec.seed},
+         {"steps", r.steps},
+         {"rms_um", stats_um(r.vs_path, true)},
+         {"max_abs_um", stats_um(r.vs_path, false)},
+         {"tripped", r.tripped},
+         {"wall_s", r.wall_s}};
+  if (built.model) {
+    j["rms_um_vs_model"] = stats_um(r.vs_model, true);
+    j["max_abs_um_vs_model"] = stats_um(r.vs_model, false);
+  }
+  if (r.tripped) {
+    j["trip_time_s"] = r.trip_time_s;
+    j["trip_reason"] = static_cast<int>(r.trip_reason);
+  }
+  ensure_directory(out_dir);
+  std::ostringstream c;
+  c << s.controller << ", path " << s.path << ", seed " << spec.seed << "; one row every "
+    << s.record_every << " samples (Ts " << Ts << " s)";
+  write_file_atomic(out_dir + "/config_used.toml", to_toml_text(config));
+  write_file_atomic(out_dir + "/timeseries.csv", trace_csv(r, c.str()));
+  write_file_atomic(out_dir + "/summary.json", dump_json(j, 1) + "\n");
+  out.summary = j;
+  out.files = {"config_used.toml", "timeseries.csv", "summary.json"};
+  return out;
+}
+
+}  // namespace maglev::experiments

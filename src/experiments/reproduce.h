@@ -1,0 +1,62 @@
+#pragma once
+/// @file `maglev reproduce` and `maglev simulate` as library calls: run the paper's matrix (and
+/// optionally the sensitivity sweep), then write results.json (INTERFACES.md), report.md, the
+/// figures (PNG + SVG), one CSV time series per run and the configuration used. Every file
+/// appears whole or not at all; when the stop flag is raised (Ctrl-C) the runs end at the next
+/// sample and nothing is written.
+#include <atomic>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "core/json_io.h"
+#include "experiments/config.h"
+#include "experiments/matrix.h"
+
+namespace maglev::experiments {
+
+struct ReproduceOptions {
+  bool sweep = false;                       ///< also the K_a·K_s × model-deviation sweep
+  const std::atomic<bool>* stop = nullptr;  ///< Ctrl-C
+  std::FILE* progress = nullptr;            ///< progress lines (stderr), null: quiet
+  ControllerFactory factory = make_manipulator_controller;
+};
+
+struct ReproduceSummary {
+  bool stopped = false;
+  double wall_s = 0;              ///< whole call: runs, figures, files
+  double simulation_wall_s = 0;   ///< the runs alone (all workers)
+  double steps_per_s_per_core = 0;
+  std::int64_t steps = 0;
+  int runs = 0;
+  std::vector<std::string> files;  ///< written, relative to the output directory
+};
+
+ReproduceSummary reproduce(const Configuration& config, const std::string& out_dir,
+                           const ReproduceOptions& options = {});
+
+/// results.json of a finished matrix (INTERFACES.md; extra keys: seeds, windows, timing).
+Json results_json(const Configuration& config, const MatrixResult& matrix,
+                  const MatrixResult* sweep);
+
+/// RMS over both axes, √((rms_x² + rms_y²)/2), m: the scalar compared across controllers.
+double rms_xy(const sim::ErrorStats& s);
+
+/// File name stem of a run: <controller>_w<ω/π>pi_<undisturbed|disturbed>.
+std::string run_stem(const RunCase& run);
+
+/// A trace as CSV (header + rows), SI units.
+std::string trace_csv(const sim::RunResult& result, const std::string& comment);
+
+struct SimulateSummary {
+  bool stopped = false;
+  Json summary;
+  std::vector<std::string> files;
+};
+/// `maglev simulate`: the [simulate] run; writes DIR/timeseries.csv, DIR/summary.json,
+/// DIR/config_used.toml.
+SimulateSummary simulate(const Configuration& config, const std::string& out_dir,
+                         const std::atomic<bool>* stop = nullptr,
+                         const ControllerFactory& factory = make_manipulator_controller);
+
+}  // namespace maglev::experiments
