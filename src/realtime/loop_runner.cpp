@@ -3,6 +3,7 @@
 #include <pthread.h>
 #include <sched.h>
 #include <sys/mman.h>
+#include <sys/prctl.h>
 #include <time.h>
 
 #include <algorithm>
@@ -106,6 +107,9 @@ void prefault_stack() noexcept {
 
 void loop_body(LoopJob& job) noexcept {
   prefault_stack();
+  // A normal (SCHED_OTHER) thread's timers are coalesced by up to 50 µs of "timer slack"; a
+  // control loop wants its wake-ups on time (SCHED_FIFO threads have none anyway).
+  prctl(PR_SET_TIMERSLACK, 1UL, 0UL, 0UL, 0UL);
   Controller& ctrl = *job.controller;
   IoPort& io = *job.io;
   const LoopConfig& cfg = *job.cfg;
@@ -158,7 +162,7 @@ void loop_body(LoopJob& job) noexcept {
     if (late) ++job.late_wakeups;
     if (realtime && (compute_overrun || late)) {
       ++job.overruns;
-      ctrl.report_overrun();
+      if (cfg.trip_on_overrun) ctrl.report_overrun();
     }
     ++job.cycles_run;
     if (status == StepStatus::kTripped) {
@@ -229,6 +233,7 @@ LoopReport LoopRunner::run(Controller& controller, IoPort& io) {
   report.pacing = cfg_.pacing;
   report.cycles_planned = cycles_;
   report.cpu = cfg_.cpu;
+  report.trip_on_overrun = cfg_.trip_on_overrun;
   const bool realtime = cfg_.pacing == Pacing::kRealTime;
 
   const double ts = controller.sample_time();
@@ -342,6 +347,7 @@ Json to_json(const LoopReport& r) {
               {"overruns", r.overruns},
               {"compute_overruns", r.compute_overruns},
               {"late_wakeups", r.late_wakeups},
+              {"trip_on_overrun", r.trip_on_overrun},
               {"tripped_cycles", r.tripped_cycles},
               {"trip_reason", to_string(r.trip_reason)},
               {"first_trip_cycle", r.first_trip_cycle},
