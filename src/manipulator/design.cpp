@@ -373,6 +373,16 @@ DesignOutput design_all(const ManipulatorModel& model, const ControllerConfig& c
               {"generalized_plant", lti::system_to_json(P)}};
     Json cmp = Json::object();
     cmp["bode_frequency_rad_s"] = w_bode;
+    // The reference point u_h = 0 (MRC alone) on the same P: what the H∞ part improves on.
+    {
+      norms::HinfNormOptions no;
+      no.tol = 1e-8;
+      const auto n0 =
+          norms::hinf_norm(hinf_closed_loop(P, lti::StateSpace::gain(Matrix::Zero(1, 1))), no);
+      cmp["gamma_with_k_zero"] = number_to_json(n0.norm);
+      md << "| " << an << " | K = 0 (MRC alone) | " << fmt(n0.norm) << " | "
+         << (n0.stable ? "yes" : "no") << " | 1 | | | | | | | |\n";
+    }
     const auto row = [&](const char* label, const HinfAssessment& a) {
       md << "| " << an << " | " << label << " | " << fmt(a.norm.norm) << " | "
          << (a.norm.stable ? "yes" : "no") << " | " << fmt(a.dc_sensitivity, 3) << " | "

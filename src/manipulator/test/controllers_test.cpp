@@ -426,9 +426,24 @@ TEST(Synthesis, CertificateOnEveryAxis) {
     EXPECT_LE(nr.norm, s.gamma * (1.0 + 2e-9)) << axis_name(a);
     for (auto p : error_loop_poles(ax, 90, 0.9, s.K)) EXPECT_LT(p.real(), 0.0);
   }
+  // The optimum is barely below the value of K = 0 (MRC alone): W_1(0)·W_d·162/8100 =
+  // 5000·0.001·0.02 = 0.1 from w1 into e at DC, which u_h cannot lower without paying W_2 ≥ 5.
+  const lti::StateSpace P0 = error_generalized_plant(m.axes[rt::kX], 90, 0.9, c.weights);
+  const auto n0 = norms::hinf_norm(hinf_closed_loop(P0, lti::StateSpace::gain(Matrix::Zero(1, 1))));
+  EXPECT_NEAR(n0.norm, 0.1, 1e-5);  // the peak sits just above the DC value 0.1
+  EXPECT_LT(s0.gamma, n0.norm);
   // Octave 9 control 4, hinfsyn on the same plant at g = 1760 (x, default K_a·K_s):
   // γ = 0.099982 (tests/data/manipulator/octave_hinfsyn_natural_reading.m).
   EXPECT_NEAR(s0.gamma, 0.099982, 0.099982 * (c.synthesis.gamma_tolerance + 1e-4));
+  // …and controller poles −499.966, −131.239, −70.131 ± 92.144j (printed to 3 decimals).
+  const auto kp = lti::StateSpace(s0.K).A().eigenvalues();
+  const std::complex<double> octave[4] = {
+      {-499.966, 0}, {-131.239, 0}, {-70.131, 92.144}, {-70.131, -92.144}};
+  for (const auto& o : octave) {
+    double best = 1e300;
+    for (Eigen::Index j = 0; j < kp.size(); ++j) best = std::min(best, std::abs(kp(j) - o));
+    EXPECT_LT(best, 0.05) << o;  // Octave's γ differs from ours within the 1e-4 tolerances
+  }
 }
 
 }  // namespace
