@@ -334,6 +334,14 @@ TEST(Factory, NamesAndValidation) {
   c.kind = ControllerKind::kPid;
   EXPECT_EQ(make_controller(c, m)->name(), "pid");
   EXPECT_DOUBLE_EQ(make_controller(c, m)->sample_time(), 1e-4);
+  for (auto kind :
+       {ControllerKind::kMrHinf, ControllerKind::kMrHinfPreshaped, ControllerKind::kMrHinfSynth}) {
+    c.kind = kind;
+    auto ctl = make_controller(c, m);
+    EXPECT_EQ(ctl->name(), to_string(kind));
+    rt::AxisVector y{}, u{};
+    EXPECT_EQ(ctl->step(y, rt::Reference{}, u), rt::StepStatus::kOk);
+  }
   c.sample_rate_hz = 50.0;
   EXPECT_THROW(make_controller(c, m), InvalidInput);
 }
