@@ -65,8 +65,11 @@ bool is_stabilizable(const Eigen::Ref<const Matrix>& A, const Eigen::Ref<const M
   const auto n = A.rows();
   if (n == 0) return true;
   const double normA = std::max(A.norm(), std::numeric_limits<double>::min());
+  // The PBH rank is invariant under scaling the input; scaling B to ‖A‖ makes the relative rank
+  // test invariant too (a badly scaled actuator is not an uncontrollable one).
+  const double normB = B.norm();
   Matrix AB(n, n + B.cols());
-  AB << A, B;
+  AB << A, (normB > 0.0 ? normA / normB : 1.0) * B;
   const double normAB = AB.norm();
   Eigen::EigenSolver<Matrix> es(A, false);
   const ComplexVector lambda = es.eigenvalues();
@@ -96,7 +99,9 @@ bool has_imaginary_axis_zero(const Eigen::Ref<const Matrix>& A, const Eigen::Ref
   const Vector& s = svd.singularValues();
   const Matrix Dpinv = V * s.cwiseInverse().asDiagonal() * U.leftCols(m).transpose();
   const Matrix Ahat = A - B * Dpinv * C;
-  const Matrix Cperp = U.rightCols(p - m).transpose() * C;
+  Matrix Cperp = U.rightCols(p - m).transpose() * C;
+  // Scaled to ‖Â‖ so that the relative rank test does not depend on the output's units.
+  if (const double nc = Cperp.norm(); nc > 0.0) Cperp *= std::max(Ahat.norm(), 1e-300) / nc;
   Matrix stacked(n + Cperp.rows(), n);
   stacked << Ahat, Cperp;
   const double scale = std::max(stacked.norm(), std::numeric_limits<double>::min());
@@ -116,7 +121,7 @@ bool has_imaginary_axis_zero(const Eigen::Ref<const Matrix>& A, const Eigen::Ref
   return false;
 }
 
-AssumptionReport check_hinf_assumptions(const GeneralizedPlant& P) {
+AssumptionReport check_rank_assumptions(const GeneralizedPlant& P) {
   AssumptionReport r;
   auto fail = [&r](HinfAssumption a, std::string msg) {
     r.failed = a;
@@ -134,6 +139,17 @@ AssumptionReport check_hinf_assumptions(const GeneralizedPlant& P) {
                                               std::to_string(ny) + " (D21 is " +
                                               std::to_string(ny) + "x" + std::to_string(P.nw()) +
                                               ")");
+  return r;
+}
+
+AssumptionReport check_hinf_assumptions(const GeneralizedPlant& P) {
+  AssumptionReport r = check_rank_assumptions(P);
+  if (!r.ok()) return r;
+  auto fail = [&r](HinfAssumption a, std::string msg) {
+    r.failed = a;
+    r.message = "H-infinity assumption violated: " + std::string(to_string(a)) + ": " + msg;
+    return r;
+  };
   Complex mode;
   if (!is_stabilizable(P.A(), P.B2(), &mode))
     return fail(HinfAssumption::kStabilizable,

@@ -60,4 +60,7 @@ bool has_imaginary_axis_zero(const Eigen::Ref<const Matrix>& A, const Eigen::Ref
 /// that fails.
 AssumptionReport check_hinf_assumptions(const GeneralizedPlant& P);
 
+/// (A2) alone: rank D12 = ncon and rank D21 = nmeas (what the normalisation needs).
+AssumptionReport check_rank_assumptions(const GeneralizedPlant& P);
+
 }  // namespace maglev::synthesis

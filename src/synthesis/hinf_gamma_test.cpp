@@ -53,6 +53,11 @@ bool is_psd(const SymmetricFactor& f, double noise) {
   return f.lambda_min >= -(kPsdRelative * std::max(f.lambda_max, 0.0) + noise);
 }
 
+double reciprocal_extreme(const SymmetricFactor& f, bool psd) {
+  const double l = psd ? f.lambda_max : f.lambda_min;
+  return l != 0.0 ? 1.0 / l : std::numeric_limits<double>::quiet_NaN();
+}
+
 // The size a Riccati solution has when its data are not cancelling: ‖Q0‖ over the rate scale of
 // the equation, Q0 = C1ᵀC1 (X) or B1B1ᵀ (Y) before the R⁻¹ terms are subtracted. When those terms
 // cancel Q0 (X or Y is then zero), the computed solution is rounding of this size; X(γ) only
@@ -78,6 +83,20 @@ std::string_view to_string(GammaFailure f) {
     case GammaFailure::kCoupling: return "rho(XY) >= gamma^2";
   }
   return "unknown";
+}
+
+double indicator(const GammaTest& t, GammaFailure failure) {
+  switch (failure) {
+    case GammaFailure::kXHamiltonian: return t.x_axis;
+    case GammaFailure::kXIndefinite: return t.x_psd;
+    case GammaFailure::kYHamiltonian: return t.y_axis;
+    case GammaFailure::kYIndefinite: return t.y_psd;
+    case GammaFailure::kCoupling:
+      return std::isfinite(t.coupling) && t.coupling > 0.0
+                 ? -std::log(t.coupling)
+                 : std::numeric_limits<double>::quiet_NaN();
+    default: return std::numeric_limits<double>::quiet_NaN();
+  }
 }
 
 double parrott_bound(const GeneralizedPlant& P) {
@@ -122,10 +141,13 @@ GammaTest test_gamma(const GeneralizedPlant& P, double gamma) {
   const Matrix Qx = C1.transpose() * C1 - (C1.transpose() * D1r) * RiDC;
   HamiltonianSolution xs = stabilizing_riccati(Ax, 0.5 * (Gx + Gx.transpose()),
                                                0.5 * (Qx + Qx.transpose()));
+  t.x_axis = xs.signed_axis_measure;
   if (!xs.ok) return fail(GammaFailure::kXHamiltonian, xs.why);
   const SymmetricFactor fx = symmetric_factor(xs.X);
   const Matrix C1tC1 = C1.transpose() * C1;
-  if (!is_psd(fx, std::max(xs.noise_floor, kPsdRelative * natural_scale(C1tC1, Ax, Gx))))
+  const bool x_psd = is_psd(fx, std::max(xs.noise_floor, kPsdRelative * natural_scale(C1tC1, Ax, Gx)));
+  t.x_psd = reciprocal_extreme(fx, x_psd);
+  if (!x_psd)
     return fail(GammaFailure::kXIndefinite, "lambda_min(X) = " + number(fx.lambda_min) +
                                                 ", lambda_max(X) = " + number(fx.lambda_max));
 
@@ -142,10 +164,13 @@ GammaTest test_gamma(const GeneralizedPlant& P, double gamma) {
   const Matrix Qy = B1 * B1.transpose() - (B1 * Dc1.transpose()) * RtiDB;
   HamiltonianSolution ys = stabilizing_riccati(Ay, 0.5 * (Gy + Gy.transpose()),
                                                0.5 * (Qy + Qy.transpose()));
+  t.y_axis = ys.signed_axis_measure;
   if (!ys.ok) return fail(GammaFailure::kYHamiltonian, ys.why);
   const SymmetricFactor fy = symmetric_factor(ys.X);
   const Matrix B1B1t = B1 * B1.transpose();
-  if (!is_psd(fy, std::max(ys.noise_floor, kPsdRelative * natural_scale(B1B1t, Ay, Gy))))
+  const bool y_psd = is_psd(fy, std::max(ys.noise_floor, kPsdRelative * natural_scale(B1B1t, Ay, Gy)));
+  t.y_psd = reciprocal_extreme(fy, y_psd);
+  if (!y_psd)
     return fail(GammaFailure::kYIndefinite, "lambda_min(Y) = " + number(fy.lambda_min) +
                                                 ", lambda_max(Y) = " + number(fy.lambda_max));
 
@@ -163,8 +188,13 @@ GammaTest test_gamma(const GeneralizedPlant& P, double gamma) {
     rho = std::max(rho, 0.0);
   }
   t.coupling = rho / g2;
-  t.F = -(RiDC + RiBt * t.X);
-  t.L = -(RtiDB + RtiC * t.Y).transpose();
+  t.X1 = std::move(xs.U1);
+  t.X2 = std::move(xs.U2);
+  t.TX = std::move(xs.T);
+  t.Y1 = std::move(ys.U1);
+  t.Y2 = std::move(ys.U2);
+  t.Ft = -(RiDC * t.X1 + RiBt * t.X2);
+  t.Lt = -(RtiDB * t.Y1 + RtiC * t.Y2).transpose();
   if (!(t.coupling < 1.0))
     return fail(GammaFailure::kCoupling, "rho(XY)/gamma^2 = " + number(t.coupling));
   return t;
@@ -184,18 +214,17 @@ lti::StateSpace central_controller(const GeneralizedPlant& P, const GammaTest& t
     M.diagonal().array() += g2;
     Dk -= D1121 * D1111.transpose() * M.partialPivLu().solve(D1112);
   }
-  const Matrix F12 = t.F.middleRows(nw - ny, ny);
-  const Matrix F2 = t.F.bottomRows(nu);
-  const Matrix L12 = t.L.middleCols(nz - nu, nu);
-  const Matrix L2 = t.L.rightCols(ny);
-  // Z = (I − γ⁻²YX)⁻¹ applied by solving (I − γ⁻²YX) W = (·).
-  Matrix IYX = -(t.Y * t.X) / g2;
-  IYX.diagonal().array() += 1.0;
-  Eigen::PartialPivLU<Matrix> Zlu(IYX);
-  const Matrix C2F = P.C2() + F12;
-  const Matrix Bk = Zlu.solve(-L2 + (P.B2() + L12) * Dk);
-  const Matrix Ck = F2 - Dk * C2F;
-  const Matrix Ak = P.A() + P.system().B() * t.F - Bk * C2F;
+  const Matrix F12 = t.Ft.middleRows(nw - ny, ny);
+  const Matrix F2 = t.Ft.bottomRows(nu);
+  const Matrix L12 = t.Lt.middleCols(nz - nu, nu);
+  const Matrix L2 = t.Lt.rightCols(ny);
+  Matrix E = t.Y1.transpose() * t.X1 - (t.Y2.transpose() * t.X2) / g2;
+  Eigen::PartialPivLU<Matrix> Elu(E);
+  const Matrix M = -L2 + (t.Y1.transpose() * P.B2() + L12) * Dk;
+  const Matrix Nm = P.C2() * t.X1 + F12;
+  const Matrix Bk = Elu.solve(M);
+  const Matrix Ak = t.TX - Bk * Nm;
+  const Matrix Ck = F2 - Dk * Nm;
   return lti::StateSpace(Ak, Bk, Ck, Dk, 0.0);
 }
 

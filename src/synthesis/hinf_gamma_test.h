@@ -41,12 +41,27 @@ struct GammaTest {
   GammaFailure failure = GammaFailure::kNone;
   std::string message;
   Matrix X, Y;  ///< when (b)/(c) passed
-  Matrix F;     ///< −R⁻¹(D1•ᵀC1 + BᵀX), (nw + nu)×n
-  Matrix L;     ///< −(B1D•1ᵀ + YCᵀ)R̃⁻¹, n×(nz + ny)
+  /// X = X2 X1⁻¹ with H∞ [X1; X2] = [X1; X2] TX (stable Schur block), Y = Y2 Y1⁻¹.
+  Matrix X1, X2, TX, Y1, Y2;
+  Matrix Ft;  ///< F·X1 = −R⁻¹(D1•ᵀC1 X1 + BᵀX2), (nw + nu)×n
+  Matrix Lt;  ///< Y1ᵀ·L = −(Y1ᵀB1D•1ᵀ + Y2ᵀCᵀ)R̃⁻¹, n×(nz + ny)
   /// ρ(XY)/γ² when X and Y exist (the coupling margin, < 1 when feasible), else NaN.
   double coupling = std::numeric_limits<double>::quiet_NaN();
+  /// Smooth signed indicators of (b) and (c), positive where the condition holds, for the
+  /// secant steps of the γ-iteration (NaN where not computed):
+  ///   *_axis: signed distance² of the Hamiltonian's spectrum to the axis (hinf_riccati.h);
+  ///   *_psd: 1/λ_max(X) when X ⪰ 0, 1/λ_min(X) < 0 otherwise — X loses definiteness by an
+  ///   eigenvalue passing through infinity, so its reciprocal crosses zero linearly.
+  double x_axis = std::numeric_limits<double>::quiet_NaN();
+  double x_psd = std::numeric_limits<double>::quiet_NaN();
+  double y_axis = std::numeric_limits<double>::quiet_NaN();
+  double y_psd = std::numeric_limits<double>::quiet_NaN();
   bool feasible() const { return failure == GammaFailure::kNone; }
 };
+
+/// The indicator of `failure`'s condition at `t`, signed positive where it holds (coupling:
+/// −log(ρ(XY)/γ²)); NaN when `t` did not get that far or for kParrott/kNone.
+double indicator(const GammaTest& t, GammaFailure failure);
 
 /// max(σ̄[D1111 D1112], σ̄[D1111ᵀ D1121ᵀ]) for a normalised plant: no γ at or below it is
 /// feasible. Zhou, Doyle & Glover (1996) Theorem 17.1 (the Parrott condition).
@@ -62,6 +77,13 @@ GammaTest test_gamma(const GeneralizedPlant& normalized, double gamma);
 ///   B̂1 = −Z L2 + Z (B2 + L12) D̂11,  Ĉ1 = F2 − D̂11 (C2 + F12),
 ///   Â = A + B F − B̂1 (C2 + F12),
 ///   K = [Â B̂1; Ĉ1 D̂11]   (u = K y).
+/// Evaluated without X or Y (Safonov, Limebeer & Chiang 1989, §4, the idea of the descriptor
+/// formulas): in the controller coordinates x̂ = X1 η, with E = Y1ᵀX1 − γ⁻²Y2ᵀX2 (so that
+/// Z = X1 E⁻¹ Y1ᵀ), A X1 + B F X1 = X1 TX (the Hamiltonian's invariance) and
+/// M = −L̃2 + (Y1ᵀB2 + L̃12) D̂11, N = C2 X1 + F̃12:
+///   Ak = TX − E⁻¹ M N,  Bk = E⁻¹ M,  Ck = F̃2 − D̂11 N,  Dk = D̂11.
+/// X1 becomes singular as γ approaches a γ where X blows up; E stays regular until
+/// ρ(XY) = γ², so the controller keeps its accuracy next to the optimum.
 lti::StateSpace central_controller(const GeneralizedPlant& normalized, const GammaTest& test);
 
 }  // namespace maglev::synthesis

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <vector>
 
 #include "mateq/hamiltonian_riccati.h"
 #include "mateq/schur.h"
@@ -37,7 +38,7 @@ HamiltonianSolution stabilizing_riccati(const Matrix& A, const Matrix& G, const 
   HamiltonianSolution r;
   if (n == 0) {
     r.ok = true;
-    r.X = Matrix(0, 0);
+    r.X = r.U1 = r.U2 = r.T = Matrix(0, 0);
     r.axis_distance = std::numeric_limits<double>::infinity();
     return r;
   }
@@ -71,7 +72,22 @@ HamiltonianSolution stabilizing_riccati(const Matrix& A, const Matrix& G, const 
   for (Eigen::Index j = 0; j < s.eigenvalues.size(); ++j)
     margin = std::min(margin, std::abs(s.eigenvalues(j).real()) / hnorm);
   r.axis_distance = margin;
+  r.signed_axis_measure = margin * margin;
   if (margin <= kAxisTolerance) {
+    std::vector<double> on_axis;
+    for (Eigen::Index j = 0; j < s.eigenvalues.size(); ++j)
+      if (std::abs(s.eigenvalues(j).real()) / hnorm <= kAxisTolerance &&
+          s.eigenvalues(j).imag() >= 0.0)
+        on_axis.push_back(s.eigenvalues(j).imag() / hnorm);
+    std::sort(on_axis.begin(), on_axis.end());
+    double gap = std::numeric_limits<double>::infinity();
+    for (std::size_t k = 1; k < on_axis.size(); ++k)
+      gap = std::min(gap, on_axis[k] - on_axis[k - 1]);
+    // A single axis eigenvalue in the upper half (a pair ±jω split at the origin) counts with
+    // its distance to its mirror image.
+    if (!on_axis.empty()) gap = std::min(gap, 2.0 * on_axis.front());
+    r.signed_axis_measure = std::isfinite(gap) ? -0.25 * gap * gap
+                                               : std::numeric_limits<double>::quiet_NaN();
     r.why = "eigenvalue on the imaginary axis (relative distance " + format(margin) + ")";
     return r;
   }
@@ -101,6 +117,9 @@ HamiltonianSolution stabilizing_riccati(const Matrix& A, const Matrix& G, const 
   }
   r.ok = true;
   r.X = (0.5 / scale) * (X + X.transpose());
+  r.U1 = U11;
+  r.U2 = U21 / scale;
+  r.T = s.T.topLeftCorner(n, n);
   r.noise_floor = kBasisNoise * static_cast<double>(n) / (rcond * scale);
   return r;
 }

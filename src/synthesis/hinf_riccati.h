@@ -21,8 +21,17 @@ struct HamiltonianSolution {
   bool ok = false;
   std::string why;  ///< when not ok: which check failed
   Matrix X;
+  /// The stable subspace itself, [U1; U2] with X = U2 U1⁻¹ (of the unscaled H), and the Schur
+  /// block T with H [U1; U2] = [U1; U2] T: the controller is built from these without forming
+  /// U1⁻¹, which is what keeps it accurate as X blows up near the optimum.
+  Matrix U1, U2, T;
   /// min |Re λ(H)| / ‖H‖ (of the scaled H): how far the spectrum stays from the imaginary axis.
   double axis_distance = std::numeric_limits<double>::quiet_NaN();
+  /// A signed, smooth measure of the distance to the axis for the γ-iteration's secant step:
+  /// +axis_distance² when no eigenvalue is on the axis, −(half the smallest gap between axis
+  /// eigenvalues, relative to ‖H‖)² when some are. Two eigenvalues that meet on the axis at γ*
+  /// move as ±√(c(γ − γ*)), so this is linear in γ across γ* with one slope.
+  double signed_axis_measure = std::numeric_limits<double>::quiet_NaN();
   /// Absolute accuracy floor of X: what rounding in the orthonormal Schur basis amounts to in X's
   /// units (entries of X below it are noise; used by the X ⪰ 0 test).
   double noise_floor = 0.0;

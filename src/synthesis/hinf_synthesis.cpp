@@ -36,23 +36,20 @@ std::string number(double x) {
   return os.str();
 }
 
-// The search state: the largest γ known infeasible (lo) and the smallest known feasible (hi),
-// with φ = log ρ(XY)/γ² at each end for the secant step (NaN where X or Y does not exist), the
-// Illinois weights that keep regula falsi superlinear, and the feasible tests displaced from hi
-// (ascending from the top of the stack), to resume from when a certificate fails.
+// The search state: the largest γ known infeasible (lo), with the condition it failed, and the
+// smallest known feasible (hi). The secant step uses the smooth indicator of lo's failing
+// condition (hinf_gamma_test.h `indicator`) at both ends, with Illinois weights that keep regula
+// falsi superlinear; the feasible tests displaced from hi (ascending from the top of the stack)
+// are kept to resume from when a certificate fails.
 struct Bracket {
   double lo = 0.0;  // 0: none yet
-  double lo_phi = std::numeric_limits<double>::quiet_NaN();
+  GammaFailure lo_kind = GammaFailure::kParrott;
+  double lo_f = std::numeric_limits<double>::quiet_NaN();
   std::optional<GammaTest> hi;
-  double hi_phi = std::numeric_limits<double>::quiet_NaN();
+  double lo_weight = 1.0, hi_weight = 1.0;
   int lo_kept = 0, hi_kept = 0;  // consecutive steps in which that end did not move
   std::vector<GammaTest> displaced;
 };
-
-double phi_of(const GammaTest& t) {
-  return std::isfinite(t.coupling) && t.coupling > 0.0 ? std::log(t.coupling)
-                                                       : std::numeric_limits<double>::quiet_NaN();
-}
 
 class GammaSearch {
  public:
@@ -70,35 +67,36 @@ class GammaSearch {
   static void record(Bracket& b, GammaTest t) {
     if (t.feasible()) {
       if (b.hi && t.gamma >= b.hi->gamma) return;
-      b.hi_phi = phi_of(t);
       if (b.hi) b.displaced.push_back(std::move(*b.hi));
       b.hi = std::move(t);
       b.hi_kept = 0;
-      // Illinois: an end kept twice in a row has its φ halved, so that the next secant step
-      // lands on its other side.
-      if (++b.lo_kept >= 2) b.lo_phi *= 0.5;
-    } else if (t.gamma > b.lo) {
+      b.hi_weight = 1.0;
+      // Illinois: an end kept twice in a row has its indicator halved, so that the next secant
+      // step lands on its other side.
+      if (++b.lo_kept >= 2) b.lo_weight *= 0.5;
+    } else if (t.gamma >= b.lo) {
       b.lo = t.gamma;
-      b.lo_phi = t.failure == GammaFailure::kCoupling ? phi_of(t)
-                                                      : std::numeric_limits<double>::quiet_NaN();
+      b.lo_kind = t.failure;
+      b.lo_f = indicator(t, t.failure);
       b.lo_kept = 0;
-      if (++b.hi_kept >= 2) b.hi_phi *= 0.5;
+      b.lo_weight = 1.0;
+      if (++b.hi_kept >= 2) b.hi_weight *= 0.5;
     }
   }
 
-  // Next γ inside (lo, hi): a secant step on φ(log γ) when both ends carry φ, else the geometric
-  // midpoint; kept at least `margin` inside either end so that the bracket closes once the
-  // estimate is accurate. `bisect` forces the midpoint (Brent's safeguard: after a step that did
-  // not halve the bracket).
+  // Next γ inside (lo, hi): a secant step in log γ on lo's indicator when both ends carry it
+  // with the right signs, else the geometric midpoint; kept at least `margin` inside either end
+  // so that the bracket closes once the estimate is accurate. `bisect` forces the midpoint
+  // (Brent's safeguard: after a step that did not halve the bracket).
   double next(const Bracket& b, bool bisect) const {
     const double tl = std::log(b.lo), th = std::log(b.hi->gamma);
     const double width = th - tl;
     double tc = 0.5 * (tl + th);
-    double margin = std::min(0.45 * std::log1p(opt_.tol), 0.5 * width);
-    if (!bisect && std::isfinite(b.lo_phi) && std::isfinite(b.hi_phi) && b.lo_phi > 0.0 &&
-        b.hi_phi < 0.0) {
-      tc = tl + width * b.lo_phi / (b.lo_phi - b.hi_phi);
-    }
+    const double margin = std::min(0.45 * std::log1p(opt_.tol), 0.5 * width);
+    const double fl = b.lo_weight * b.lo_f;
+    const double fh = b.hi_weight * indicator(*b.hi, b.lo_kind);
+    if (!bisect && std::isfinite(fl) && std::isfinite(fh) && fl < 0.0 && fh > 0.0)
+      tc = tl + width * (-fl) / (fh - fl);
     return std::exp(std::clamp(tc, tl + margin, th - margin));
   }
 
@@ -136,16 +134,17 @@ HinfResult hinf_synthesis(const GeneralizedPlant& P, const HinfOptions& opt) {
   }
   const GeneralizedPlant& Pc = continuous ? *continuous : P;
 
-  // 2. Assumptions.
-  if (const AssumptionReport a = check_hinf_assumptions(Pc); !a.ok()) {
+  // 2–3. Rank assumptions, normalisation (u, y scaled to unit D12/D21, states balanced), then the
+  // other assumptions on the normalised plant, where the PBH rank tests are scale-free.
+  auto refuse = [&P](const AssumptionReport& a) {
     HinfResult r = fail(Status::kAssumptionViolated,
                         P.is_discrete() ? a.message + " (of the bilinear-mapped plant)" : a.message);
     r.assumption = a.failed;
     return r;
-  }
-
-  // 3. Normalisation.
+  };
+  if (const AssumptionReport a = check_rank_assumptions(Pc); !a.ok()) return refuse(a);
   const NormalizedPlant N = normalize_plant(Pc, opt.balance);
+  if (const AssumptionReport a = check_hinf_assumptions(N.plant); !a.ok()) return refuse(a);
   const double parrott = parrott_bound(N.plant);
 
   // 4. γ-iteration.
@@ -199,7 +198,10 @@ HinfResult hinf_synthesis(const GeneralizedPlant& P, const HinfOptions& opt) {
   // Refinement and certification: a γ whose controller fails the certificate becomes the new
   // lower end and the search resumes above it.
   int certificate_failures = 0;
-  const double tol_log = std::log1p(opt.tol);
+  // The bracket is closed to half the tolerance, leaving the other half for a controller whose
+  // certified closed-loop norm, rather than the γ it was computed at, is the bound returned.
+  const double tol_log = std::log1p(0.5 * opt.tol);
+  std::optional<HinfResult> alternative;  // best bound certified by a controller's own norm
   bool slow_step = false;
   for (;;) {
     while (!degenerate_candidate && b.lo < b.hi->gamma &&
@@ -232,6 +234,29 @@ HinfResult hinf_synthesis(const GeneralizedPlant& P, const HinfOptions& opt) {
         why = "closed-loop norm " + number(cert->hinf_norm) + " above gamma " +
               number(best.gamma);
     }
+    // A stable closed loop whose norm slightly exceeds the γ of its controller (rounding in the
+    // controller next to the optimum) still certifies its own norm as an achievable bound.
+    if (!why.empty() && cert && cert->well_posed && cert->stable &&
+        std::isfinite(cert->hinf_norm_upper) &&
+        (!alternative || cert->hinf_norm_upper < alternative->gamma)) {
+      HinfResult r;
+      r.status = Status::kSolved;
+      r.K = *K;
+      r.gamma = cert->hinf_norm_upper;
+      r.X = unscale_x(N, best.X);
+      r.Y = unscale_y(N, best.Y);
+      r.closed_loop_norm = cert->hinf_norm;
+      r.closed_loop_max_pole_real = cert->max_pole_real;
+      r.closed_loop_stable = true;
+      r.message = "solved: gamma = " + number(r.gamma) +
+                  " (the certified closed-loop norm of the controller designed at gamma = " +
+                  number(best.gamma) + ")";
+      alternative = std::move(r);
+    }
+    if (why.empty() && alternative && alternative->gamma < best.gamma) {
+      alternative->iterations = search.iterations();
+      return *alternative;
+    }
     if (why.empty()) {
       HinfResult r;
       r.status = Status::kSolved;
@@ -259,16 +284,21 @@ HinfResult hinf_synthesis(const GeneralizedPlant& P, const HinfOptions& opt) {
       }
       return r;
     }
-    if (++certificate_failures > kMaxCertificateFailures || b.displaced.empty())
+    if (opt.on_certificate_failure) opt.on_certificate_failure(best.gamma, why);
+    if ((++certificate_failures > kMaxCertificateFailures || b.displaced.empty()) && alternative) {
+      alternative->iterations = search.iterations();
+      return *alternative;
+    }
+    if (certificate_failures > kMaxCertificateFailures || b.displaced.empty())
       return fail(Status::kNumericalFailure,
                   "no certified controller: at gamma = " + number(best.gamma) + ", " + why,
                   search.iterations());
     // Resume above the failed γ.
     degenerate_candidate = false;
     b.lo = best.gamma;
-    b.lo_phi = std::numeric_limits<double>::quiet_NaN();
+    b.lo_kind = GammaFailure::kParrott;  // no indicator: bisect
+    b.lo_f = std::numeric_limits<double>::quiet_NaN();
     b.hi = std::move(b.displaced.back());
-    b.hi_phi = phi_of(*b.hi);
     b.displaced.pop_back();
   }
 }

@@ -44,6 +44,8 @@ struct HinfOptions {
   bool balance = true;
   /// Called after every feasibility test (for tests and diagnostics); may be empty.
   std::function<void(const GammaTest&)> on_test;
+  /// Called when the controller at a γ that passed the test fails the closed-loop certificate.
+  std::function<void(double gamma, const std::string& why)> on_certificate_failure;
 };
 
 struct HinfResult {
