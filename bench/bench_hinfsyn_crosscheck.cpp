@@ -9,6 +9,7 @@
 #include <string>
 
 #include "hinf_bench_plants.h"
+#include "core/errors.h"
 #include "lti/interconnect.h"
 #include "norms/hinf_norm.h"
 #include "slicot_hinf.h"
