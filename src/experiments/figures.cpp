@@ -96,14 +96,13 @@ void rms_figure(const Configuration& cfg, const MatrixResult& m, const std::stri
   f.cols = 3;
   f.width_px = 1800;
   f.height_px = 650;
-  const char* titles[] = {"RMS error, no disturbance (cf. Fig. 5)",
-                          "RMS error, with disturbance (cf. Fig. 9)",
-                          "disturbed / undisturbed RMS (cf. Fig. 10)"};
+  const char* titles[] = {"no disturbance (cf. Fig. 5)", "with disturbance (cf. Fig. 9)",
+                          "disturbed/undisturbed (cf. Fig. 10)"};
   for (int panel = 0; panel < 3; ++panel) {
     Panel p;
     p.title = titles[panel];
     p.xlabel = "ω (rad/s)";
-    p.ylabel = panel < 2 ? "RMS √((e#dx#u#u2#d+e#dy#u#u2#d)/2) (µm)" : "ratio";
+    p.ylabel = panel < 2 ? "RMS error (µm)" : "RMS ratio";
     p.log_x = true;
     p.log_y = panel < 2;
     for (std::size_t k = 0; k < measures.size(); ++k) {

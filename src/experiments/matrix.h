@@ -59,7 +59,7 @@ struct MatrixResult {
   bool stopped = false;          ///< the stop flag ended it: the runs are incomplete
   double wall_s = 0;
   std::int64_t steps = 0;
-  double run_seconds = 0;  ///< sum of the runs' own wall times (CPU-seconds of simulation)
+  double run_seconds = 0;  ///< sum of the runs' thread CPU times (CPU-seconds of simulation)
 };
 
 /// The paper's matrix of `config.experiment`: for each speed, each disturbance case, each

@@ -69,7 +69,7 @@ void draw_panel(plstream& p, const Panel& panel) {
   yr.lo -= pad;
   yr.hi += pad;
   p.adv(0);
-  p.vpor(0.12, 0.95, 0.14, 0.88);
+  p.vpor(0.16, 0.95, 0.15, 0.88);
   p.wind(xr.lo, xr.hi, yr.lo, yr.hi);
   p.col0(9);
   p.width(0.5);
@@ -132,11 +132,8 @@ void render(const Figure& f, const char* device, const std::string& file) {
   set_palette(*p);
   p->init();
   p->ssub(f.cols, f.rows);
-  p->schr(0, f.rows > 2 ? 0.85 : 1.0);
+  p->schr(0, f.rows > 2 || f.cols > 2 ? 0.8 : 1.0);
   for (const Panel& panel : f.panels) draw_panel(*p, panel);
-  if (!f.title.empty()) {
-    p->ssub(1, 1);
-  }
   p.reset();  // plend1: the file is flushed and closed here
 }
 
