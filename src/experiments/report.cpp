@@ -81,6 +81,8 @@ ClaimCheck check_claims(const MatrixResult& r, const Measure& m, int nw, int sp)
     growth = growth && in(g, 0.95, 1.4);
   }
   c.disturbance_growth = growth;
+  c.ratio_falls = ratio(nw - 1, false) < 0.9 * ratio(0, false) &&
+                  (!std::isfinite(ratio(0, true)) || ratio(nw - 1, true) < 0.9 * ratio(0, true));
   return c;
 }
 
@@ -157,15 +159,16 @@ std::string report_markdown(const Configuration& cfg, const MatrixResult& m,
     << "Each MR-H∞ error measure against the four claims (✓ holds, ✗ does not). Tolerances: "
        "ratio ≈1 means 0.8–1.25; ≈0.8 means 0.6–0.95; ≈0.6 means 0.4–0.8; MR-H∞ disturbed / "
        "undisturbed within 0.95–1.4 at every ω.\n\n"
-    << "| measure | RMS grows with ω | ≈1 → ≈0.8 undisturbed | ≈1 → ≈0.6 disturbed | disturbed/undisturbed 1–1.3 | score |\n"
-    << "|---|---|---|---|---|---|\n";
+    << "| measure | RMS grows with ω | ratio to PID falls with ω | ≈1 → ≈0.8 undisturbed | ≈1 → ≈0.6 disturbed | disturbed/undisturbed 1–1.3 | score |\n"
+    << "|---|---|---|---|---|---|---|\n";
   const Measure* best = nullptr;
   int best_score = -1;
   for (const auto& ms : measures) {
     const ClaimCheck c = check_claims(m, ms, nw);
     auto mark = [](bool b) { return b ? "✓" : "✗"; };
-    r << "| " << ms.label << " | " << mark(c.grows_with_omega) << " | " << mark(c.undisturbed_ratio) << " | "
-      << mark(c.disturbed_ratio) << " | " << mark(c.disturbance_growth) << " | " << c.score() << "/4 |\n";
+    r << "| " << ms.label << " | " << mark(c.grows_with_omega) << " | " << mark(c.ratio_falls) << " | "
+      << mark(c.undisturbed_ratio) << " | " << mark(c.disturbed_ratio) << " | " << mark(c.disturbance_growth)
+      << " | " << c.score() << "/5 |\n";
     if (c.score() > best_score) {
       best_score = c.score();
       best = &ms;
@@ -181,7 +184,9 @@ std::string report_markdown(const Configuration& cfg, const MatrixResult& m,
   r << "\nPID's own disturbed/undisturbed ratio within the paper's 1–1.6 (0.95–1.7 allowed) at every ω: "
     << (pid_growth ? "✓" : "✗") << ".\n\n";
   if (best != nullptr)
-    r << "**Best match: " << best->label << "** (" << best_score << " of 4 claims). "
+    r << "**Best match by this count: " << best->label << "** (" << best_score << " of 5). "
+      << "The count is coarse: read the ratio tables above. An error measure can only match the "
+         "paper's shape (ratio ≈1 when slow, below 1 when fast) if its ratio to PID falls with ω. "
       << "Against the commanded circle without pre-shaping, MR-H∞'s error is dominated by the "
          "reference model's own lag |1 − M(jω)|·r (SYSTEM.md), which no feedback removes; the "
          "paper's \"about equal to PID when slow\" can only refer to an error that excludes that "
