@@ -23,20 +23,23 @@ struct Opts {
 };
 
 const bool registered = maglev::app::register_verb(
-    {"reproduce", "Run the paper's experiment matrix on the simulated machine; write report.md, "
-                  "results.json, figures and CSV time series to DIR",
+    {"reproduce",
+     "Run the paper's experiment matrix on the simulated machine; write report.md, "
+     "results.json, figures and CSV time series to DIR",
      [](CLI::App& cmd) {
        auto o = std::make_shared<Opts>();
-       cmd.add_option("--config", o->config, "configuration TOML (default: the shipped defaults, "
-                                             "config/default.toml)");
+       cmd.add_option("--config", o->config,
+                      "configuration TOML (default: the shipped defaults, "
+                      "config/default.toml)");
        cmd.add_option("--out", o->out, "output directory")->required();
-       cmd.add_flag("--sweep", o->sweep, "also the sensitivity sweep over K_a*K_s and the model "
-                                         "deviation ([experiment] sweep_*)");
+       cmd.add_flag("--sweep", o->sweep,
+                    "also the sensitivity sweep over K_a*K_s and the model "
+                    "deviation ([experiment] sweep_*)");
        cmd.add_flag("--quiet", o->quiet, "no progress lines on stderr");
        return [o](maglev::app::Output& out) {
          using namespace maglev::experiments;
-         const Configuration cfg = o->config.empty() ? default_configuration()
-                                                     : read_configuration(o->config);
+         const Configuration cfg =
+             o->config.empty() ? default_configuration() : read_configuration(o->config);
          std::signal(SIGINT, on_signal);
          std::signal(SIGTERM, on_signal);
          ReproduceOptions opt;

@@ -8,7 +8,8 @@
 namespace maglev::experiments {
 
 namespace {
-#define MAGLEV_CONTROLLER_NAMES {"pid", "mrhinf", "mrhinf_preshaped", "mrhinf_synth"}
+#define MAGLEV_CONTROLLER_NAMES \
+  { "pid", "mrhinf", "mrhinf_preshaped", "mrhinf_synth" }
 
 ExperimentConfig read_experiment(const toml::table* t, const std::string& where) {
   ExperimentConfig c;
@@ -76,7 +77,8 @@ Configuration configuration_from_toml(const toml::table& root, const std::string
   if (const toml::table* t = sim::section_table(root, "controller", source))
     manipulator::from_toml(*t, source, c.controller);
   c.sim = sim::read_sim_config(sim::section_table(root, "sim", source), source);
-  c.disturbance = sim::read_disturbance_config(sim::section_table(root, "disturbance", source), source);
+  c.disturbance =
+      sim::read_disturbance_config(sim::section_table(root, "disturbance", source), source);
   c.experiment = read_experiment(sim::section_table(root, "experiment", source), source);
   c.simulate = read_simulate(sim::section_table(root, "simulate", source), source);
   // Exactly one sample of computation delay in the loop (realtime/delay_line.h): the simulator

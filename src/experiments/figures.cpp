@@ -73,9 +73,10 @@ void error_time_figure(const Configuration& cfg, const MatrixResult& m, bool dis
       if (const auto* o = find_run(m, "pid", w, dist))
         p.series.push_back(error_series(*o, col, "PID vs circle", 1, LineStyle::kSolid));
       if (const auto* o = find_run(m, "mrhinf_preshaped", w, dist))
-        p.series.push_back(error_series(*o, col, "MR-H∞ eq.16, pre-shaped, vs circle", 3, LineStyle::kSolid));
+        p.series.push_back(
+            error_series(*o, col, "MR-H∞ eq.16, pre-shaped, vs circle", 3, LineStyle::kSolid));
       if (const auto* o = find_run(m, "mrhinf", w, dist))
-        p.series.push_back(error_series(*o, mcol, "MR-H∞ eq.16 vs q#dm#u", 2, LineStyle::kSolid));
+        p.series.push_back(error_series(*o, mcol, "MR-H∞ eq.16 vs q_m", 2, LineStyle::kSolid));
       p.legend = (w == 0 && axis == 0);
       f.panels.push_back(std::move(p));
     }
@@ -129,7 +130,8 @@ void rms_figure(const Configuration& cfg, const MatrixResult& m, const std::stri
 }
 
 /// |G|, ∠G of a list of frequency functions.
-void bode_figure(const std::string& title, const std::vector<std::pair<std::string, std::function<cplx(double)>>>& fns,
+void bode_figure(const std::string& title,
+                 const std::vector<std::pair<std::string, std::function<cplx(double)>>>& fns,
                  const std::string& stem, double wmin, double wmax, const std::string& ylabel) {
   Figure f;
   f.rows = 2;
@@ -213,7 +215,8 @@ void sweep_figure(const Configuration& cfg, const MatrixResult& s, const std::st
         sr.style = dist ? LineStyle::kDashed : LineStyle::kSolid;
         sr.markers = true;
         for (int w = 0; w < nw; ++w) {
-          const double r = measure_rms(s, best, w, dist, point) / measure_rms(s, pid, w, dist, point);
+          const double r =
+              measure_rms(s, best, w, dist, point) / measure_rms(s, pid, w, dist, point);
           if (std::isfinite(r)) {
             sr.x.push_back(e.omega_over_pi[static_cast<std::size_t>(w)] * std::numbers::pi);
             sr.y.push_back(r);
@@ -231,7 +234,8 @@ void sweep_figure(const Configuration& cfg, const MatrixResult& s, const std::st
 }  // namespace
 
 std::vector<std::string> draw_reproduction_figures(const Configuration& cfg, const MatrixResult& m,
-                                                   const MatrixResult* sweep, const std::string& dir,
+                                                   const MatrixResult* sweep,
+                                                   const std::string& dir,
                                                    const std::atomic<bool>* stop) {
   std::vector<std::string> files;
   auto stopped = [&] { return stop != nullptr && stop->load(); };
@@ -257,20 +261,27 @@ std::vector<std::string> draw_reproduction_figures(const Configuration& cfg, con
   const auto& axis = cfg.model.axes[rt::kX];
   const double wn = cfg.controller.reference_model.omega_n[rt::kX];
   const double zeta = cfg.controller.reference_model.zeta[rt::kX];
-  const manipulator::HinfPart pub = manipulator::published_hinf_part(cfg.model, cfg.controller, rt::kX);
-  const manipulator::HinfPart syn = manipulator::synthesised_hinf_part(cfg.model, cfg.controller, rt::kX);
+  const manipulator::HinfPart pub =
+      manipulator::published_hinf_part(cfg.model, cfg.controller, rt::kX);
+  const manipulator::HinfPart syn =
+      manipulator::synthesised_hinf_part(cfg.model, cfg.controller, rt::kX);
   if (!stopped()) {
     bode_figure("H∞ controllers of x: K(jω), u#dh#u = K (q#dp#u − q#dm#u)",
-                {{"eq. 16 (published)", ss_response(pub.k)}, {"synthesised from eq. 15 weights", ss_response(syn.k)}},
+                {{"eq. 16 (published)", ss_response(pub.k)},
+                 {"synthesised from eq. 15 weights", ss_response(syn.k)}},
                 dir + "/bode_controllers", 0.1, 1e6, "|K| (dB)");
     add("bode_controllers");
   }
   if (!stopped()) {
     const auto& W = cfg.controller.weights;
-    auto w1 = [W](double w) { return W.w1_gain * (cplx(0, w) + W.w1_zero) / (cplx(0, w) + W.w1_pole); };
-    auto w2 = [W](double w) { return W.w2_gain * (cplx(0, w) + W.w2_zero) / (cplx(0, w) + W.w2_pole); };
-    bode_figure("weights of eq. 15: W#d1#u on the error, W#d2#u on the control", {{"W#d1#u(jω)", w1}, {"W#d2#u(jω)", w2}},
-                dir + "/weights", 1e-3, 1e6, "|W| (dB)");
+    auto w1 = [W](double w) {
+      return W.w1_gain * (cplx(0, w) + W.w1_zero) / (cplx(0, w) + W.w1_pole);
+    };
+    auto w2 = [W](double w) {
+      return W.w2_gain * (cplx(0, w) + W.w2_zero) / (cplx(0, w) + W.w2_pole);
+    };
+    bode_figure("weights of eq. 15: W#d1#u on the error, W#d2#u on the control",
+                {{"W#d1#u(jω)", w1}, {"W#d2#u(jω)", w2}}, dir + "/weights", 1e-3, 1e6, "|W| (dB)");
     add("weights");
   }
   if (!stopped()) {
@@ -281,10 +292,15 @@ std::vector<std::string> draw_reproduction_figures(const Configuration& cfg, con
     const double g = axis.gain();
     auto Lpid = [pid, g, axis](double w) {
       const cplx s(0, w);
-      return manipulator::poly_eval(pid.num, s) / manipulator::poly_eval(pid.den, s) * g / (s * s + axis.c_m * s + axis.k_m);
+      return manipulator::poly_eval(pid.num, s) / manipulator::poly_eval(pid.den, s) * g /
+             (s * s + axis.c_m * s + axis.k_m);
     };
-    auto S = [](std::function<cplx(double)> L) { return [L](double w) { return 1.0 / (1.0 + L(w)); }; };
-    auto T = [](std::function<cplx(double)> L) { return [L](double w) { return L(w) / (1.0 + L(w)); }; };
+    auto S = [](std::function<cplx(double)> L) {
+      return [L](double w) { return 1.0 / (1.0 + L(w)); };
+    };
+    auto T = [](std::function<cplx(double)> L) {
+      return [L](double w) { return L(w) / (1.0 + L(w)); };
+    };
     bode_figure("sensitivities of x: S = 1/(1+L) (solid), T = L/(1+L) (dashed)",
                 {{"S, MR-H∞ error loop (eq. 9) with eq. 16", S(Lp)},
                  {"S, error loop with synthesised K", S(Ls)},

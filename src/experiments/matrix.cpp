@@ -50,7 +50,8 @@ std::vector<RunCase> sweep_matrix(const ExperimentConfig& e) {
 }
 
 std::uint64_t scenario_seed(std::uint64_t master, const RunCase& r) {
-  const std::uint64_t index = static_cast<std::uint64_t>(r.omega_index) * 2 + (r.disturbance ? 1 : 0) +
+  const std::uint64_t index = static_cast<std::uint64_t>(r.omega_index) * 2 +
+                              (r.disturbance ? 1 : 0) +
                               1000 * static_cast<std::uint64_t>(r.sweep_point + 1);
   return sim::derive_seed(master, index);
 }

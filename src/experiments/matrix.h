@@ -23,9 +23,9 @@ struct RunController {
   std::unique_ptr<sim::ModelTrajectorySource> model;  ///< null: no model trajectory
 };
 /// Builds a controller by factory name for a model and controller configuration.
-using ControllerFactory = std::function<RunController(
-    const std::string& name, const manipulator::ManipulatorModel& model,
-    const manipulator::ControllerConfig& config)>;
+using ControllerFactory =
+    std::function<RunController(const std::string& name, const manipulator::ManipulatorModel& model,
+                                const manipulator::ControllerConfig& config)>;
 
 /// manipulator::make_controller behind the ControllerFactory signature (q_m from
 /// ManipulatorController::model_trajectory() for the mrhinf variants).
@@ -48,8 +48,8 @@ struct RunCase {
 struct RunOutcome {
   RunCase run;
   std::uint64_t seed = 0;
-  double duration_s = 0;      ///< simulated
-  double measured_from_s = 0; ///< start of the statistics window
+  double duration_s = 0;       ///< simulated
+  double measured_from_s = 0;  ///< start of the statistics window
   bool has_model = false;
   sim::RunResult result;
 };

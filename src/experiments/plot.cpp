@@ -2,13 +2,13 @@
 
 #include <plplot/plstream.h>
 
+#include <unistd.h>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <limits>
 #include <memory>
-#include <unistd.h>
 
 #include "core/errors.h"
 
@@ -50,7 +50,7 @@ struct Range {
 double tx(double v, bool log) { return log ? std::log10(v) : v; }
 bool usable(double v, bool log) { return std::isfinite(v) && (!log || v > 0); }
 
-void draw_panel(plstream& p, const Panel& panel) {
+void draw_panel(plstream& p, const Panel& panel, double chr) {
   Range xr, yr;
   for (const auto& s : panel.series)
     for (std::size_t i = 0; i < std::min(s.x.size(), s.y.size()); ++i)
@@ -99,8 +99,10 @@ void draw_panel(plstream& p, const Panel& panel) {
     std::vector<PLINT> opt(static_cast<std::size_t>(n)), colors(static_cast<std::size_t>(n)),
         styles(static_cast<std::size_t>(n)), sym_colors(static_cast<std::size_t>(n)),
         sym_numbers(static_cast<std::size_t>(n));
-    std::vector<PLFLT> widths(static_cast<std::size_t>(n), 1.6), sym_scales(static_cast<std::size_t>(n), 1.0);
-    std::vector<const char*> text(static_cast<std::size_t>(n)), symbols(static_cast<std::size_t>(n));
+    std::vector<PLFLT> widths(static_cast<std::size_t>(n), 1.6),
+        sym_scales(static_cast<std::size_t>(n), 1.0);
+    std::vector<const char*> text(static_cast<std::size_t>(n)),
+        symbols(static_cast<std::size_t>(n));
     for (PLINT i = 0; i < n; ++i) {
       const auto k = static_cast<std::size_t>(i);
       const Series& s = panel.series[k];
@@ -114,12 +116,12 @@ void draw_panel(plstream& p, const Panel& panel) {
     }
     PLFLT w = 0, h = 0;
     p.schr(0, 0.7);
-    p.legend(&w, &h, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX, PL_POSITION_TOP | PL_POSITION_LEFT |
-             PL_POSITION_INSIDE, 0.01, 0.01, 0.08, 0, 1, 1, 0, 0, n, opt.data(), 0.8, 0.9, 1.6, 0.0,
-             colors.data(), text.data(), nullptr, nullptr, nullptr, nullptr, colors.data(),
-             styles.data(), widths.data(), sym_colors.data(), sym_scales.data(),
-             sym_numbers.data(), symbols.data());
-    p.schr(0, 1.0);
+    p.legend(&w, &h, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX,
+             PL_POSITION_TOP | PL_POSITION_LEFT | PL_POSITION_INSIDE, 0.01, 0.01, 0.08, 0, 1, 1, 0,
+             0, n, opt.data(), 0.8, 0.9, 1.6, 0.0, colors.data(), text.data(), nullptr, nullptr,
+             nullptr, nullptr, colors.data(), styles.data(), widths.data(), sym_colors.data(),
+             sym_scales.data(), sym_numbers.data(), symbols.data());
+    p.schr(0, chr);
   }
 }
 
@@ -132,8 +134,9 @@ void render(const Figure& f, const char* device, const std::string& file) {
   set_palette(*p);
   p->init();
   p->ssub(f.cols, f.rows);
-  p->schr(0, f.rows > 2 || f.cols > 2 ? 0.8 : 1.0);
-  for (const Panel& panel : f.panels) draw_panel(*p, panel);
+  const double chr = f.rows > 2 || f.cols > 2 ? 0.8 : 1.0;
+  p->schr(0, chr);
+  for (const Panel& panel : f.panels) draw_panel(*p, panel, chr);
   p.reset();  // plend1: the file is flushed and closed here
 }
 

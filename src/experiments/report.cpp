@@ -42,7 +42,8 @@ std::vector<Measure> mrhinf_measures(const ExperimentConfig& e) {
     m.push_back({"mrhinf", false, "eq. 16 vs circle"});
     m.push_back({"mrhinf", true, "eq. 16 vs q_m"});
   }
-  if (has(e, "mrhinf_preshaped")) m.push_back({"mrhinf_preshaped", false, "eq. 16 pre-shaped vs circle"});
+  if (has(e, "mrhinf_preshaped"))
+    m.push_back({"mrhinf_preshaped", false, "eq. 16 pre-shaped vs circle"});
   if (has(e, "mrhinf_synth")) {
     m.push_back({"mrhinf_synth", false, "synthesised vs circle"});
     m.push_back({"mrhinf_synth", true, "synthesised vs q_m"});
@@ -64,7 +65,9 @@ double measure_rms(const MatrixResult& r, const Measure& m, int w, bool d, int s
 ClaimCheck check_claims(const MatrixResult& r, const Measure& m, int nw, int sp) {
   ClaimCheck c;
   const Measure pid{"pid", false, ""};
-  auto ratio = [&](int w, bool d) { return measure_rms(r, m, w, d, sp) / measure_rms(r, pid, w, d, sp); };
+  auto ratio = [&](int w, bool d) {
+    return measure_rms(r, m, w, d, sp) / measure_rms(r, pid, w, d, sp);
+  };
   bool grows = nw > 1;
   for (bool d : {false, true})
     for (int w = 1; w < nw; ++w) {
@@ -103,12 +106,16 @@ std::string report_markdown(const Configuration& cfg, const MatrixResult& m,
 
   r << "## What was run\n\n"
     << "Circles of radius " << e.radius_m * 1e3 << " mm in x–y at ω = ";
-  for (int w = 0; w < nw; ++w) r << (w ? ", " : "") << omega_text(e.omega_over_pi[static_cast<std::size_t>(w)]);
+  for (int w = 0; w < nw; ++w)
+    r << (w ? ", " : "") << omega_text(e.omega_over_pi[static_cast<std::size_t>(w)]);
   r << " rad/s (PAPER section 4), the levitation axes z, ψ, φ regulated at 0, for the controllers "
-    << "`pid` (Table 1), `mrhinf` (MRC eq. 8 + published eq. 16), `mrhinf_preshaped` (the same with "
+    << "`pid` (Table 1), `mrhinf` (MRC eq. 8 + published eq. 16), `mrhinf_preshaped` (the same "
+       "with "
        "the reference pre-shaped, r = p + (2ζ/ωn)ṗ + p̈/ωn²) and `mrhinf_synth` (MRC + our H∞ "
        "synthesis from eq. 15's weights), each "
-    << (e.disturbance == "both" ? "without and with" : e.disturbance == "on" ? "with" : "without")
+    << (e.disturbance == "both" ? "without and with"
+        : e.disturbance == "on" ? "with"
+                                : "without")
     << " the string disturbance. Sample rate " << cfg.controller.sample_rate_hz
     << " Hz. The radius is blended in over " << e.ramp_s << " s; the first " << e.transient_s
     << " s are the start-up transient and are left out; errors are then measured over " << e.periods
@@ -124,7 +131,8 @@ std::string report_markdown(const Configuration& cfg, const MatrixResult& m,
        "undisturbed RMS is 1–1.3 for MR-H∞ and 1–1.6 for PID.\n\n";
   for (bool d : {false, true}) {
     if ((d && e.disturbance == "off") || (!d && e.disturbance == "on")) continue;
-    r << "### MR-H∞ / PID RMS, " << (d ? "with" : "without") << " disturbance\n\n| ω (rad/s) | paper | PID RMS (µm) |";
+    r << "### MR-H∞ / PID RMS, " << (d ? "with" : "without")
+      << " disturbance\n\n| ω (rad/s) | paper | PID RMS (µm) |";
     for (const auto& ms : measures) r << " " << ms.label << " |";
     r << "\n|---|---|---|";
     for (std::size_t k = 0; k < measures.size(); ++k) r << "---|";
@@ -132,7 +140,8 @@ std::string report_markdown(const Configuration& cfg, const MatrixResult& m,
     for (int w = 0; w < nw; ++w) {
       const std::string paper = w == 0 ? "≈1" : w == nw - 1 ? (d ? "≈0.6" : "≈0.8") : "between";
       const double p = measure_rms(m, pid, w, d);
-      r << "| " << omega_text(e.omega_over_pi[static_cast<std::size_t>(w)]) << " | " << paper << " | " << fmt(p * 1e6) << " |";
+      r << "| " << omega_text(e.omega_over_pi[static_cast<std::size_t>(w)]) << " | " << paper
+        << " | " << fmt(p * 1e6) << " |";
       for (const auto& ms : measures) r << " " << fmt(measure_rms(m, ms, w, d) / p, 2) << " |";
       r << "\n";
     }
@@ -159,16 +168,17 @@ std::string report_markdown(const Configuration& cfg, const MatrixResult& m,
     << "Each MR-H∞ error measure against the four claims (✓ holds, ✗ does not). Tolerances: "
        "ratio ≈1 means 0.8–1.25; ≈0.8 means 0.6–0.95; ≈0.6 means 0.4–0.8; MR-H∞ disturbed / "
        "undisturbed within 0.95–1.4 at every ω.\n\n"
-    << "| measure | RMS grows with ω | ratio to PID falls with ω | ≈1 → ≈0.8 undisturbed | ≈1 → ≈0.6 disturbed | disturbed/undisturbed 1–1.3 | score |\n"
+    << "| measure | RMS grows with ω | ratio to PID falls with ω | ≈1 → ≈0.8 undisturbed | ≈1 → "
+       "≈0.6 disturbed | disturbed/undisturbed 1–1.3 | score |\n"
     << "|---|---|---|---|---|---|---|\n";
   const Measure* best = nullptr;
   int best_score = -1;
   for (const auto& ms : measures) {
     const ClaimCheck c = check_claims(m, ms, nw);
     auto mark = [](bool b) { return b ? "✓" : "✗"; };
-    r << "| " << ms.label << " | " << mark(c.grows_with_omega) << " | " << mark(c.ratio_falls) << " | "
-      << mark(c.undisturbed_ratio) << " | " << mark(c.disturbed_ratio) << " | " << mark(c.disturbance_growth)
-      << " | " << c.score() << "/5 |\n";
+    r << "| " << ms.label << " | " << mark(c.grows_with_omega) << " | " << mark(c.ratio_falls)
+      << " | " << mark(c.undisturbed_ratio) << " | " << mark(c.disturbed_ratio) << " | "
+      << mark(c.disturbance_growth) << " | " << c.score() << "/5 |\n";
     if (c.score() > best_score) {
       best_score = c.score();
       best = &ms;
@@ -181,7 +191,8 @@ std::string report_markdown(const Configuration& cfg, const MatrixResult& m,
     const double g = measure_rms(m, pid, w, true) / measure_rms(m, pid, w, false);
     pid_growth = pid_growth && std::isfinite(g) && g >= 0.95 && g <= 1.7;
   }
-  r << "\nPID's own disturbed/undisturbed ratio within the paper's 1–1.6 (0.95–1.7 allowed) at every ω: "
+  r << "\nPID's own disturbed/undisturbed ratio within the paper's 1–1.6 (0.95–1.7 allowed) at "
+       "every ω: "
     << (pid_growth ? "✓" : "✗") << ".\n\n";
   if (best != nullptr)
     r << "**Best match by this count: " << best->label << "** (" << best_score << " of 5). "
@@ -193,13 +204,14 @@ std::string report_markdown(const Configuration& cfg, const MatrixResult& m,
          "lag: the error against q_m, or the circle error with a pre-shaped reference.\n\n";
 
   // --- RMS tables ---
-  r << "## RMS and maximum errors (µm)\n\n| controller | ω | disturbance | RMS e_x | RMS e_y | max |e_x| | max |e_y| | RMS e_x vs q_m | RMS e_y vs q_m | tripped |\n"
+  r << "## RMS and maximum errors (µm)\n\n| controller | ω | disturbance | RMS e_x | RMS e_y | max "
+       "|e_x| | max |e_y| | RMS e_x vs q_m | RMS e_y vs q_m | tripped |\n"
     << "|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& o : m.runs) {
     const auto& s = o.result.vs_path;
-    r << "| " << o.run.controller << " | " << omega_text(o.run.omega_rad_s / std::numbers::pi) << " | "
-      << (o.run.disturbance ? "on" : "off") << " | " << fmt(s.rms_x * 1e6) << " | " << fmt(s.rms_y * 1e6) << " | "
-      << fmt(s.max_x * 1e6) << " | " << fmt(s.max_y * 1e6) << " | "
+    r << "| " << o.run.controller << " | " << omega_text(o.run.omega_rad_s / std::numbers::pi)
+      << " | " << (o.run.disturbance ? "on" : "off") << " | " << fmt(s.rms_x * 1e6) << " | "
+      << fmt(s.rms_y * 1e6) << " | " << fmt(s.max_x * 1e6) << " | " << fmt(s.max_y * 1e6) << " | "
       << (o.has_model ? fmt(o.result.vs_model.rms_x * 1e6) : "—") << " | "
       << (o.has_model ? fmt(o.result.vs_model.rms_y * 1e6) : "—") << " | "
       << (o.result.tripped ? "**yes**" : "no") << " |\n";
@@ -209,32 +221,38 @@ std::string report_markdown(const Configuration& cfg, const MatrixResult& m,
   // --- Sweep ---
   if (sweep != nullptr) {
     r << "## Sensitivity: K_a·K_s and the true plant's deviation\n\n"
-      << "The same matrix (controllers " ;
-    for (std::size_t k = 0; k < e.sweep_controllers.size(); ++k) r << (k ? ", " : "") << "`" << e.sweep_controllers[k] << "`";
+      << "The same matrix (controllers ";
+    for (std::size_t k = 0; k < e.sweep_controllers.size(); ++k)
+      r << (k ? ", " : "") << "`" << e.sweep_controllers[k] << "`";
     r << ") at K_a·K_s on x, y ∈ {";
     for (std::size_t k = 0; k < e.sweep_ka_ks.size(); ++k) r << (k ? ", " : "") << e.sweep_ka_ks[k];
     r << "} (inside the admissible ≈[342, 1869] of SYSTEM.md; K_s kept, K_a changed; the "
          "controllers are redesigned for each value, as a designer who knows K_a·K_s would) × "
          "deviation d ∈ {";
-    for (std::size_t k = 0; k < e.sweep_model_error.size(); ++k) r << (k ? ", " : "") << 100 * e.sweep_model_error[k] << " %";
-    r << "} (true stiffness and damping (1 + d)× the model's, force gain (1 − d)×). Ratio MR-H∞ / PID of "
+    for (std::size_t k = 0; k < e.sweep_model_error.size(); ++k)
+      r << (k ? ", " : "") << 100 * e.sweep_model_error[k] << " %";
+    r << "} (true stiffness and damping (1 + d)× the model's, force gain (1 − d)×). Ratio MR-H∞ / "
+         "PID of "
          "the RMS at the slowest and fastest ω; a ✓ in the last column when the measure meets both "
          "ratio claims there.\n\n";
     std::vector<Measure> sm;
     for (const auto& ms : mrhinf_measures(ExperimentConfig{e.sweep_controllers})) sm.push_back(ms);
-    r << "| K_a·K_s | deviation | measure | undisturbed slow | undisturbed fast | disturbed slow | disturbed fast | claims |\n"
+    r << "| K_a·K_s | deviation | measure | undisturbed slow | undisturbed fast | disturbed slow | "
+         "disturbed fast | claims |\n"
       << "|---|---|---|---|---|---|---|---|\n";
     int point = 0;
     for (double g : e.sweep_ka_ks)
       for (double d : e.sweep_model_error) {
         for (const auto& ms : sm) {
           auto ratio = [&](int w, bool dist) {
-            return measure_rms(*sweep, ms, w, dist, point) / measure_rms(*sweep, pid, w, dist, point);
+            return measure_rms(*sweep, ms, w, dist, point) /
+                   measure_rms(*sweep, pid, w, dist, point);
           };
           const ClaimCheck c = check_claims(*sweep, ms, nw, point);
-          r << "| " << g << " | " << 100 * d << " % | " << ms.label << " | " << fmt(ratio(0, false), 2) << " | "
-            << fmt(ratio(nw - 1, false), 2) << " | " << fmt(ratio(0, true), 2) << " | " << fmt(ratio(nw - 1, true), 2)
-            << " | " << (c.undisturbed_ratio && c.disturbed_ratio ? "✓" : "✗") << " |\n";
+          r << "| " << g << " | " << 100 * d << " % | " << ms.label << " | "
+            << fmt(ratio(0, false), 2) << " | " << fmt(ratio(nw - 1, false), 2) << " | "
+            << fmt(ratio(0, true), 2) << " | " << fmt(ratio(nw - 1, true), 2) << " | "
+            << (c.undisturbed_ratio && c.disturbed_ratio ? "✓" : "✗") << " |\n";
         }
         ++point;
       }
@@ -245,49 +263,77 @@ std::string report_markdown(const Configuration& cfg, const MatrixResult& m,
   const auto& s = cfg.sim;
   const auto& dcfg = cfg.disturbance;
   r << "## Modelling assumptions (every one; values from `config_used.toml`)\n\n"
-    << "**Design model** (PAPER eq. 1–3, `[model]`): per axis q̈ + a1 q̇ + a0 q = b·i with C_M, K_M, K_F as "
+    << "**Design model** (PAPER eq. 1–3, `[model]`): per axis q̈ + a1 q̇ + a0 q = b·i with C_M, K_M, "
+       "K_F as "
        "printed; C_M's lost φ entry taken as ψ's (see docs/manipulator.md); K_a, K_s per axis:";
   for (int i = 0; i < rt::kAxes; ++i) {
     const auto& a = cfg.model.axes[static_cast<std::size_t>(i)];
-    r << (i ? ";" : "") << " " << manipulator::axis_name(i) << " K_a = " << a.k_a << " A/V, K_s = " << a.k_s
-      << (i < 3 ? " V/m" : " V/rad") << " (K_a·K_s = " << a.ka_ks() << ")";
+    r << (i ? ";" : "") << " " << manipulator::axis_name(i) << " K_a = " << a.k_a
+      << " A/V, K_s = " << a.k_s << (i < 3 ? " V/m" : " V/rad") << " (K_a·K_s = " << a.ka_ks()
+      << ")";
   }
-  r << ".\n\n**Controllers** (`[controller]`): sample rate " << cfg.controller.sample_rate_hz << " Hz, discretisation "
-    << manipulator::to_string(cfg.controller.discretisation) << ", reference model ωn = "
-    << cfg.controller.reference_model.omega_n[0] << " rad/s, ζ = " << cfg.controller.reference_model.zeta[0]
-    << ", velocity estimator " << manipulator::to_string(cfg.controller.estimator.kind)
-    << ", output limit ±" << cfg.controller.output_limit_v
+  r << ".\n\n**Controllers** (`[controller]`): sample rate " << cfg.controller.sample_rate_hz
+    << " Hz, discretisation " << manipulator::to_string(cfg.controller.discretisation)
+    << ", reference model ωn = " << cfg.controller.reference_model.omega_n[0]
+    << " rad/s, ζ = " << cfg.controller.reference_model.zeta[0] << ", velocity estimator "
+    << manipulator::to_string(cfg.controller.estimator.kind) << ", output limit ±"
+    << cfg.controller.output_limit_v
     << " V, H∞ sign u_h = K(q_p − q_m) (attenuating, SYSTEM.md).\n\n"
     << "**The true plant** (`[sim]`), what the design model leaves out:\n\n"
     << "| what | value | reasoning |\n|---|---|---|\n"
-    << "| stiffness error ε_K | " << s.stiffness_error << " | K_true = (1+ε_K)·K_M: identified from step responses (PAPER), ±10 % is the typical identification error; +10 % with −10 % force gain is SYSTEM.md's \"10 % model error\" check |\n"
-    << "| damping error ε_C | " << s.damping_error << " | C_true = (1+ε_C)·C_M; small damping values are the least certain |\n"
+    << "| stiffness error ε_K | " << s.stiffness_error
+    << " | K_true = (1+ε_K)·K_M: identified from step responses (PAPER), ±10 % is the typical "
+       "identification error; +10 % with −10 % force gain is SYSTEM.md's \"10 % model error\" "
+       "check |\n"
+    << "| damping error ε_C | " << s.damping_error
+    << " | C_true = (1+ε_C)·C_M; small damping values are the least certain |\n"
     << "| force-gain error ε_B | " << s.force_gain_error << " | B_true = (1+ε_B)·K_F |\n"
-    << "| cross-coupling | " << s.cross_coupling << " | each current adds this fraction of the receiving axis's force gain to the five other axes (16 actuator pairs mapped to 6 axes; the paper assumes decoupled axes) |\n"
-    << "| amplifier bandwidth | " << s.amplifier_bandwidth_hz << " Hz | first-order current lag, 1–5 kHz typical for maglev stages (SYSTEM.md) |\n"
+    << "| cross-coupling | " << s.cross_coupling
+    << " | each current adds this fraction of the receiving axis's force gain to the five other "
+       "axes (16 actuator pairs mapped to 6 axes; the paper assumes decoupled axes) |\n"
+    << "| amplifier bandwidth | " << s.amplifier_bandwidth_hz
+    << " Hz | first-order current lag, 1–5 kHz typical for maglev stages (SYSTEM.md) |\n"
     << "| command saturation | ±" << s.command_limit_v << " V | DAC / amplifier input range |\n"
-    << "| gap dependence | g0 = " << s.gap_nominal_m * 1e3 << " mm, n = " << s.gap_force_exponent << ", lever " << s.lever_arm_m * 1e3 << " mm | force per ampere ∝ gap^−n for each pair of a push-pull couple: gain ½[(1−δ/g0)^−n + (1+δ/g0)^−n], +1.1 % at 0.3 mm |\n"
-    << "| sensor noise | σ = " << s.sensor_noise_m * 1e6 << " µm, " << s.sensor_noise_rad * 1e6 << " µrad | white PSD noise per sample, SYSTEM.md's 0.05–0.5 µm |\n"
-    << "| ADC | " << s.adc_bits << " bit over ±" << s.adc_full_scale_v << " V | " << 2 * s.adc_full_scale_v / std::ldexp(1.0, s.adc_bits) / cfg.model.axes[0].k_s * 1e9 << " nm per count on x |\n"
-    << "| computation delay | " << s.computation_delay_samples << " sample(s) in the simulator + " << cfg.controller.internal_delay_samples << " in the controller | exactly one in total, zero-order hold on the output |\n"
-    << "| integration | exact zoh of the linear part; " << s.substeps << " sub-steps for the nonlinear terms | < 1 nm against 32 sub-steps (tested) |\n"
+    << "| gap dependence | g0 = " << s.gap_nominal_m * 1e3 << " mm, n = " << s.gap_force_exponent
+    << ", lever " << s.lever_arm_m * 1e3
+    << " mm | force per ampere ∝ gap^−n for each pair of a push-pull couple: gain ½[(1−δ/g0)^−n + "
+       "(1+δ/g0)^−n], +1.1 % at 0.3 mm |\n"
+    << "| sensor noise | σ = " << s.sensor_noise_m * 1e6 << " µm, " << s.sensor_noise_rad * 1e6
+    << " µrad | white PSD noise per sample, SYSTEM.md's 0.05–0.5 µm |\n"
+    << "| ADC | " << s.adc_bits << " bit over ±" << s.adc_full_scale_v << " V | "
+    << 2 * s.adc_full_scale_v / std::ldexp(1.0, s.adc_bits) / cfg.model.axes[0].k_s * 1e9
+    << " nm per count on x |\n"
+    << "| computation delay | " << s.computation_delay_samples << " sample(s) in the simulator + "
+    << cfg.controller.internal_delay_samples
+    << " in the controller | exactly one in total, zero-order hold on the output |\n"
+    << "| integration | exact zoh of the linear part; " << s.substeps
+    << " sub-steps for the nonlinear terms | < 1 nm against 32 sub-steps (tested) |\n"
     << "| seed | " << s.seed << " | every run's stream derived from it and its scenario |\n\n"
-    << "**The disturbance** (`[disturbance]`, PAPER Fig. 6): " << dcfg.strings << " elastic strings from anchors "
-    << dcfg.anchor_height_m * 1e3 << " mm above the ring plane at radius " << dcfg.anchor_radius_m * 1e3
-    << " mm to a ring of radius " << dcfg.ring_radius_m * 1e3 << " mm on the manipulator; each pulls along its "
-       "direction with k(L − L0) + c·L̇ when stretched and nothing when slack (it never pushes); k = "
+    << "**The disturbance** (`[disturbance]`, PAPER Fig. 6): " << dcfg.strings
+    << " elastic strings from anchors " << dcfg.anchor_height_m * 1e3
+    << " mm above the ring plane at radius " << dcfg.anchor_radius_m * 1e3
+    << " mm to a ring of radius " << dcfg.ring_radius_m * 1e3
+    << " mm on the manipulator; each pulls along its "
+       "direction with k(L − L0) + c·L̇ when stretched and nothing when slack (it never pushes); k "
+       "= "
     << dcfg.stiffness_n_per_m << " N/m, c = " << dcfg.damping_ns_per_m << " N·s/m, stretch at rest "
-    << dcfg.pretension_m * 1e3 << " mm (so the 0.3 mm circle slackens the strings in turn: the forces are "
-       "periodic but strongly non-sinusoidal); irregularity: stiffness varies by ±" << 100 * dcfg.stiffness_variation
-    << " % (correlation " << dcfg.stiffness_correlation_s << " s) and rest length by " << dcfg.rest_length_variation_m * 1e6
-    << " µm (correlation " << dcfg.rest_length_correlation_s << " s), seeded Ornstein–Uhlenbeck processes; mass "
-    << dcfg.mass_kg << " kg, inertia " << dcfg.inertia_kgm2 << " kg·m² turn forces into eq. 1's accelerations. "
+    << dcfg.pretension_m * 1e3
+    << " mm (so the 0.3 mm circle slackens the strings in turn: the forces are "
+       "periodic but strongly non-sinusoidal); irregularity: stiffness varies by ±"
+    << 100 * dcfg.stiffness_variation << " % (correlation " << dcfg.stiffness_correlation_s
+    << " s) and rest length by " << dcfg.rest_length_variation_m * 1e6 << " µm (correlation "
+    << dcfg.rest_length_correlation_s << " s), seeded Ornstein–Uhlenbeck processes; mass "
+    << dcfg.mass_kg << " kg, inertia " << dcfg.inertia_kgm2
+    << " kg·m² turn forces into eq. 1's accelerations. "
        "The paper gives no numbers for its strings: these are a rubber-band-like choice that makes "
-       "the disturbance visible (a few percent of the control force), not fitted to the paper's ratios.\n\n";
+       "the disturbance visible (a few percent of the control force), not fitted to the paper's "
+       "ratios.\n\n";
 
   // --- Discussion ---
   r << "## Discussion: what matches and what does not\n\n";
-  auto ratio_of = [&](const Measure& ms, int w, bool d) { return measure_rms(m, ms, w, d) / measure_rms(m, pid, w, d); };
+  auto ratio_of = [&](const Measure& ms, int w, bool d) {
+    return measure_rms(m, ms, w, d) / measure_rms(m, pid, w, d);
+  };
   bool grows_pid = true;
   for (bool d : {false, true})
     for (int w = 1; w < nw; ++w) {
@@ -296,51 +342,74 @@ std::string report_markdown(const Configuration& cfg, const MatrixResult& m,
     }
   r << "- **RMS grows with ω** for PID: " << (grows_pid ? "yes" : "no") << ".";
   for (const auto& ms : measures)
-    r << " " << ms.label << ": " << (check_claims(m, ms, nw).grows_with_omega ? "yes" : "no") << ".";
+    r << " " << ms.label << ": " << (check_claims(m, ms, nw).grows_with_omega ? "yes" : "no")
+      << ".";
   r << "\n";
   for (const auto& ms : measures) {
     r << "- **" << ms.label << "** / PID: " << fmt(ratio_of(ms, 0, false), 2) << " → "
       << fmt(ratio_of(ms, nw - 1, false), 2) << " without disturbance (paper ≈1 → ≈0.8)";
-    if (both) r << ", " << fmt(ratio_of(ms, 0, true), 2) << " → " << fmt(ratio_of(ms, nw - 1, true), 2) << " with it (paper ≈1 → ≈0.6)";
+    if (both)
+      r << ", " << fmt(ratio_of(ms, 0, true), 2) << " → " << fmt(ratio_of(ms, nw - 1, true), 2)
+        << " with it (paper ≈1 → ≈0.6)";
     r << ".\n";
   }
-  r << "- Why the slow end differs from the fast end: eq. 16 has no integrator, so MR-H∞ leaves a floor set by "
-       "the model error at low speed, while PID's integral removes slow errors; at high speed PID's error "
-       "grows as |S(jω)|·r while MR-H∞'s model following does not depend on a high loop gain. Which way "
-       "the balance tips at each ω depends on the size of the model error and on K_a·K_s: see the sweep "
+  r << "- Why the slow end differs from the fast end: eq. 16 has no integrator, so MR-H∞ leaves a "
+       "floor set by "
+       "the model error at low speed, while PID's integral removes slow errors; at high speed "
+       "PID's error "
+       "grows as |S(jω)|·r while MR-H∞'s model following does not depend on a high loop gain. "
+       "Which way "
+       "the balance tips at each ω depends on the size of the model error and on K_a·K_s: see the "
+       "sweep "
        "(`--sweep`) before reading one number as the paper's.\n"
-    << "- The disturbance here is a position- and velocity-dependent force locked to the circle (strings "
-       "slacken in turn once per revolution) plus a slow random part. Feedback with more gain at the circle "
-       "frequency rejects it better; the paper's larger benefit for MR-H∞ under disturbance is reproduced "
+    << "- The disturbance here is a position- and velocity-dependent force locked to the circle "
+       "(strings "
+       "slacken in turn once per revolution) plus a slow random part. Feedback with more gain at "
+       "the circle "
+       "frequency rejects it better; the paper's larger benefit for MR-H∞ under disturbance is "
+       "reproduced "
        "only if the tables above say so, and we make no claim beyond them.\n"
-    << "- What we cannot reproduce: the paper's plots are missing, its strings, K_a·K_s, sample rate and "
-       "velocity estimator are not given, and eq. 16 is rounded to two digits. Every such choice is a named "
+    << "- What we cannot reproduce: the paper's plots are missing, its strings, K_a·K_s, sample "
+       "rate and "
+       "velocity estimator are not given, and eq. 16 is rounded to two digits. Every such choice "
+       "is a named "
        "parameter above; the numbers move with them (sweep).\n\n";
 
   // --- Figures ---
   if (!figures.empty()) {
     r << "## Figures\n\n"
-      << "- `errors_time_undisturbed` / `errors_time_disturbed` — like the paper's Fig. 3/4 and 7/8: e_x, e_y "
-         "against time at each ω after the transient, PID and MR-H∞ (pre-shaped, against the circle) and "
-         "MR-H∞ eq. 16 against q_m. Time series decimated to ≤ 2500 points per curve for plotting.\n"
-      << "- `rms_vs_omega` — like Fig. 5, 9, 10: RMS against ω without and with disturbance, and their ratio.\n"
+      << "- `errors_time_undisturbed` / `errors_time_disturbed` — like the paper's Fig. 3/4 and "
+         "7/8: e_x, e_y "
+         "against time at each ω after the transient, PID and MR-H∞ (pre-shaped, against the "
+         "circle) and "
+         "MR-H∞ eq. 16 against q_m. Time series decimated to ≤ 2500 points per curve for "
+         "plotting.\n"
+      << "- `rms_vs_omega` — like Fig. 5, 9, 10: RMS against ω without and with disturbance, and "
+         "their ratio.\n"
       << "- `bode_controllers` — eq. 16 against the synthesised H∞ controller (x axis).\n"
       << "- `weights` — W_1, W_2 of eq. 15.\n"
-      << "- `sensitivities` — S and T of the MR-H∞ error loop (eq. 9) and S of the PID loop (x axis, continuous).\n";
-    if (sweep != nullptr) r << "- `sweep_ratios` — MR-H∞/PID RMS ratio against ω across K_a·K_s and the model deviation.\n";
+      << "- `sensitivities` — S and T of the MR-H∞ error loop (eq. 9) and S of the PID loop (x "
+         "axis, continuous).\n";
+    if (sweep != nullptr)
+      r << "- `sweep_ratios` — MR-H∞/PID RMS ratio against ω across K_a·K_s and the model "
+           "deviation.\n";
     r << "\n";
     for (const auto& f : figures)
-      if (f.size() > 4 && f.substr(f.size() - 4) == ".png") r << "![" << f << "](figures/" << f << ")\n\n";
+      if (f.size() > 4 && f.substr(f.size() - 4) == ".png")
+        r << "![" << f << "](figures/" << f << ")\n\n";
   }
 
   // --- Timing ---
   r << "## Timing (this machine; varies with load, the numbers above do not)\n\n"
-    << "- " << m.runs.size() + (sweep ? sweep->runs.size() : 0) << " runs, " << timing.steps << " controller steps on "
-    << timing.workers << " worker threads: simulation " << fmt(timing.simulation_wall_s, 2) << " s wall, "
-    << fmt(timing.steps_per_s_per_core / 1e6, 2) << " M controller-steps per second per core (sensor, controller "
+    << "- " << m.runs.size() + (sweep ? sweep->runs.size() : 0) << " runs, " << timing.steps
+    << " controller steps on " << timing.workers << " worker threads: simulation "
+    << fmt(timing.simulation_wall_s, 2) << " s wall, " << fmt(timing.steps_per_s_per_core / 1e6, 2)
+    << " M controller-steps per second per core (sensor, controller "
        "step, actuator, plant and disturbance included).\n"
-    << "- Whole reproduction up to this report (runs, CSV, figures): " << fmt(timing.wall_s, 2) << " s wall.\n"
-    << "- CSV time series: one row every " << e.record_every << " samples (" << cfg.controller.sample_rate_hz / e.record_every
+    << "- Whole reproduction up to this report (runs, CSV, figures): " << fmt(timing.wall_s, 2)
+    << " s wall.\n"
+    << "- CSV time series: one row every " << e.record_every << " samples ("
+    << cfg.controller.sample_rate_hz / e.record_every
     << " Hz), columns in SI units (s, m, rad, V, N).\n";
   return r.str();
 }

@@ -34,13 +34,14 @@ double measure_rms(const MatrixResult& r, const Measure& m, int w, bool d, int s
 
 /// How well a measure matches the paper's four claims (the report's verdict table).
 struct ClaimCheck {
-  bool grows_with_omega = false;       ///< RMS increases with ω (both disturbance cases)
-  bool undisturbed_ratio = false;      ///< ratio to PID ≈1 slow (0.8–1.25), ≈0.8 fast (0.6–0.95)
-  bool disturbed_ratio = false;        ///< ≈1 slow (0.8–1.25), ≈0.6 fast (0.4–0.8)
-  bool disturbance_growth = false;     ///< disturbed/undisturbed within 0.95–1.4 at every ω
-  bool ratio_falls = false;            ///< ratio to PID falls from slowest to fastest ω (both cases)
+  bool grows_with_omega = false;   ///< RMS increases with ω (both disturbance cases)
+  bool undisturbed_ratio = false;  ///< ratio to PID ≈1 slow (0.8–1.25), ≈0.8 fast (0.6–0.95)
+  bool disturbed_ratio = false;    ///< ≈1 slow (0.8–1.25), ≈0.6 fast (0.4–0.8)
+  bool disturbance_growth = false;  ///< disturbed/undisturbed within 0.95–1.4 at every ω
+  bool ratio_falls = false;         ///< ratio to PID falls from slowest to fastest ω (both cases)
   int score() const {
-    return grows_with_omega + undisturbed_ratio + disturbed_ratio + disturbance_growth + ratio_falls;
+    return grows_with_omega + undisturbed_ratio + disturbed_ratio + disturbance_growth +
+           ratio_falls;
   }
 };
 ClaimCheck check_claims(const MatrixResult& r, const Measure& m, int n_omega, int sweep_point = -1);

@@ -139,11 +139,13 @@ ReproduceSummary reproduce(const Configuration& config, const std::string& out_d
     std::fprintf(log, "\n");
     std::fflush(log);
   };
-  if (log) std::fprintf(log, "reproduce: %d runs on %d workers\n", total, config.experiment.workers);
+  if (log)
+    std::fprintf(log, "reproduce: %d runs on %d workers\n", total, config.experiment.workers);
   MatrixControl control{options.stop, on_done, &steps};
   const MatrixResult matrix = run_matrix(config, cases, options.factory, control);
   MatrixResult sweep;
-  if (!matrix.stopped && options.sweep) sweep = run_matrix(config, sweep_cases, options.factory, control);
+  if (!matrix.stopped && options.sweep)
+    sweep = run_matrix(config, sweep_cases, options.factory, control);
   sum.simulation_wall_s = matrix.wall_s + sweep.wall_s;
   sum.steps = matrix.steps + sweep.steps;
   const double run_s = matrix.run_seconds + sweep.run_seconds;
@@ -196,7 +198,8 @@ ReproduceSummary reproduce(const Configuration& config, const std::string& out_d
                        {"steps_per_s_per_core", timing.steps_per_s_per_core},
                        {"workers", timing.workers}};
   write("results.json", dump_json(results, 1) + "\n");
-  write("report.md", report_markdown(config, matrix, options.sweep ? &sweep : nullptr, figures, timing));
+  write("report.md",
+        report_markdown(config, matrix, options.sweep ? &sweep : nullptr, figures, timing));
   sum.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return sum;
 }
@@ -219,8 +222,8 @@ SimulateSummary simulate(const Configuration& config, const std::string& out_dir
   spec.disturbance = s.disturbance;
   spec.seed = sim::derive_seed(config.sim.seed, 999);
   spec.record_every = s.record_every;
-  const sim::RunResult r = sim::run_closed_loop(*built.controller, machine, spec, built.model.get(),
-                                                {stop, nullptr});
+  const sim::RunResult r =
+      sim::run_closed_loop(*built.controller, machine, spec, built.model.get(), {stop, nullptr});
   SimulateSummary out;
   if (r.stopped) {
     out.stopped = true;

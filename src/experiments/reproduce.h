@@ -24,8 +24,8 @@ struct ReproduceOptions {
 
 struct ReproduceSummary {
   bool stopped = false;
-  double wall_s = 0;              ///< whole call: runs, figures, files
-  double simulation_wall_s = 0;   ///< the runs alone (all workers)
+  double wall_s = 0;             ///< whole call: runs, figures, files
+  double simulation_wall_s = 0;  ///< the runs alone (all workers)
   double steps_per_s_per_core = 0;
   std::int64_t steps = 0;
   int runs = 0;

@@ -14,8 +14,10 @@ namespace {
 namespace fs = std::filesystem;
 
 int run(const std::string& args, std::string* err = nullptr) {
-  const std::string e = fs::temp_directory_path() / ("maglev_cli_err_" + std::to_string(::getpid()));
-  const int rc = std::system((std::string(MAGLEV_BINARY) + " " + args + " >/dev/null 2>" + e).c_str());
+  const std::string e =
+      fs::temp_directory_path() / ("maglev_cli_err_" + std::to_string(::getpid()));
+  const int rc =
+      std::system((std::string(MAGLEV_BINARY) + " " + args + " >/dev/null 2>" + e).c_str());
   if (err) {
     std::ifstream in(e);
     err->assign(std::istreambuf_iterator<char>(in), {});
@@ -40,7 +42,8 @@ TEST(ReproduceCli, BadConfigurationExitsTwoNamingTheKey) {
 }
 
 TEST(SimulateCli, WritesTimeSeriesSummaryAndConfiguration) {
-  const std::string cfg = write_config("sim", "[simulate]\ncontroller = \"pid\"\nduration_s = 0.5\ntransient_s = 0.2\n");
+  const std::string cfg = write_config(
+      "sim", "[simulate]\ncontroller = \"pid\"\nduration_s = 0.5\ntransient_s = 0.2\n");
   const std::string out = fs::temp_directory_path() / ("maglev_sim_" + std::to_string(::getpid()));
   EXPECT_EQ(run("simulate --config " + cfg + " --out " + out), 0);
   EXPECT_TRUE(fs::exists(out + "/timeseries.csv"));

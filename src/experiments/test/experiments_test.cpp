@@ -18,8 +18,10 @@ std::string strip_first_line(const std::string& s) { return s.substr(s.find('\n'
 
 // The shipped config/default.toml states exactly the built-in defaults.
 TEST(Configuration, ShippedDefaultEqualsBuiltInDefaults) {
-  const Configuration shipped = read_configuration(std::string(MAGLEV_SOURCE_DIR) + "/config/default.toml");
-  EXPECT_EQ(strip_first_line(to_toml_text(shipped)), strip_first_line(to_toml_text(default_configuration())));
+  const Configuration shipped =
+      read_configuration(std::string(MAGLEV_SOURCE_DIR) + "/config/default.toml");
+  EXPECT_EQ(strip_first_line(to_toml_text(shipped)),
+            strip_first_line(to_toml_text(default_configuration())));
 }
 
 void expect_refused(const std::string& text, const std::string& key) {
@@ -74,7 +76,8 @@ TEST(Matrix, DeterministicAndIndependentOfWorkers) {
   const MatrixResult b = run_matrix(c, cases, make_manipulator_controller);
   const Json ja = results_json(c, a, nullptr)["runs"], jb = results_json(c, b, nullptr)["runs"];
   EXPECT_EQ(dump_json(ja), dump_json(jb));
-  for (std::size_t i = 0; i < a.runs.size(); ++i) EXPECT_EQ(a.runs[i].result.trace, b.runs[i].result.trace);
+  for (std::size_t i = 0; i < a.runs.size(); ++i)
+    EXPECT_EQ(a.runs[i].result.trace, b.runs[i].result.trace);
   // Common random numbers: both controllers of a scenario share its seed.
   EXPECT_EQ(a.runs[0].seed, a.runs[1].seed);
   EXPECT_NE(a.runs[0].seed, a.runs[2].seed);
@@ -112,8 +115,8 @@ TEST(Matrix, SystemMdSmallIndependentCheck) {
   auto vec = [](const sim::ErrorStats& s) { return std::hypot(s.rms_x, s.rms_y) * 1e6; };
   const double pid_slow = vec(r.runs[0].result.vs_path), pre_slow = vec(r.runs[1].result.vs_path);
   const double pid_fast = vec(r.runs[2].result.vs_path), pre_fast = vec(r.runs[3].result.vs_path);
-  std::printf("SYSTEM.md check: PID %.3f -> %.3f um, MR-Hinf pre-shaped %.3f -> %.3f um\n", pid_slow,
-              pid_fast, pre_slow, pre_fast);
+  std::printf("SYSTEM.md check: PID %.3f -> %.3f um, MR-Hinf pre-shaped %.3f -> %.3f um\n",
+              pid_slow, pid_fast, pre_slow, pre_fast);
   constexpr double kTol = 0.10;
   EXPECT_NEAR(pid_slow / 1.78, 1.0, kTol);
   EXPECT_NEAR(pid_fast / 16.45, 1.0, kTol);
