@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -52,7 +53,8 @@ TEST(Makeweight, GainsAtZeroCrossoverAndInfinity) {
   };
   for (const C c : {C{10, 1, 0.1, 1}, C{1e-3, 10, 10, 1}, C{0.1, 5, 10, 2}, C{100, 0.5, 0.5, 3}}) {
     const StateSpace W = makeweight(c.d, c.w, c.h, c.m);
-    EXPECT_NEAR(at(W, 0.0)(0, 0).real(), c.d, 1e-12 * c.d);
+    // W(0) = h + a(d − h)/a cancels down from max(d, h): absolute rounding ~ε·max(d, h).
+    EXPECT_NEAR(at(W, 0.0)(0, 0).real(), c.d, 1e-12 * std::max(c.d, c.h));
     EXPECT_NEAR(W.D()(0, 0), c.h, 1e-15);
     EXPECT_NEAR(std::abs(at(W, c.w)(0, 0)), c.m, 1e-12 * c.m);
     EXPECT_LT(W.A()(0, 0), 0.0);  // stable
