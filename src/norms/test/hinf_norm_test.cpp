@@ -274,6 +274,72 @@ TEST(HinfNorm, RandomSystemsBoundTheGridAndMatchItsRefinedMaximum) {
   }
 }
 
+TEST(HinfNorm, DiscreteRandomSystemsBoundTheGrid) {
+  // The discrete path (symplectic pencil + QZ) against a dense grid over [0, π/Ts]: the norm
+  // bounds σ̄ on the grid and is within tol of the refined grid maximum. Poles inside |z| ≤ 0.95.
+  std::mt19937_64 g(77);
+  const double Ts = 0.01;
+  for (int trial = 0; trial < 8; ++trial) {
+    const Eigen::Index n = 1 + trial % 6, m = 1 + trial % 2, p = 1 + (trial / 2) % 2;
+    Matrix A = random_matrix(n, n, g);
+    const double rho = Eigen::EigenSolver<Matrix>(A, false).eigenvalues().cwiseAbs().maxCoeff();
+    A *= 0.95 / rho;
+    const StateSpace s(A, random_matrix(n, m, g), random_matrix(p, n, g),
+                       trial % 2 == 0 ? Matrix(random_matrix(p, m, g)) : Matrix(Matrix::Zero(p, m)),
+                       Ts);
+    const auto r = hinf_norm(s);
+    ASSERT_EQ(r.status, Status::kSolved) << r.message;
+    EXPECT_TRUE(r.stable);
+    EXPECT_LE(r.frequency, kPi / Ts * (1 + 1e-15));
+    const auto [gmax, wmax] = refined_grid_max(s, 1e-4 / Ts, kPi / Ts);
+    EXPECT_GE(r.norm * (1 + kRounding), gmax) << "trial " << trial;
+    EXPECT_LE(r.norm, gmax * (1 + kTol)) << "trial " << trial << " grid peak at " << wmax;
+    EXPECT_NEAR(sigma_dense(s, r.frequency), r.norm, kRounding * r.norm) << "trial " << trial;
+  }
+}
+
+TEST(HinfNorm, LightlyDampedChainAgainstModalGrid) {
+  // A 10-mass spring chain with damping ratios ~1e-4…1e-3: the peaks sit at the modal
+  // frequencies, each narrower than any uniform grid; the grid here is refined around every
+  // pole's imaginary part by golden-section search within ±3ζω. The norm must bound all of them
+  // and match the largest within tol.
+  const int k = 10, n = 2 * k;
+  Matrix K = Matrix::Zero(k, k);
+  for (int i = 0; i < k; ++i) {
+    K(i, i) = (i + 1 < k) ? 2.0 : 1.0;
+    if (i + 1 < k) K(i, i + 1) = K(i + 1, i) = -1.0;
+  }
+  K *= 50.0;
+  const Matrix Cd = 2e-5 * K + 1e-4 * Matrix::Identity(k, k);
+  Matrix A = Matrix::Zero(n, n), B = Matrix::Zero(n, 1), C = Matrix::Zero(1, n);
+  A.topRightCorner(k, k).setIdentity();
+  A.bottomLeftCorner(k, k) = -K;
+  A.bottomRightCorner(k, k) = -Cd;
+  B(k, 0) = 1.0;
+  C(0, k - 1) = 1.0;
+  const StateSpace s(A, B, C, Matrix::Zero(1, 1));
+  const auto r = hinf_norm(s);
+  ASSERT_EQ(r.status, Status::kSolved) << r.message;
+  const Eigen::VectorXcd ev = Eigen::EigenSolver<Matrix>(A, false).eigenvalues();
+  double best = sigma_dense(s, 0.0);
+  const double phi = 0.5 * (std::sqrt(5.0) - 1.0);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    if (ev(i).imag() <= 0) continue;
+    const double w0 = ev(i).imag(), half = 3.0 * std::abs(ev(i).real());
+    double a = w0 - half, b = w0 + half;
+    for (int it = 0; it < 200 && b - a > 1e-15 * b; ++it) {
+      const double x1 = b - phi * (b - a), x2 = a + phi * (b - a);
+      if (sigma_dense(s, x1) > sigma_dense(s, x2))
+        b = x2;
+      else
+        a = x1;
+    }
+    best = std::max(best, sigma_dense(s, 0.5 * (a + b)));
+  }
+  EXPECT_GE(r.norm * (1 + kRounding), best);
+  EXPECT_LE(r.norm, best * (1 + kTol));
+}
+
 TEST(HinfNorm, InvariantUnderStateTransformationAndBilinearMap) {
   std::mt19937_64 g(5);
   for (int trial = 0; trial < 6; ++trial) {
