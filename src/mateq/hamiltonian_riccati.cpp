@@ -2,8 +2,10 @@
 
 #include <cmath>
 #include <cstdio>
+#include <utility>
 
 #include "core/checks.h"
+#include "mateq/lu_rcond.h"
 
 namespace maglev::mateq {
 
@@ -50,7 +52,7 @@ void graph_solution(const Eigen::Ref<const Matrix>& basis, Eigen::Index n_select
   const Matrix U11 = basis.topRows(n);
   const Matrix U21 = basis.bottomRows(n);
   Eigen::PartialPivLU<Matrix> lu(U11.transpose());
-  const double rcond = n > 0 ? lu.rcond() : 1.0;
+  const double rcond = detail::rcond_1(lu, detail::norm_1(U11));
   r.cond_u11 = rcond > 0.0 ? 1.0 / rcond : std::numeric_limits<double>::infinity();
   if (!(rcond > options.min_rcond_u11 * static_cast<double>(std::max<Eigen::Index>(n, 1)))) {
     r.status = Status::kNoStabilizingSolution;
@@ -102,19 +104,37 @@ SubspaceSolution riccati_from_pencil(const Eigen::Ref<const Matrix>& L,
   demand(L.rows() % 2 == 0, kWhere, "L must be 2n×2n, got " + shape_string(L.rows(), L.cols()));
   demand_shape(M, L.rows(), L.cols(), kWhere, "M");
   SubspaceSolution r;
-  const OrderedQZ s = ordered_qz(L, M, domain);
+  // Discrete time: QZ on the reciprocal pencil M − μL (μ = 1/λ, the same right deflating
+  // subspaces) selecting |μ| > 1, as SLICOT SB02OD does. QZ tends to deflate the symplectic
+  // pencil's small eigenvalues at the bottom; on the reciprocal pencil they come out on top and
+  // the reordering does a fraction of the swaps (measured: half the total time at 2n = 60).
+  const bool reciprocal = domain == TimeDomain::kDiscrete;
+  OrderedQZ s =
+      reciprocal
+          ? ordered_qz(
+                M, L,
+                [](double ar, double ai, double b) { return std::hypot(ar, ai) > std::abs(b); },
+                /*left_vectors=*/false)
+          : ordered_qz(L, M, stable_pencil_selector(domain), false);
   if (s.status != Status::kSolved) {
     r.status = s.status;
     r.message = s.message;
     return r;
   }
   r.eigenvalues = s.eigenvalues;
+  if (reciprocal) {
+    constexpr double kInf = std::numeric_limits<double>::infinity();
+    for (Eigen::Index j = 0; j < r.eigenvalues.size(); ++j) {
+      const Complex alpha(s.alphar[j], s.alphai[j]);
+      r.eigenvalues[j] = alpha != 0.0 ? Complex(s.beta[j], 0.0) / alpha : Complex(kInf, 0.0);
+    }
+  }
   const double lnorm = L.cwiseAbs().colwise().sum().maxCoeff();
   const double mnorm = M.cwiseAbs().colwise().sum().maxCoeff();
   const double scale = (lnorm > 0.0 && mnorm > 0.0) ? lnorm / mnorm : 1.0;
   r.stability_margin = boundary_margin(s.eigenvalues, domain, scale);
   graph_solution(s.Z.leftCols(s.selected), s.selected, domain, options, r);
-  if (qz != nullptr) *qz = s;
+  if (qz != nullptr) *qz = std::move(s);
   return r;
 }
 
