@@ -103,6 +103,10 @@ AugmentedPlant augw(const StateSpace& G, const std::optional<StateSpace>& W1_in,
   return r;
 }
 
+GeneralizedPlant to_generalized_plant(const AugmentedPlant& plant) {
+  return GeneralizedPlant(plant.P, plant.nmeas, plant.ncon);
+}
+
 StateSpace makeweight(double dcgain, double freq, double hfgain, double mag) {
   constexpr std::string_view where = "makeweight";
   demand(std::isfinite(dcgain) && dcgain > 0.0, where, "dcgain must be a finite number > 0");

@@ -5,6 +5,7 @@
 
 #include "core/types.h"
 #include "lti/state_space.h"
+#include "synthesis/generalized_plant.h"
 
 namespace maglev::synthesis {
 
@@ -44,6 +45,10 @@ struct AugmentedPlant {
 AugmentedPlant augw(const lti::StateSpace& G, const std::optional<lti::StateSpace>& W1,
                     const std::optional<lti::StateSpace>& W2,
                     const std::optional<lti::StateSpace>& W3);
+
+/// The augmented plant as the partitioned plant of H∞ synthesis (w = r, u; z = [z1; z2; z3],
+/// y = e): GeneralizedPlant(plant.P, plant.nmeas, plant.ncon).
+GeneralizedPlant to_generalized_plant(const AugmentedPlant& plant);
 
 /// The first-order weight of MATLAB's `makeweight(dcgain, [freq, mag], hfgain)`
 /// (Robust Control Toolbox reference page): W(0) = dcgain, W(∞) = hfgain, |W(j·freq)| = mag

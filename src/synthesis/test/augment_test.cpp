@@ -15,6 +15,7 @@
 #include "lti/interconnect.h"
 #include "lti/system_json.h"
 #include "lti/transfer_function.h"
+#include "synthesis/hinf_synthesis.h"
 
 namespace maglev::synthesis {
 namespace {
@@ -199,6 +200,28 @@ TEST(Augw, RebuildsSkogestadExample211) {
   // The MIT OCW variant (RobustAndOptimalControl.jl test_hinf_design.jl): W_U = 0.1.
   expect_plant_matches("hinf_mit_ocw_mixsyn_WU0p1", G, W1,
                        StateSpace::gain(Matrix::Constant(1, 1, 0.1)));
+}
+
+TEST(Augw, PartitionAndSynthesisOnSkogestadExample211) {
+  // The partition: D21 = I (y = w − Gu), D12 = [−D1·D_G; D2] = [0; 1] here (G strictly proper),
+  // D11 = [D1; 0]. Then H∞ synthesis on the rebuilt plant reaches the published optimum
+  // γ = 1.365925215 (../shared/cases/hinfsyn/hinf_skogestad_ex2_11_mixsyn/meta.json) to the
+  // synthesis tolerance 1e-4 — the rebuilt plant is the same problem, not only the same P(jω).
+  const StateSpace G = tf({200.0}, {0.025, 1.0025, 10.1, 1.0});
+  const StateSpace W1 = tf({1.0 / 1.5, 10.0}, {1.0, 10.0 * 1e-4});
+  const GeneralizedPlant P =
+      to_generalized_plant(augw(G, W1, StateSpace::gain(Matrix::Ones(1, 1)), std::nullopt));
+  EXPECT_EQ(P.nw(), 1);
+  EXPECT_EQ(P.nu(), 1);
+  EXPECT_EQ(P.nz(), 2);
+  EXPECT_EQ(P.ny(), 1);
+  EXPECT_EQ(P.D21()(0, 0), 1.0);
+  EXPECT_EQ(P.D12()(0, 0), 0.0);
+  EXPECT_EQ(P.D12()(1, 0), 1.0);
+  EXPECT_NEAR(P.D11()(0, 0), 1.0 / 1.5, 1e-15);
+  const HinfResult r = hinf_synthesis(P);
+  ASSERT_TRUE(has_solution(r.status)) << r.message;
+  EXPECT_NEAR(r.gamma, 1.365925215, 2e-4 * 1.365925215);
 }
 
 TEST(Augw, RebuildsTheJuliaManualMixsyn) {
