@@ -204,9 +204,9 @@ TEST(Augw, RebuildsSkogestadExample211) {
 
 TEST(Augw, PartitionAndSynthesisOnSkogestadExample211) {
   // The partition: D21 = I (y = w − Gu), D12 = [−D1·D_G; D2] = [0; 1] here (G strictly proper),
-  // D11 = [D1; 0]. Then H∞ synthesis on the rebuilt plant reaches the published optimum
-  // γ = 1.365925215 (../shared/cases/hinfsyn/hinf_skogestad_ex2_11_mixsyn/meta.json) to the
-  // synthesis tolerance 1e-4 — the rebuilt plant is the same problem, not only the same P(jω).
+  // D11 = [D1; 0]. Then H∞ synthesis on the rebuilt plants reaches the published optima
+  // (meta.json of ../shared/cases/hinfsyn/<case>) to 2e-4, twice the synthesis tolerance 1e-4 —
+  // the rebuilt plants are the same problems, not only the same P(jω).
   const StateSpace G = tf({200.0}, {0.025, 1.0025, 10.1, 1.0});
   const StateSpace W1 = tf({1.0 / 1.5, 10.0}, {1.0, 10.0 * 1e-4});
   const GeneralizedPlant P =
@@ -222,6 +222,18 @@ TEST(Augw, PartitionAndSynthesisOnSkogestadExample211) {
   const HinfResult r = hinf_synthesis(P);
   ASSERT_TRUE(has_solution(r.status)) << r.message;
   EXPECT_NEAR(r.gamma, 1.365925215, 2e-4 * 1.365925215);
+  // The other two rebuilt plants against their published optima (meta.json of each case).
+  const StateSpace Gj = tf({1.0}, {1.0, 0.1, 1.0});
+  const StateSpace wu = makeweight(1e-3, 10, 10);
+  const StateSpace Wu(wu.A(), wu.B(), 0.01 * wu.C(), 0.01 * wu.D());
+  const HinfResult rj =
+      hinf_synthesis(to_generalized_plant(augw(Gj, makeweight(10, 1, 0.1), Wu, std::nullopt)));
+  ASSERT_TRUE(has_solution(rj.status)) << rj.message;
+  EXPECT_NEAR(rj.gamma, 0.312434301, 2e-4 * 0.312434301);
+  const HinfResult rm = hinf_synthesis(to_generalized_plant(
+      augw(G, W1, StateSpace::gain(Matrix::Constant(1, 1, 0.1)), std::nullopt)));
+  ASSERT_TRUE(has_solution(rm.status)) << rm.message;
+  EXPECT_NEAR(rm.gamma, 0.923399336, 2e-4 * 0.923399336);
 }
 
 TEST(Augw, RebuildsTheJuliaManualMixsyn) {
