@@ -60,8 +60,8 @@ struct HinfNormResult {
 ///
 /// Unstable systems: the result is the peak gain on the axis (L∞ norm) with stable = false.
 /// A pole on the axis (|Re λ| ≤ 100·ε·‖A‖, or ||λ| − 1| ≤ 100·ε·‖A‖ in discrete time) gives
-/// norm = +inf at that pole's frequency. Uncontrollable or unobservable poles count as poles:
-/// no minimal realisation is computed.
+/// norm = +inf at that pole's frequency. Uncontrollable or unobservable poles count as poles
+/// (no minimal realisation is computed), except that B = 0 or C = 0 gives G ≡ D.
 ///
 /// InvalidInput when tol is outside (0, 0.1] or max_iterations < 1.
 HinfNormResult hinf_norm(const lti::StateSpace& sys, const HinfNormOptions& options = {});
