@@ -72,11 +72,17 @@ TEST(OctaveC2dTf, Siso2CoefficientsAsOctavePrintsThem) {
   };
   const std::vector<Case> cases = {
       {DiscretizationMethod::kZoh, 0, {0.095162581964040413}, {1, -0.90483741803595963}},
-      {DiscretizationMethod::kFoh, 0, {0.048374180359595731, 0.046788401604444675},
+      {DiscretizationMethod::kFoh,
+       0,
+       {0.048374180359595731, 0.046788401604444675},
        {1, -0.90483741803595963}},
-      {DiscretizationMethod::kTustin, 0, {0.047619047619047616, 0.047619047619047637},
+      {DiscretizationMethod::kTustin,
+       0,
+       {0.047619047619047616, 0.047619047619047637},
        {1, -0.90476190476190466}},
-      {DiscretizationMethod::kTustin, 5, {0.04858711860211555, 0.04858711860211555},
+      {DiscretizationMethod::kTustin,
+       5,
+       {0.04858711860211555, 0.04858711860211555},
        {1, -0.90282576279576898}},
   };
   Matrix A(2, 2), B(2, 1), C(1, 2);
@@ -109,7 +115,8 @@ TEST_P(OctaveFreqresp, Matches) {
   const Vector w = vector_from_json(j["w"], "w");
   std::vector<ComplexMatrix> expected;
   for (std::size_t k = 0; k < j["H_re"].size(); ++k) {
-    const Matrix re = matrix_from_json(j["H_re"][k], "H_re"), im = matrix_from_json(j["H_im"][k], "H_im");
+    const Matrix re = matrix_from_json(j["H_re"][k], "H_re"),
+                 im = matrix_from_json(j["H_im"][k], "H_im");
     ComplexMatrix H(re.rows(), re.cols());
     H.real() = re;
     H.imag() = im;
@@ -145,7 +152,8 @@ TEST_P(OctaveLsim, Matches) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Octave, OctaveLsim, ::testing::Values("mimo20", "siso2", "mimo5_discrete"));
+INSTANTIATE_TEST_SUITE_P(Octave, OctaveLsim,
+                         ::testing::Values("mimo20", "siso2", "mimo5_discrete"));
 
 }  // namespace
 }  // namespace maglev::lti
