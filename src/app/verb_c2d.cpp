@@ -9,6 +9,10 @@
 
 namespace {
 
+// The block exponential of order n + 2m costs ~30 (n + 2m)³ flops: beyond this order the run
+// would take minutes, which INTERFACES.md counts as a hang; such input is refused as too large.
+constexpr long kMaxExponentialOrder = 1500;
+
 struct Options {
   std::string file, ts, method = "zoh", prewarp;
 };
@@ -38,6 +42,9 @@ const bool registered = maglev::app::register_verb(
              throw InvalidInput("--prewarp: applies to --method tustin only, command line");
          }
          const lti::StateSpace sys = lti::read_system_file(o->file);
+         if (sys.nx() + 2 * sys.nu() > kMaxExponentialOrder)
+           throw InvalidInput("system too large for c2d (states + 2*inputs > " +
+                              std::to_string(kMaxExponentialOrder) + "), " + o->file);
          lti::StateSpace d;
          try {
            d = lti::c2d(sys, ts, lti::discretization_method_from_string(o->method), prewarp);

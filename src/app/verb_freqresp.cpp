@@ -1,4 +1,5 @@
 // maglev freqresp SYS.json --w W1,W2,...   (INTERFACES.md)
+#include <algorithm>
 #include <memory>
 
 #include "app/cli_support.h"
@@ -16,6 +17,8 @@ struct Options {
 // a response of more entries than this is not a plausible request (≈ 2 GB of JSON)
 constexpr double kMaxEntries = 5e7;
 constexpr std::size_t kMaxFrequencies = 1000000;
+// Hessenberg reduction ~10 n³ plus ~n²·m per frequency: beyond this many flops, minutes
+constexpr double kMaxWork = 2e10;
 
 const bool registered = maglev::app::register_verb(
     {"freqresp", "Frequency response H(jw) (continuous) or H(e^{jw Ts}) (discrete)",
@@ -34,6 +37,11 @@ const bool registered = maglev::app::register_verb(
                  static_cast<double>(sys.nu()) >
              kMaxEntries)
            throw InvalidInput("--w: too many frequencies for a system of this size, command line");
+         const double n = static_cast<double>(sys.nx());
+         if (10 * n * n * n + static_cast<double>(wl.size()) * n * n *
+                                  std::max(1.0, static_cast<double>(sys.nu())) >
+             kMaxWork)
+           throw InvalidInput("system too large for this many frequencies, " + o->file);
          const Vector w = Eigen::Map<const Vector>(wl.data(), static_cast<Eigen::Index>(wl.size()));
          const std::vector<ComplexMatrix> H = lti::frequency_response(sys, w);
          Json jh = Json::array();

@@ -154,3 +154,32 @@ TEST(C2dCliErrors, UnknownOptionMethodOrMissingArgument) {
 
 }  // namespace
 }  // namespace maglev::app::test
+
+namespace maglev::app::test {
+namespace {
+
+// A system of `n` states, all zero (valid, but large), written to a temporary file.
+std::string large_system_file(int n, const std::string& name) {
+  const std::string f = ::testing::TempDir() + "/" + name;
+  std::ofstream out(f);
+  std::string zero_row = "[";
+  for (int j = 0; j < n; ++j) zero_row.append(j ? ",0" : "0");
+  zero_row.append("]");
+  out << "{\"A\": [";
+  for (int i = 0; i < n; ++i) out << (i ? "," : "") << zero_row;
+  out << "], \"B\": [";
+  for (int i = 0; i < n; ++i) out << (i ? ",[0]" : "[0]");
+  out << "], \"C\": [" << zero_row << "], \"D\": [[0]]}";
+  return f;
+}
+
+TEST(C2dCliErrors, SystemTooLargeToFinishIsRefused) {
+  // 1501 states: the block exponential of order 1501 would take minutes (counts as a hang)
+  const std::string f = large_system_file(1501, "c2d_large.json");
+  expect_invalid(run_maglev({"c2d", f, "--ts", "0.1"}), "too large", "c2d_large.json");
+  expect_invalid(run_maglev({"freqresp", f, "--w", "1"}), "too large", "c2d_large.json");
+  std::remove(f.c_str());
+}
+
+}  // namespace
+}  // namespace maglev::app::test
