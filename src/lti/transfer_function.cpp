@@ -143,6 +143,22 @@ StateSpace to_state_space(const TransferFunction& tf) {
   if (p == 1 && m == 1)
     return controllable_canonical(tf.num(0, 0), tf.den(0, 0), tf.Ts(),
                                   "to_state_space: entry (0,0)");
+  // Columns of companion blocks need ≥ (distinct denominators per column) × m blocks; with fewer
+  // outputs than inputs the dual (rows, via Gᵀ) starts smaller, which leaves the staircase less
+  // to remove: realise Gᵀ by columns and transpose the result (A → Aᵀ, B ↔ Cᵀ, D → Dᵀ).
+  if (p < m) {
+    TransferFunction::Entries num_t(static_cast<std::size_t>(m),
+                                    std::vector<Polynomial>(static_cast<std::size_t>(p)));
+    TransferFunction::Entries den_t = num_t;
+    for (Eigen::Index i = 0; i < p; ++i)
+      for (Eigen::Index j = 0; j < m; ++j) {
+        num_t[static_cast<std::size_t>(j)][static_cast<std::size_t>(i)] = tf.num(i, j);
+        den_t[static_cast<std::size_t>(j)][static_cast<std::size_t>(i)] = tf.den(i, j);
+      }
+    const StateSpace dual = to_state_space(TransferFunction(num_t, den_t, tf.Ts()));
+    return StateSpace(dual.A().transpose(), dual.C().transpose(), dual.B().transpose(),
+                      dual.D().transpose(), tf.Ts());
+  }
   // Monic denominators; those equal to within kCommonDenominatorTol (rounding of data that means
   // them equal, e.g. from to_transfer_function) share one representative, so that the stacked
   // realisation has exactly, not nearly, dependent modes for the staircase to remove.

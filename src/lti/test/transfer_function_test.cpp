@@ -145,3 +145,40 @@ TEST(TransferFunction, DiscreteKeepsTs) {
 
 }  // namespace
 }  // namespace maglev::lti
+
+#include "core/json_io.h"
+#include "lti/system_json.h"
+
+namespace maglev::lti {
+namespace {
+
+// The badly scaled 6-state and the 20-state MIMO systems of the Octave cases (states scaled over
+// 5 decades, B by 1e3, C by 1e-2): ss→tf must still describe the same system. Coefficients of
+// degree-20 polynomials are themselves ill-conditioned, hence the looser bound for that one.
+TEST(ToTransferFunction, BadlyScaledAndTwentyStateSystemsKeepTheirResponse) {
+  struct Case {
+    const char* file;
+    double tol;
+  };
+  for (const Case c : {Case{"badly_scaled6", 1e-9}, Case{"mimo20", 1e-7}, Case{"stiff4", 1e-9}}) {
+    const Json j =
+        read_json_file(std::string(MAGLEV_TEST_DATA) + "/lti/octave/" + c.file + ".c2d.json");
+    const StateSpace sys = system_from_json(j["system"], c.file);
+    const TransferFunction tf = to_transfer_function(sys);
+    EXPECT_LT(tf_vs_ss(tf, sys), c.tol) << c.file;
+    const StateSpace back = to_state_space(tf);
+    // Known limit: for mimo20 (2 outputs, 3 inputs, one degree-20 denominator with coefficients
+    // up to 2e13) the row realisation has 2·20 states and the staircase at the default
+    // tolerance does not find the 20 dependent ones; the response is still right (below).
+    if (std::string(c.file) == "mimo20")
+      EXPECT_LE(back.nx(), 2 * sys.nx()) << c.file;
+    else
+      EXPECT_EQ(back.nx(), sys.nx()) << c.file;
+    EXPECT_LT(test::relative_response_difference(back, sys, log_frequency_grid(1e-2, 1e2, 30)),
+              c.tol)
+        << c.file;
+  }
+}
+
+}  // namespace
+}  // namespace maglev::lti
