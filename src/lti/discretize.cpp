@@ -8,6 +8,7 @@
 
 #include "core/checks.h"
 #include "lti/analysis.h"
+#include "lti/signal_csv.h"
 
 namespace maglev::lti {
 
@@ -113,8 +114,9 @@ StateSpace c2d(const StateSpace& sys, double Ts, DiscretizationMethod method,
       const Matrix I = Matrix::Identity(n, n);
       const Eigen::PartialPivLU<Matrix> lu(I - h * sys.A());
       demand(lu.rcond() > static_cast<double>(n) * kEps, where,
-             "tustin: I - A*h is singular (a pole at s = 1/h = " + std::to_string(1.0 / h) +
-                 "), h = Ts/2 or tan(w*Ts/2)/w");
+             "tustin: I - A*h is singular to working precision (rcond " +
+                 format_number(lu.rcond()) + "; a pole at or near s = 1/h = " +
+                 format_number(1.0 / h) + ", h = Ts/2 or tan(w*Ts/2)/w)");
       Matrix Ad = lu.solve(I + h * sys.A());
       const Matrix MB = lu.solve(sys.B());
       Matrix Bd = 2.0 * h * MB;
