@@ -27,18 +27,30 @@ std::vector<Eigen::Index> block_starts(const Eigen::Ref<const Matrix>& T) {
   return s;
 }
 
+// Blocks of order ≤ 2 and their 4×4 Kronecker systems on the stack (no allocation in the
+// O(n²) block loop).
+using Small = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 2, 2>;
+using Small4 = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 4, 4>;
+using SmallVec4 = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 4, 1>;
+
 // T_II·Y·T_JJᵀ − Y = R for blocks of order ≤ 2: (T_JJ ⊗ T_II − I)·vec(Y) = vec(R).
-bool solve_small_stein(const Matrix& Tii, const Matrix& Tjj, Eigen::Ref<Matrix> R) {
+bool solve_small_stein(const Small& Tii, const Small& Tjj, Eigen::Ref<Matrix> R) {
   const Eigen::Index bi = Tii.rows(), bj = Tjj.rows(), k = bi * bj;
-  Eigen::Matrix4d K = Eigen::Matrix4d::Zero();
+  if (k == 1) {
+    const double d = Tii(0, 0) * Tjj(0, 0) - 1.0;
+    if (d == 0.0) return false;
+    R(0, 0) /= d;
+    return true;
+  }
+  Small4 K(k, k);
   for (Eigen::Index q = 0; q < bj; ++q)
     for (Eigen::Index p = 0; p < bj; ++p) K.block(q * bi, p * bi, bi, bi) = Tjj(q, p) * Tii;
-  Eigen::Vector4d v = Eigen::Vector4d::Zero();
+  K -= Small4::Identity(k, k);
+  SmallVec4 v(k);
   for (Eigen::Index q = 0; q < bj; ++q) v.segment(q * bi, bi) = R.col(q);
-  const Matrix Kk = K.topLeftCorner(k, k) - Matrix::Identity(k, k);
-  Eigen::FullPivLU<Matrix> lu(Kk);
+  Eigen::FullPivLU<Small4> lu(K);
   if (!lu.isInvertible()) return false;
-  const Vector y = lu.solve(v.head(k));
+  const SmallVec4 y = lu.solve(v);
   for (Eigen::Index q = 0; q < bj; ++q) R.col(q) = y.segment(q * bi, bi);
   return true;
 }
@@ -58,12 +70,12 @@ bool stein_upper(const Eigen::Ref<const Matrix>& T, Eigen::Ref<Matrix> C) {
       Wj.noalias() = C.rightCols(jr) * T.block(j0, s[jb + 1], bj, jr).transpose();
     else
       Wj.setZero();
-    const Matrix Tjj = T.block(j0, j0, bj, bj);
+    const Small Tjj = T.block(j0, j0, bj, bj);
     for (std::size_t ib = p; ib-- > 0;) {
       const Eigen::Index i0 = s[ib], bi = s[ib + 1] - s[ib];
       // C_IJ := C_IJ − Σ_{K≥I} T_IK·W_K; at this point W_I holds only the L > J part.
       C.block(i0, j0, bi, bj).noalias() -= T.block(i0, i0, bi, n - i0) * Wj.bottomRows(n - i0);
-      const Matrix Tii = T.block(i0, i0, bi, bi);
+      const Small Tii = T.block(i0, i0, bi, bi);
       if (!solve_small_stein(Tii, Tjj, C.block(i0, j0, bi, bj))) return false;
       Wj.middleRows(i0, bi).noalias() += C.block(i0, j0, bi, bj) * Tjj.transpose();
     }
