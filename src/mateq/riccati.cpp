@@ -173,21 +173,21 @@ CompressedPencil compress_extended_pencil(const Problem& p, double sigma, bool d
 // Comput. 22 (2001) 1885–1904).
 Vector structured_balancing(const Matrix& A, const Matrix& G, const Matrix& Q) {
   const Eigen::Index n = A.rows();
-  Vector d = Vector::Ones(n);
+  Vector d = Vector::Ones(n), dinv = Vector::Ones(n);
+  // |A| without its diagonal (a diagonal similarity leaves it alone), stored so that both the
+  // row and the column sums of index i are contiguous dot products.
+  Matrix absA = A.cwiseAbs();
+  absA.diagonal().setZero();
+  const Matrix absAt = absA.transpose();
+  const Matrix absG = G.cwiseAbs(), absQ = Q.cwiseAbs();  // symmetric: rows = columns
   constexpr int kMaxSweeps = 40;
   constexpr double kMaxExp = 60;  // keep D within 2^±60: beyond that the data is nonsense
   for (int sweep = 0; sweep < kMaxSweeps; ++sweep) {
     bool changed = false;
     for (Eigen::Index i = 0; i < n; ++i) {
-      double r = 0.0, c = 0.0;
-      for (Eigen::Index j = 0; j < n; ++j) {
-        if (j != i) {
-          r += std::abs(A(i, j)) * d[i] / d[j];
-          c += std::abs(A(j, i)) * d[j] / d[i];
-        }
-        r += std::abs(G(i, j)) * d[i] * d[j];
-        c += std::abs(Q(j, i)) / (d[i] * d[j]);
-      }
+      // Row sum of index i (A row, G row) and column sum (A column, Q column) after scaling.
+      const double r = d[i] * (absAt.col(i).dot(dinv) + absG.col(i).dot(d));
+      const double c = dinv[i] * (absA.col(i).dot(d) + absQ.col(i).dot(dinv));
       if (!(r > 0.0) || !(c > 0.0) || !std::isfinite(r) || !std::isfinite(c)) continue;
       // The factor f multiplies the row sum by f and divides the column sum by f.
       const double e = std::round(0.5 * std::log2(c / r));
@@ -197,6 +197,7 @@ Vector structured_balancing(const Matrix& A, const Matrix& G, const Matrix& Q) {
       // Accept only when it reduces row + column sum noticeably (dgebal's 0.95 rule).
       if (r * f + c / f < 0.95 * (r + c)) {
         d[i] *= f;
+        dinv[i] = 1.0 / d[i];
         changed = true;
       }
     }
