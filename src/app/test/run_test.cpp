@@ -1,0 +1,60 @@
+// maglev run (INTERFACES.md "The manipulator"; issue 4 item 7): the configured controller against
+// the simulated plant in real time. Short runs with normal scheduling so the test does not take
+// the CPU from others; assertions on structure, not on jitter (CI machines are loaded).
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "app/test/run_program.h"
+
+namespace maglev::test {
+namespace {
+
+TEST(RunVerb, PrintsTimingAndTrackingJson) {
+  const ProgramResult r = run_maglev({"run", "--seconds", "0.3", "--controller", "pid",
+                                      "--priority", "0", "--no-mlock", "--tolerate-overruns"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["controller"], "pid");
+  EXPECT_EQ(j["seconds"], 0.3);
+  const auto& t = j["timing"];
+  // 10 kHz default: 3000 deadlines, each run or skipped
+  EXPECT_EQ(t["rate_hz"], 10000.0);
+  EXPECT_EQ(t["cycles_planned"], 3000);
+  EXPECT_EQ(t["cycles_run"].get<long>() + t["missed_cycles"].get<long>(), 3000);
+  for (const char* k : {"compute", "wakeup_latency", "period"})
+    for (const char* s : {"min_us", "median_us", "p99_us", "max_us"})
+      EXPECT_TRUE(t[k].contains(s)) << k << "." << s;
+  EXPECT_LE(t["compute"]["median_us"].get<double>(), t["compute"]["max_us"].get<double>());
+  EXPECT_FALSE(t["trip_on_overrun"].get<bool>());
+  // overruns were only counted: the PID kept control and the tracking numbers exist
+  EXPECT_EQ(t["trip_reason"], "none");
+  EXPECT_TRUE(j["tracking"].contains("rms_um"));
+  EXPECT_TRUE(j["tracking"]["rms_um"].contains("ex"));
+}
+
+TEST(RunVerb, MrHinfReportsTheErrorAgainstTheModelToo) {
+  const ProgramResult r = run_maglev({"run", "--seconds", "0.2", "--controller", "mrhinf",
+                                      "--priority", "0", "--no-mlock", "--tolerate-overruns"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["controller"], "mrhinf");
+  EXPECT_TRUE(j["tracking"].contains("rms_um_vs_model"));
+}
+
+TEST(RunVerb, BadInputIsExitTwoWithNothingOnStdout) {
+  for (const auto& args : std::vector<std::vector<std::string>>{
+           {"run", "--seconds", "-1"},
+           {"run", "--seconds", "0.1", "--controller", "nonsense"},
+           {"run", "--config", "/nonexistent/file.toml"},
+           {"run", "--priority", "120"}}) {
+    const ProgramResult r = run_maglev(args);
+    EXPECT_EQ(r.exit_code, 2) << args.back() << ": " << r.err;
+    EXPECT_TRUE(r.out.empty()) << args.back();
+    EXPECT_EQ(r.err.rfind("error: ", 0), 0u) << r.err;
+  }
+}
+
+}  // namespace
+}  // namespace maglev::test

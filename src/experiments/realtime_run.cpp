@@ -1,0 +1,118 @@
+#include "experiments/realtime_run.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/checks.h"
+#include "experiments/matrix.h"
+
+namespace maglev::experiments {
+
+void SimulatedIoPort::Accumulator::add(double ex, double ey) noexcept {
+  sx += ex * ex;
+  sy += ey * ey;
+  mx = std::max(mx, std::fabs(ex));
+  my = std::max(my, std::fabs(ey));
+  ++n;
+}
+
+sim::ErrorStats SimulatedIoPort::Accumulator::stats() const noexcept {
+  sim::ErrorStats s;
+  s.samples = n;
+  if (n == 0) return s;
+  s.rms_x = std::sqrt(sx / static_cast<double>(n));
+  s.rms_y = std::sqrt(sy / static_cast<double>(n));
+  s.max_x = mx;
+  s.max_y = my;
+  return s;
+}
+
+SimulatedIoPort::SimulatedIoPort(sim::SimulatedManipulator& machine,
+                                 const sim::ModelTrajectorySource* model, double transient_s)
+    : machine_(machine), model_(model), transient_s_(transient_s) {}
+
+void SimulatedIoPort::read(std::int64_t k, double t, rt::AxisVector& y,
+                           rt::Reference& ref) noexcept {
+  machine_.read(k, t, y, ref);
+  for (int i = 0; i < rt::kAxes; ++i)
+    q_[static_cast<std::size_t>(i)] = machine_.plant().position(i);
+  measuring_ = t >= transient_s_;
+  if (measuring_) path_.add(ref.position[rt::kX] - q_[rt::kX], ref.position[rt::kY] - q_[rt::kY]);
+}
+
+void SimulatedIoPort::write(std::int64_t k, double t, const rt::AxisVector& u) noexcept {
+  if (measuring_ && model_ != nullptr) {
+    rt::AxisVector qm{};
+    model_->model_position(qm);  // q_m of sample k, aligned with the measurement just read
+    model_err_.add(qm[rt::kX] - q_[rt::kX], qm[rt::kY] - q_[rt::kY]);
+  }
+  machine_.write(k, t, u);
+}
+
+sim::ErrorStats SimulatedIoPort::vs_path() const noexcept { return path_.stats(); }
+sim::ErrorStats SimulatedIoPort::vs_model() const noexcept { return model_err_.stats(); }
+
+RealtimeRunResult run_realtime(const Configuration& config, const RealtimeRunOptions& options) {
+  constexpr const char* kWhere = "run";
+  demand(std::isfinite(options.seconds) && options.seconds > 0.0 && options.seconds <= 3600.0,
+         kWhere, "--seconds must be within (0, 3600]");
+  const SimulateConfig& s = config.simulate;
+  RealtimeRunResult out;
+  out.controller = options.controller.empty() ? s.controller : options.controller;
+  controller_kind(out.controller, "--controller");  // InvalidInput on an unknown name
+  out.seconds = options.seconds;
+  out.transient_s = std::min(s.transient_s, options.seconds);
+  out.path.kind = sim::path_kind_from_string(s.path);
+  out.path.radius_m = s.radius_m;
+  out.path.omega_rad_s = s.omega_rad_s;
+  out.path.ramp_s = s.ramp_s;
+  out.path.step_axis = axis_index(s.step_axis, "simulate.step_axis");
+  out.path.step_m = s.step_m;
+  out.disturbance = s.disturbance;
+
+  RunController built =
+      make_manipulator_controller(out.controller, config.model, config.controller);
+  const double ts = config.controller.sample_time();
+  sim::SimulatedManipulator machine(design_model(config.model), config.sim, config.disturbance, ts);
+  machine.begin(out.path, out.disturbance, config.sim.seed);
+  built.controller->reset();
+
+  rt::LoopConfig lc;
+  lc.rate_hz = 1.0 / ts;
+  lc.duration_s = options.seconds;
+  lc.realtime_priority = options.realtime_priority;
+  lc.lock_memory = options.lock_memory;
+  lc.cpu = options.cpu;
+  lc.trip_on_overrun = options.trip_on_overrun;
+  rt::LoopRunner runner;
+  runner.configure(lc);
+  SimulatedIoPort port(machine, built.model.get(), out.transient_s);
+  out.timing = runner.run(*built.controller, port);
+  out.vs_path = port.vs_path();
+  out.has_model = built.model != nullptr;
+  out.vs_model = port.vs_model();
+  return out;
+}
+
+namespace {
+Json xy_um(double x, double y) { return Json{{"ex", x * 1e6}, {"ey", y * 1e6}}; }
+}  // namespace
+
+Json to_json(const RealtimeRunResult& r) {
+  Json tracking{{"transient_s", r.transient_s},
+                {"samples", r.vs_path.samples},
+                {"rms_um", xy_um(r.vs_path.rms_x, r.vs_path.rms_y)},
+                {"max_abs_um", xy_um(r.vs_path.max_x, r.vs_path.max_y)}};
+  if (r.has_model) tracking["rms_um_vs_model"] = xy_um(r.vs_model.rms_x, r.vs_model.rms_y);
+  return Json{{"controller", r.controller},
+              {"seconds", r.seconds},
+              {"path",
+               {{"kind", sim::to_string(r.path.kind)},
+                {"radius_m", r.path.radius_m},
+                {"omega_rad_s", r.path.omega_rad_s}}},
+              {"disturbance", r.disturbance},
+              {"timing", rt::to_json(r.timing)},
+              {"tracking", tracking}};
+}
+
+}  // namespace maglev::experiments
