@@ -28,19 +28,26 @@ sim::ErrorStats SimulatedIoPort::Accumulator::stats() const noexcept {
 }
 
 SimulatedIoPort::SimulatedIoPort(sim::SimulatedManipulator& machine,
-                                 const sim::ModelTrajectorySource* model, double transient_s)
-    : machine_(machine), model_(model), transient_s_(transient_s) {}
+                                 const sim::ModelTrajectorySource* model,
+                                 const rt::Controller& controller, double transient_s)
+    : machine_(machine), model_(model), controller_(controller), transient_s_(transient_s) {}
 
 void SimulatedIoPort::read(std::int64_t k, double t, rt::AxisVector& y,
                            rt::Reference& ref) noexcept {
   machine_.read(k, t, y, ref);
   for (int i = 0; i < rt::kAxes; ++i)
     q_[static_cast<std::size_t>(i)] = machine_.plant().position(i);
-  measuring_ = t >= transient_s_;
+  measuring_ = t >= transient_s_ && trip_time_s_ < 0.0;
   if (measuring_) path_.add(ref.position[rt::kX] - q_[rt::kX], ref.position[rt::kY] - q_[rt::kY]);
 }
 
 void SimulatedIoPort::write(std::int64_t k, double t, const rt::AxisVector& u) noexcept {
+  if (trip_time_s_ < 0.0 && controller_.trip_reason() != rt::TripReason::kNone) {
+    trip_time_s_ = t;  // this sample's command is already the safe one
+    if (measuring_) {  // take back the sample just added: its command is not the law's
+      measuring_ = false;
+    }
+  }
   if (measuring_ && model_ != nullptr) {
     rt::AxisVector qm{};
     model_->model_position(qm);  // q_m of sample k, aligned with the measurement just read
@@ -86,11 +93,12 @@ RealtimeRunResult run_realtime(const Configuration& config, const RealtimeRunOpt
   lc.trip_on_overrun = options.trip_on_overrun;
   rt::LoopRunner runner;
   runner.configure(lc);
-  SimulatedIoPort port(machine, built.model.get(), out.transient_s);
+  SimulatedIoPort port(machine, built.model.get(), *built.controller, out.transient_s);
   out.timing = runner.run(*built.controller, port);
   out.vs_path = port.vs_path();
   out.has_model = built.model != nullptr;
   out.vs_model = port.vs_model();
+  out.trip_time_s = port.trip_time_s();
   return out;
 }
 
@@ -103,6 +111,8 @@ Json to_json(const RealtimeRunResult& r) {
                 {"samples", r.vs_path.samples},
                 {"rms_um", xy_um(r.vs_path.rms_x, r.vs_path.rms_y)},
                 {"max_abs_um", xy_um(r.vs_path.max_x, r.vs_path.max_y)}};
+  tracking["until_trip"] = r.trip_time_s >= 0.0;
+  if (r.trip_time_s >= 0.0) tracking["trip_time_s"] = r.trip_time_s;
   if (r.has_model) tracking["rms_um_vs_model"] = xy_um(r.vs_model.rms_x, r.vs_model.rms_y);
   return Json{{"controller", r.controller},
               {"seconds", r.seconds},

@@ -33,13 +33,17 @@ struct RealtimeRunOptions {
 class SimulatedIoPort final : public rt::IoPort {
  public:
   /// `model` (may be null) gives the reference-model trajectory q_m for the error against it.
+  /// Once `controller` trips (its command is then the safe zero), the error is no longer
+  /// accumulated: the statistics cover [transient_s, trip).
   SimulatedIoPort(sim::SimulatedManipulator& machine, const sim::ModelTrajectorySource* model,
-                  double transient_s);
+                  const rt::Controller& controller, double transient_s);
   void read(std::int64_t k, double t, rt::AxisVector& y, rt::Reference& ref) noexcept override;
   void write(std::int64_t k, double t, const rt::AxisVector& u) noexcept override;
 
   sim::ErrorStats vs_path() const noexcept;
   sim::ErrorStats vs_model() const noexcept;  ///< samples = 0 without a model trajectory
+  /// Nominal time of the first sample whose command was the safe one; −1 without a trip.
+  double trip_time_s() const noexcept { return trip_time_s_; }
 
  private:
   struct Accumulator {
@@ -50,7 +54,9 @@ class SimulatedIoPort final : public rt::IoPort {
   };
   sim::SimulatedManipulator& machine_;
   const sim::ModelTrajectorySource* model_;
+  const rt::Controller& controller_;
   double transient_s_;
+  double trip_time_s_ = -1.0;
   bool measuring_ = false;
   rt::AxisVector q_{};  ///< true position of the sample last read
   Accumulator path_, model_err_;
@@ -66,6 +72,7 @@ struct RealtimeRunResult {
   sim::ErrorStats vs_path;
   sim::ErrorStats vs_model;
   bool has_model = false;
+  double trip_time_s = -1.0;  ///< the statistics end here when the controller tripped
 };
 
 /// Builds the controller (manipulator::make_controller through make_manipulator_controller) and
