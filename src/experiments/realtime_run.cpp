@@ -43,10 +43,9 @@ void SimulatedIoPort::read(std::int64_t k, double t, rt::AxisVector& y,
 
 void SimulatedIoPort::write(std::int64_t k, double t, const rt::AxisVector& u) noexcept {
   if (trip_time_s_ < 0.0 && controller_.trip_reason() != rt::TripReason::kNone) {
-    trip_time_s_ = t;  // this sample's command is already the safe one
-    if (measuring_) {  // take back the sample just added: its command is not the law's
-      measuring_ = false;
-    }
+    // This sample's command is already the safe one. Its position (read above) still came
+    // from the law's commands, so it stays in the statistics; later samples do not.
+    trip_time_s_ = t;
   }
   if (measuring_ && model_ != nullptr) {
     rt::AxisVector qm{};
