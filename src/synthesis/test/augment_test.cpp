@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -14,6 +15,7 @@
 #include "lti/interconnect.h"
 #include "lti/system_json.h"
 #include "lti/transfer_function.h"
+#include "synthesis/hinf_synthesis.h"
 
 namespace maglev::synthesis {
 namespace {
@@ -52,7 +54,8 @@ TEST(Makeweight, GainsAtZeroCrossoverAndInfinity) {
   };
   for (const C c : {C{10, 1, 0.1, 1}, C{1e-3, 10, 10, 1}, C{0.1, 5, 10, 2}, C{100, 0.5, 0.5, 3}}) {
     const StateSpace W = makeweight(c.d, c.w, c.h, c.m);
-    EXPECT_NEAR(at(W, 0.0)(0, 0).real(), c.d, 1e-12 * c.d);
+    // W(0) = h + a(d − h)/a cancels down from max(d, h): absolute rounding ~ε·max(d, h).
+    EXPECT_NEAR(at(W, 0.0)(0, 0).real(), c.d, 1e-12 * std::max(c.d, c.h));
     EXPECT_NEAR(W.D()(0, 0), c.h, 1e-15);
     EXPECT_NEAR(std::abs(at(W, c.w)(0, 0)), c.m, 1e-12 * c.m);
     EXPECT_LT(W.A()(0, 0), 0.0);  // stable
@@ -197,6 +200,40 @@ TEST(Augw, RebuildsSkogestadExample211) {
   // The MIT OCW variant (RobustAndOptimalControl.jl test_hinf_design.jl): W_U = 0.1.
   expect_plant_matches("hinf_mit_ocw_mixsyn_WU0p1", G, W1,
                        StateSpace::gain(Matrix::Constant(1, 1, 0.1)));
+}
+
+TEST(Augw, PartitionAndSynthesisOnSkogestadExample211) {
+  // The partition: D21 = I (y = w − Gu), D12 = [−D1·D_G; D2] = [0; 1] here (G strictly proper),
+  // D11 = [D1; 0]. Then H∞ synthesis on the rebuilt plants reaches the published optima
+  // (meta.json of ../shared/cases/hinfsyn/<case>) to 2e-4, twice the synthesis tolerance 1e-4 —
+  // the rebuilt plants are the same problems, not only the same P(jω).
+  const StateSpace G = tf({200.0}, {0.025, 1.0025, 10.1, 1.0});
+  const StateSpace W1 = tf({1.0 / 1.5, 10.0}, {1.0, 10.0 * 1e-4});
+  const GeneralizedPlant P =
+      to_generalized_plant(augw(G, W1, StateSpace::gain(Matrix::Ones(1, 1)), std::nullopt));
+  EXPECT_EQ(P.nw(), 1);
+  EXPECT_EQ(P.nu(), 1);
+  EXPECT_EQ(P.nz(), 2);
+  EXPECT_EQ(P.ny(), 1);
+  EXPECT_EQ(P.D21()(0, 0), 1.0);
+  EXPECT_EQ(P.D12()(0, 0), 0.0);
+  EXPECT_EQ(P.D12()(1, 0), 1.0);
+  EXPECT_NEAR(P.D11()(0, 0), 1.0 / 1.5, 1e-15);
+  const HinfResult r = hinf_synthesis(P);
+  ASSERT_TRUE(has_solution(r.status)) << r.message;
+  EXPECT_NEAR(r.gamma, 1.365925215, 2e-4 * 1.365925215);
+  // The other two rebuilt plants against their published optima (meta.json of each case).
+  const StateSpace Gj = tf({1.0}, {1.0, 0.1, 1.0});
+  const StateSpace wu = makeweight(1e-3, 10, 10);
+  const StateSpace Wu(wu.A(), wu.B(), 0.01 * wu.C(), 0.01 * wu.D());
+  const HinfResult rj =
+      hinf_synthesis(to_generalized_plant(augw(Gj, makeweight(10, 1, 0.1), Wu, std::nullopt)));
+  ASSERT_TRUE(has_solution(rj.status)) << rj.message;
+  EXPECT_NEAR(rj.gamma, 0.312434301, 2e-4 * 0.312434301);
+  const HinfResult rm = hinf_synthesis(to_generalized_plant(
+      augw(G, W1, StateSpace::gain(Matrix::Constant(1, 1, 0.1)), std::nullopt)));
+  ASSERT_TRUE(has_solution(rm.status)) << rm.message;
+  EXPECT_NEAR(rm.gamma, 0.923399336, 2e-4 * 0.923399336);
 }
 
 TEST(Augw, RebuildsTheJuliaManualMixsyn) {
