@@ -19,6 +19,7 @@
 
 #include "lti/discretize.h"
 #include "lti/transfer_function.h"
+#include "manipulator/controllers.h"
 #include "realtime/controller.h"
 #include "realtime/discrete_filter.h"
 #include "realtime/loop_runner.h"
@@ -160,6 +161,27 @@ void BM_SafetyCheck(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_SafetyCheck);
+
+/// One step() of the manipulator's six-axis controllers (manipulator/controllers.h) as the
+/// factory builds them at the default configuration (10 kHz), estimator and safety included —
+/// the target is ≤ 1 µs. The measurement is a small sine inside the safety range.
+void BM_ManipulatorController(benchmark::State& state) {
+  manipulator::ControllerConfig c;
+  c.kind = static_cast<manipulator::ControllerKind>(state.range(0));
+  const manipulator::ManipulatorModel model;
+  auto ctrl = manipulator::make_controller(c, model);
+  Signal s;
+  AxisVector y{}, u{};
+  Reference ref{};
+  for (auto _ : state) {
+    y.fill(s.next());  // ±1 mV: inside every range
+    benchmark::DoNotOptimize(ctrl->step(y, ref, u));
+    benchmark::DoNotOptimize(u);
+  }
+  state.SetLabel(std::string(manipulator::to_string(c.kind)));
+  if (ctrl->trip_reason() != TripReason::kNone) state.SkipWithError("the controller tripped");
+}
+BENCHMARK(BM_ManipulatorController)->Arg(0)->Arg(1)->Arg(2)->Arg(3);
 
 /// Six PID axes behind the rt::Controller interface (the loop benchmark's controller).
 class SixAxisPid final : public Controller {
