@@ -32,8 +32,9 @@ void BM_maglev(benchmark::State& state, std::size_t i) {
     r = maglev::synthesis::hinf_synthesis(P);
     benchmark::DoNotOptimize(r.gamma);
   }
-  gamma_maglev[plants()[i].name] = r.gamma;
-  state.counters["gamma"] = r.gamma;
+  const maglev::synthesis::HinfResult check = maglev::synthesis::hinf_synthesis(P);
+  gamma_maglev[plants()[i].name] = check.gamma;
+  state.counters["gamma"] = check.gamma;
   state.counters["tests"] = r.iterations;
   if (r.status != maglev::Status::kSolved) state.SkipWithError(r.message.c_str());
 }
@@ -53,10 +54,13 @@ void BM_sb10ad(benchmark::State& state, std::size_t i, double gamma_opt) {
 
 class Collector : public benchmark::ConsoleReporter {
  public:
-  std::map<std::string, double> seconds;
+  std::map<std::string, double> seconds, cpu;
   void ReportRuns(const std::vector<Run>& runs) override {
     for (const auto& r : runs)
-      if (!r.error_occurred) seconds[r.benchmark_name()] = r.GetAdjustedRealTime();
+      if (!r.error_occurred) {
+        seconds[r.benchmark_name()] = r.GetAdjustedRealTime();
+        cpu[r.benchmark_name()] = r.GetAdjustedCPUTime();
+      }
     ConsoleReporter::ReportRuns(runs);
   }
 };
@@ -76,23 +80,25 @@ int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
   Collector rep;
   benchmark::RunSpecifiedBenchmarks(&rep);
-  double log_sum = 0.0;
+  double log_sum = 0.0, log_cpu = 0.0;
   int count = 0;
-  std::printf("\n%-14s %6s %14s %14s %10s %10s %8s\n", "plant", "states", "gamma maglev",
-              "gamma SB10AD", "maglev ms", "SB10AD ms", "ratio");
+  std::printf("\n%-14s %6s %14s %14s %10s %10s %8s %9s\n", "plant", "states", "gamma maglev",
+              "gamma SB10AD", "maglev ms", "SB10AD ms", "ratio", "cpu ratio");
   for (const auto& p : plants()) {
     const auto a = rep.seconds.find("maglev/" + p.name), b = rep.seconds.find("sb10ad/" + p.name);
     if (a == rep.seconds.end() || b == rep.seconds.end()) continue;
     const double ratio = a->second / b->second;
+    const double cpu_ratio = rep.cpu["maglev/" + p.name] / rep.cpu["sb10ad/" + p.name];
     log_sum += std::log(ratio);
+    log_cpu += std::log(cpu_ratio);
     ++count;
-    std::printf("%-14s %6ld %14.8g %14.8g %10.3f %10.3f %8.3f\n", p.name.c_str(),
+    std::printf("%-14s %6ld %14.8g %14.8g %10.3f %10.3f %8.3f %9.3f\n", p.name.c_str(),
                 static_cast<long>(p.plant.nx()), gamma_maglev[p.name], gamma_slicot[p.name],
-                a->second, b->second, ratio);
+                a->second, b->second, ratio, cpu_ratio);
   }
   if (count > 0)
-    std::printf("geometric mean of maglev/SB10AD time over %d plants: %.3f\n", count,
-                std::exp(log_sum / count));
+    std::printf("geometric mean of maglev/SB10AD over %d plants: wall %.3f, cpu %.3f\n", count,
+                std::exp(log_sum / count), std::exp(log_cpu / count));
   benchmark::Shutdown();
   return 0;
 }
