@@ -10,13 +10,8 @@
 #include "lti/system_json.h"
 #include "manipulator/discretisation.h"
 #include "norms/hinf_norm.h"
-#if __has_include("synthesis/hinf_synthesis.h")
 #include "synthesis/generalized_plant.h"
 #include "synthesis/hinf_synthesis.h"
-#define MAGLEV_HAVE_HINF_SYNTHESIS 1
-#else
-#define MAGLEV_HAVE_HINF_SYNTHESIS 0
-#endif
 
 namespace maglev::manipulator {
 
@@ -56,7 +51,6 @@ lti::StateSpace hinf_closed_loop(const lti::StateSpace& P, const lti::StateSpace
 AxisSynthesis synthesise_axis(const AxisModel& axis, double omega_n, double zeta,
                               const HinfWeights& weights, const SynthesisConfig& options) {
   AxisSynthesis out;
-#if MAGLEV_HAVE_HINF_SYNTHESIS
   const synthesis::GeneralizedPlant P(error_generalized_plant(axis, omega_n, zeta, weights), 1, 1);
   synthesis::HinfOptions o;
   o.tol = options.gamma_tolerance;
@@ -67,11 +61,6 @@ AxisSynthesis synthesise_axis(const AxisModel& axis, double omega_n, double zeta
   out.gamma = r.gamma;
   out.iterations = r.iterations;
   if (has_solution(r.status)) out.K = r.K;
-#else
-  (void)axis, (void)omega_n, (void)zeta, (void)weights, (void)options;
-  out.status = Status::kNumericalFailure;
-  out.message = "the H-infinity synthesis (synthesis/hinf_synthesis.h) is not in this build";
-#endif
   return out;
 }
 
