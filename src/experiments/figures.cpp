@@ -124,6 +124,7 @@ void rms_figure(const Configuration& cfg, const MatrixResult& m, const std::stri
       if (!s.x.empty()) p.series.push_back(std::move(s));
     }
     p.legend = panel == 0;
+    p.legend_outside = true;  // six series: inside, the legend would hide the slow-ω points
     f.panels.push_back(std::move(p));
   }
   draw_figure(f, stem);

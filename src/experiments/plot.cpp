@@ -69,7 +69,9 @@ void draw_panel(plstream& p, const Panel& panel, double chr) {
   yr.lo -= pad;
   yr.hi += pad;
   p.adv(0);
-  p.vpor(0.16, 0.95, 0.15, 0.88);
+  // A legend goes outside, right of the axes, so that it never hides data; the left margin
+  // leaves room for the y label in narrow multi-panel figures.
+  p.vpor(0.20, panel.legend_outside ? 0.56 : 0.95, 0.15, 0.88);
   p.wind(xr.lo, xr.hi, yr.lo, yr.hi);
   p.col0(9);
   p.width(0.5);
@@ -115,12 +117,14 @@ void draw_panel(plstream& p, const Panel& panel, double chr) {
       symbols[k] = "#(728)";
     }
     PLFLT w = 0, h = 0;
-    p.schr(0, 0.7);
+    p.schr(0, 0.55);
     p.legend(&w, &h, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX,
-             PL_POSITION_TOP | PL_POSITION_LEFT | PL_POSITION_INSIDE, 0.01, 0.01, 0.08, 0, 1, 1, 0,
-             0, n, opt.data(), 0.8, 0.9, 1.6, 0.0, colors.data(), text.data(), nullptr, nullptr,
-             nullptr, nullptr, colors.data(), styles.data(), widths.data(), sym_colors.data(),
-             sym_scales.data(), sym_numbers.data(), symbols.data());
+             panel.legend_outside ? PL_POSITION_RIGHT | PL_POSITION_OUTSIDE
+                                  : PL_POSITION_TOP | PL_POSITION_LEFT | PL_POSITION_INSIDE,
+             0.02, 0.02, 0.05, 0, 1, 1, 0, 0, n, opt.data(), 0.6, 0.5, 1.5, 0.0, colors.data(),
+             text.data(), nullptr, nullptr, nullptr, nullptr, colors.data(), styles.data(),
+             widths.data(), sym_colors.data(), sym_scales.data(), sym_numbers.data(),
+             symbols.data());
     p.schr(0, chr);
   }
 }

@@ -22,6 +22,9 @@ struct Panel {
   bool log_x = false, log_y = false;
   std::vector<Series> series;
   bool legend = true;
+  /// Axes narrowed to leave room right of them for the legend (set on every panel of a figure
+  /// so that all keep one width); otherwise the legend sits inside, top left.
+  bool legend_outside = false;
 };
 
 struct Figure {
