@@ -51,6 +51,14 @@ Eigen::PartialPivLU<Matrix> invertible_or_throw(const Matrix& M, std::string_vie
   return Eigen::PartialPivLU<Matrix>(M);
 }
 
+// lu.solve(rhs), but an empty right-hand side gives an empty result: Eigen's triangular solve
+// binds a reference through the null data pointer of a 0-column matrix (undefined behaviour that
+// UBSan reports), e.g. for the C matrices of a static plant and a static controller.
+Matrix solve_lu(const Eigen::PartialPivLU<Matrix>& lu, const Matrix& rhs) {
+  if (rhs.rows() == 0 || rhs.cols() == 0) return Matrix::Zero(rhs.rows(), rhs.cols());
+  return lu.solve(rhs);
+}
+
 }  // namespace
 
 StateSpace series(const StateSpace& G1, const StateSpace& G2) {
@@ -91,8 +99,8 @@ StateSpace feedback(const StateSpace& G, const StateSpace& H, FeedbackSign sign)
   // y = E (C1 x1 + σ D1 C2 x2 + D1 u), E = (I − σ D1 D2)⁻¹;  e = u + σ (C2 x2 + D2 y)
   const auto lu = invertible_or_throw(Matrix::Identity(p, p) - s * G.D() * H.D(), where,
                                       "not well-posed: I - sign*DG*DH is singular");
-  const Matrix Cy = lu.solve(hstack(G.C(), s * G.D() * H.C()));
-  const Matrix Dy = lu.solve(G.D());
+  const Matrix Cy = solve_lu(lu, hstack(G.C(), s * G.D() * H.C()));
+  const Matrix Dy = solve_lu(lu, G.D());
   const Matrix Ce = hstack(Matrix::Zero(m, n1), s * H.C()) + s * H.D() * Cy;
   const Matrix De = Matrix::Identity(m, m) + s * H.D() * Dy;
   Matrix A = block_diagonal(G.A(), H.A()) + vstack(G.B() * Ce, H.B() * Cy);
@@ -170,8 +178,8 @@ StateSpace lft(const StateSpace& P, const StateSpace& K, Eigen::Index nmeas, Eig
   // eq. 13 in state space: Δ = I − D22 D_K; y = Δ⁻¹ (C2 x_P + D22 C_K x_K + D21 w)
   const auto lu = invertible_or_throw(Matrix::Identity(nmeas, nmeas) - D22 * K.D(), where,
                                       "not well-posed: I - D22*DK is singular");
-  const Matrix Cy = lu.solve(hstack(C2, D22 * K.C()));
-  const Matrix Dy = lu.solve(D21);
+  const Matrix Cy = solve_lu(lu, hstack(C2, D22 * K.C()));
+  const Matrix Dy = solve_lu(lu, D21);
   // u = C_K x_K + D_K y
   const Matrix Cu = hstack(Matrix::Zero(ncon, n), K.C()) + K.D() * Cy;
   const Matrix Du = K.D() * Dy;
