@@ -17,8 +17,8 @@ namespace maglev::rt {
 
 struct SafetyConfig {
   /// Allowed |q_i| per axis in SI units (m, or rad for ψ φ θ). Default 1 mm on every axis, the
-  /// machine's working range (PAPER "The machine"); the angular axes' 1e-3 rad is a placeholder
-  /// the manipulator's configuration sets from its geometry.
+  /// machine's working range (PAPER "The machine"); the angular axes' 1e-3 rad is a
+  /// conservative generic default (≈1 mm at a 1 m lever); the manipulator's configuration sets it.
   AxisVector range{1e-3, 1e-3, 1e-3, 1e-3, 1e-3, 1e-3};
   /// Sensor gains K_s,i (V per m or rad): the measurement limit is |y_i| ≤ range_i·|K_s,i|.
   /// Default 1e4 V/m (SYSTEM.md: ±1 mm → ±10 V).

@@ -417,9 +417,6 @@ TEST(LoopAnalysis, DiskMarginOfAnIntegrator) {
 TEST(Synthesis, CertificateOnEveryAxis) {
   const ManipulatorModel m;
   const ControllerConfig c;
-  const AxisSynthesis s0 = synthesise_axis(m.axes[rt::kX], 90, 0.9, c.weights, c.synthesis);
-  if (s0.message.find("not in this build") != std::string::npos)
-    GTEST_SKIP() << "synthesis layer not merged yet";
   for (int a = 0; a < kAxes; ++a) {
     const auto& ax = m.axes[static_cast<std::size_t>(a)];
     const AxisSynthesis s = synthesise_axis(ax, 90, 0.9, c.weights, c.synthesis);
