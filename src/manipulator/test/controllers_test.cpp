@@ -417,6 +417,7 @@ TEST(LoopAnalysis, DiskMarginOfAnIntegrator) {
 TEST(Synthesis, CertificateOnEveryAxis) {
   const ManipulatorModel m;
   const ControllerConfig c;
+  const AxisSynthesis s0 = synthesise_axis(m.axes[rt::kX], 90, 0.9, c.weights, c.synthesis);
   for (int a = 0; a < kAxes; ++a) {
     const auto& ax = m.axes[static_cast<std::size_t>(a)];
     const AxisSynthesis s = synthesise_axis(ax, 90, 0.9, c.weights, c.synthesis);
