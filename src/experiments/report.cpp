@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "experiments/reproduce.h"
+#include "manipulator/admissible_range.h"
 
 namespace maglev::experiments {
 
@@ -171,21 +172,13 @@ std::string report_markdown(const Configuration& cfg, const MatrixResult& m,
     << "| measure | RMS grows with ω | ratio to PID falls with ω | ≈1 → ≈0.8 undisturbed | ≈1 → "
        "≈0.6 disturbed | disturbed/undisturbed 1–1.3 | score |\n"
     << "|---|---|---|---|---|---|---|\n";
-  const Measure* best = nullptr;
-  int best_score = -1;
   for (const auto& ms : measures) {
     const ClaimCheck c = check_claims(m, ms, nw);
     auto mark = [](bool b) { return b ? "✓" : "✗"; };
     r << "| " << ms.label << " | " << mark(c.grows_with_omega) << " | " << mark(c.ratio_falls)
       << " | " << mark(c.undisturbed_ratio) << " | " << mark(c.disturbed_ratio) << " | "
       << mark(c.disturbance_growth) << " | " << c.score() << "/5 |\n";
-    if (c.score() > best_score) {
-      best_score = c.score();
-      best = &ms;
-    }
   }
-  const ClaimCheck pc = check_claims(m, pid, nw);
-  (void)pc;
   bool pid_growth = both;
   for (int w = 0; w < nw && both; ++w) {
     const double g = measure_rms(m, pid, w, true) / measure_rms(m, pid, w, false);
@@ -194,14 +187,50 @@ std::string report_markdown(const Configuration& cfg, const MatrixResult& m,
   r << "\nPID's own disturbed/undisturbed ratio within the paper's 1–1.6 (0.95–1.7 allowed) at "
        "every ω: "
     << (pid_growth ? "✓" : "✗") << ".\n\n";
-  if (best != nullptr)
-    r << "**Best match by this count: " << best->label << "** (" << best_score << " of 5). "
-      << "The count is coarse: read the ratio tables above. An error measure can only match the "
-         "paper's shape (ratio ≈1 when slow, below 1 when fast) if its ratio to PID falls with ω. "
-      << "Against the commanded circle without pre-shaping, MR-H∞'s error is dominated by the "
-         "reference model's own lag |1 − M(jω)|·r (SYSTEM.md), which no feedback removes; the "
-         "paper's \"about equal to PID when slow\" can only refer to an error that excludes that "
-         "lag: the error against q_m, or the circle error with a pre-shaped reference.\n\n";
+  // Which measure has the paper's shape. The count above weighs the absolute "RMS grows with ω"
+  // as much as the shape of the ratio, and an error dominated by the reference model's lag grows
+  // with ω for the wrong reason; so the choice below is by the shape alone: among the measures
+  // whose ratio to PID falls with ω, the one whose slow-end ratio is nearest the paper's ≈1.
+  const Measure* shaped = nullptr;
+  double shaped_distance = std::numeric_limits<double>::infinity();
+  std::vector<std::string> falling;
+  for (const auto& ms : measures) {
+    if (!check_claims(m, ms, nw).ratio_falls) continue;
+    falling.push_back(ms.label);
+    double dist = 0;
+    for (bool d : {false, true}) {
+      const double slow = measure_rms(m, ms, 0, d) / measure_rms(m, pid, 0, d);
+      if (std::isfinite(slow)) dist += std::abs(std::log(slow));
+    }
+    if (dist < shaped_distance) shaped_distance = dist, shaped = &ms;
+  }
+  r << "**Which error has the paper's shape** (ratio ≈1 when slow, falling when fast). Measures "
+       "whose ratio to PID falls with ω: ";
+  for (std::size_t k = 0; k < falling.size(); ++k) r << (k ? ", " : "") << falling[k];
+  if (falling.empty()) r << "none";
+  r << ". ";
+  if (shaped != nullptr) {
+    auto ratio = [&](int w, bool d) {
+      return measure_rms(m, *shaped, w, d) / measure_rms(m, pid, w, d);
+    };
+    r << "Of these, the one nearest the paper's ≈1 at the slowest ω is **" << shaped->label
+      << "**: " << fmt(ratio(0, false), 2) << " → " << fmt(ratio(nw - 1, false), 2)
+      << " without disturbance (paper ≈1 → ≈0.8)";
+    if (both)
+      r << ", " << fmt(ratio(0, true), 2) << " → " << fmt(ratio(nw - 1, true), 2)
+        << " with it (paper ≈1 → ≈0.6)";
+    r << ". ";
+  }
+  r << "Against the commanded circle without pre-shaping, MR-H∞'s error is dominated by the "
+       "reference model's own lag |1 − M(jω)|·r (SYSTEM.md), which no feedback removes: it grows "
+       "with ω (a ✓ in the first column for the wrong reason) and stays several times PID's. The "
+       "paper's \"about equal to PID when slow\" can only refer to an error that excludes that "
+       "lag: the error against q_m, or the circle error with a pre-shaped reference.";
+  if (shaped != nullptr && !check_claims(m, *shaped, nw).grows_with_omega)
+    r << " Unlike the paper's, " << shaped->label
+      << " does not grow with ω at every step here: the model following is almost exact at "
+         "these frequencies, and what remains is set by noise, quantisation and model error.";
+  r << "\n\n";
 
   // --- RMS tables ---
   r << "## RMS and maximum errors (µm)\n\n| controller | ω | disturbance | RMS e_x | RMS e_y | max "
@@ -233,16 +262,47 @@ std::string report_markdown(const Configuration& cfg, const MatrixResult& m,
       r << (k ? ", " : "") << 100 * e.sweep_model_error[k] << " %";
     r << "} (true stiffness and damping (1 + d)× the model's, force gain (1 − d)×). Ratio MR-H∞ / "
          "PID of "
-         "the RMS at the slowest and fastest ω; a ✓ in the last column when the measure meets both "
+         "the RMS at the slowest and fastest ω; a ✓ in the claims column when the measure meets "
+         "both "
          "ratio claims there.\n\n";
     std::vector<Measure> sm;
     for (const auto& ms : mrhinf_measures(ExperimentConfig{e.sweep_controllers})) sm.push_back(ms);
+    r << "The last column is a linear check of the true plant at that point: PID (Table 1) is "
+         "stable on the true x and y axes (eq. 2 with the true stiffness, damping and force gain; "
+         "the amplifier lag and the cross-coupling left out) only if the true gain "
+         "b_true·K_a·K_s lies in PID's stable set (manipulator/admissible_range.h). A point "
+         "where it does not is no evidence for or against the paper: PID has no stable loop "
+         "there. A ratio shown as — is a run that tripped (safety range exceeded).\n\n";
     r << "| K_a·K_s | deviation | measure | undisturbed slow | undisturbed fast | disturbed slow | "
-         "disturbed fast | claims |\n"
-      << "|---|---|---|---|---|---|---|---|\n";
+         "disturbed fast | claims | true plant |\n"
+      << "|---|---|---|---|---|---|---|---|---|\n";
     int point = 0;
     for (double g : e.sweep_ka_ks)
       for (double d : e.sweep_model_error) {
+        // The true axis model of this point (configuration_for's deviations) and PID's stable
+        // set on it.
+        manipulator::ManipulatorModel truth = cfg.model;
+        for (int axis : {rt::kX, rt::kY}) {
+          auto& a = truth.axes[static_cast<std::size_t>(axis)];
+          a.k_a = g / a.k_s;
+          a.k_m *= 1.0 + d;
+          a.c_m *= 1.0 + d;
+          a.k_f *= 1.0 - d;
+        }
+        const manipulator::AdmissibleRanges ranges =
+            manipulator::admissible_ranges(truth, cfg.controller);
+        std::string verdict = "PID stable";
+        for (int axis : {rt::kX, rt::kY}) {
+          const auto& ax = ranges.axes[static_cast<std::size_t>(axis)];
+          const double g_true = truth.axes[static_cast<std::size_t>(axis)].gain();
+          bool stable = false;
+          for (const auto& iv : ax.pid_g) stable = stable || iv.contains(g_true);
+          if (!stable) {
+            verdict = std::string("**PID unstable on the true ") + (axis == rt::kX ? "x" : "y") +
+                      " axis** (g_true = " + fmt(g_true, 0) + ")";
+            break;
+          }
+        }
         for (const auto& ms : sm) {
           auto ratio = [&](int w, bool dist) {
             return measure_rms(*sweep, ms, w, dist, point) /
@@ -252,7 +312,7 @@ std::string report_markdown(const Configuration& cfg, const MatrixResult& m,
           r << "| " << g << " | " << 100 * d << " % | " << ms.label << " | "
             << fmt(ratio(0, false), 2) << " | " << fmt(ratio(nw - 1, false), 2) << " | "
             << fmt(ratio(0, true), 2) << " | " << fmt(ratio(nw - 1, true), 2) << " | "
-            << (c.undisturbed_ratio && c.disturbed_ratio ? "✓" : "✗") << " |\n";
+            << (c.undisturbed_ratio && c.disturbed_ratio ? "✓" : "✗") << " | " << verdict << " |\n";
         }
         ++point;
       }
