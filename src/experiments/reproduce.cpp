@@ -11,6 +11,7 @@
 #include "core/errors.h"
 #include "experiments/figures.h"
 #include "experiments/report.h"
+#include "realtime/safety.h"
 
 namespace maglev::experiments {
 
@@ -77,7 +78,10 @@ Json runs_json(const MatrixResult& m, bool with_csv) {
     j["measured_from_s"] = o.measured_from_s;
     j["measured_samples"] = o.result.vs_path.samples;
     j["tripped"] = o.result.tripped;
-    if (o.result.tripped) j["trip_time_s"] = o.result.trip_time_s;
+    if (o.result.tripped) {
+      j["trip_time_s"] = o.result.trip_time_s;
+      j["trip_reason"] = rt::to_string(o.result.trip_reason);
+    }
     if (!std::isnan(o.run.ka_ks_xy)) {
       j["ka_ks_xy"] = o.run.ka_ks_xy;
       j["model_error"] = o.run.model_error;
@@ -135,7 +139,9 @@ ReproduceSummary reproduce(const Configuration& config, const std::string& out_d
                    o.result.vs_model.rms_y * 1e6);
     if (o.run.sweep_point >= 0)
       std::fprintf(log, "  [K_aK_s %.0f, dev %.0f%%]", o.run.ka_ks_xy, 100 * o.run.model_error);
-    if (o.result.tripped) std::fprintf(log, "  TRIPPED at %.4f s", o.result.trip_time_s);
+    if (o.result.tripped)
+      std::fprintf(log, "  TRIPPED (%s) at %.4f s", rt::to_string(o.result.trip_reason),
+                   o.result.trip_time_s);
     std::fprintf(log, "\n");
     std::fflush(log);
   };
@@ -247,7 +253,7 @@ SimulateSummary simulate(const Configuration& config, const std::string& out_dir
   }
   if (r.tripped) {
     j["trip_time_s"] = r.trip_time_s;
-    j["trip_reason"] = static_cast<int>(r.trip_reason);
+    j["trip_reason"] = rt::to_string(r.trip_reason);
   }
   ensure_directory(out_dir);
   std::ostringstream c;

@@ -53,6 +53,23 @@ TEST(SimulateCli, WritesTimeSeriesSummaryAndConfiguration) {
   fs::remove(cfg);
 }
 
+// A run that trips (a safety range below the circle's 0.3 mm radius) says so in its summary,
+// with the reason by name.
+TEST(SimulateCli, TrippedRunNamesItsReason) {
+  const std::string cfg =
+      write_config("trip",
+                   "[simulate]\ncontroller = \"pid\"\nduration_s = 0.5\ntransient_s = 0.2\n"
+                   "[controller.safety]\nrange = [ 0.0001, 0.001, 0.001, 0.019, 0.019, 0.019 ]\n");
+  const std::string out = fs::temp_directory_path() / ("maglev_trip_" + std::to_string(::getpid()));
+  ASSERT_EQ(run("simulate --config " + cfg + " --out " + out), 0);
+  std::ifstream in(out + "/summary.json");
+  const std::string summary(std::istreambuf_iterator<char>(in), {});
+  EXPECT_NE(summary.find("\"tripped\": true"), std::string::npos) << summary;
+  EXPECT_NE(summary.find("\"trip_reason\": \"out_of_range\""), std::string::npos) << summary;
+  fs::remove_all(out);
+  fs::remove(cfg);
+}
+
 // Ctrl-C during the runs: the program stops cleanly and writes nothing at all.
 TEST(ReproduceCli, InterruptLeavesNoFiles) {
   const std::string cfg = write_config("long", "[experiment]\nperiods = 200\nfigures = false\n");
