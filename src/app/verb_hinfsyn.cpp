@@ -53,7 +53,8 @@ const bool registered = maglev::app::register_verb(
          opt.gmax = o->gmax;
          opt.tol = o->tol;
          synthesis::HinfResult r;
-         const double t = app::median_seconds(o->repeats, [&] { r = synthesis::hinf_synthesis(P, opt); });
+         const double t =
+             app::median_seconds(o->repeats, [&] { r = synthesis::hinf_synthesis(P, opt); });
          if (r.status != Status::kSolved) throw NoSolution(r.message + ", " + o->file);
          Json j;
          j["gamma"] = number_to_json(r.gamma);

@@ -21,8 +21,16 @@
 
 namespace maglev::app {
 
+/// Exit code of a run ended by the user (Ctrl-C / SIGTERM): 128 + SIGINT, the shell's convention.
+/// Not one of INTERFACES.md's outcomes of an input (0, 2, 3): the run did not finish.
+inline constexpr int kExitInterrupted = 130;
+
 struct Output {
-  std::string stdout_text;  ///< printed by main only when the runner returns 0
+  /// Printed by main when the runner returns 0, and with kExitInterrupted when
+  /// `print_when_interrupted` (a verb whose partial result is still worth reading: `run`'s
+  /// timing statistics).
+  std::string stdout_text;
+  bool print_when_interrupted = false;
 };
 
 using Runner = std::function<int(Output&)>;

@@ -51,7 +51,7 @@ const bool registered = maglev::app::register_verb(
          std::signal(SIGTERM, SIG_DFL);
          if (s.stopped) {
            std::fprintf(stderr, "error: interrupted, nothing written, %s\n", o->out.c_str());
-           return 130;
+           return maglev::app::kExitInterrupted;
          }
          if (!o->quiet)
            std::fprintf(stderr,

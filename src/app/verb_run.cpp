@@ -1,7 +1,9 @@
 // maglev run --config FILE --seconds S: the configured controller against the simulated plant in
 // real time through the fixed-rate loop; prints the loop's timing statistics and the tracking
 // error as JSON (experiments/realtime_run.h). Warnings about refused real-time scheduling or
-// memory locking go to stderr.
+// memory locking go to stderr. Ctrl-C ends the run early: the statistics so far, exit 130.
+#include <atomic>
+#include <csignal>
 #include <memory>
 #include <string>
 
@@ -11,6 +13,9 @@
 #include "experiments/realtime_run.h"
 
 namespace {
+
+std::atomic<bool> g_stop{false};
+void on_signal(int) { g_stop.store(true); }
 
 struct Opts {
   std::string config;
@@ -50,9 +55,18 @@ const bool registered = maglev::app::register_verb(
          opts.cpu = o->cpu;
          opts.lock_memory = !o->no_lock;
          opts.trip_on_overrun = !o->tolerate_overruns;
+         // Ctrl-C (or SIGTERM) ends the loop after its current cycle; the statistics of the
+         // cycles run are still printed, with "interrupted": true, and the exit code is 130
+         // (128 + SIGINT, the shell's convention for a run ended by the user).
+         opts.stop = &g_stop;
+         std::signal(SIGINT, on_signal);
+         std::signal(SIGTERM, on_signal);
          const auto result = maglev::experiments::run_realtime(config, opts);
+         std::signal(SIGINT, SIG_DFL);
+         std::signal(SIGTERM, SIG_DFL);
          out.stdout_text = maglev::app::json_output(maglev::experiments::to_json(result));
-         return 0;
+         out.print_when_interrupted = true;
+         return result.timing.interrupted ? maglev::app::kExitInterrupted : 0;
        };
      }});
 

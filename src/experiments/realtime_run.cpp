@@ -90,6 +90,7 @@ RealtimeRunResult run_realtime(const Configuration& config, const RealtimeRunOpt
   lc.lock_memory = options.lock_memory;
   lc.cpu = options.cpu;
   lc.trip_on_overrun = options.trip_on_overrun;
+  lc.external_stop = options.stop;
   rt::LoopRunner runner;
   runner.configure(lc);
   SimulatedIoPort port(machine, built.model.get(), *built.controller, out.transient_s);

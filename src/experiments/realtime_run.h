@@ -8,6 +8,7 @@
 /// models the one sample of computation delay, realtime/delay_line.h). Beside the timing, the
 /// port measures the tracking error on the true position (what the PSD would read without its
 /// noise) after a transient, as sim::run_closed_loop does for the off-line runs.
+#include <atomic>
 #include <memory>
 #include <string>
 
@@ -26,6 +27,9 @@ struct RealtimeRunOptions {
   bool lock_memory = true;      ///< mlockall when permitted
   int cpu = -1;                 ///< pin the loop thread (−1: no affinity)
   bool trip_on_overrun = true;  ///< false: count overruns without tripping (timing only)
+  /// Raised (e.g. by a SIGINT handler) to end the loop after its current cycle; the result then
+  /// covers the cycles run and says `interrupted`. Null: none.
+  const std::atomic<bool>* stop = nullptr;
 };
 
 /// rt::IoPort over the simulated manipulator, accumulating the tracking error of x and y on the

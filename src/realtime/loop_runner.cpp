@@ -92,6 +92,7 @@ struct LoopJob {
   Accumulator acc_compute, acc_latency, acc_period;
   std::int64_t recorded_compute = 0, recorded_latency = 0, recorded_period = 0;
   std::int64_t cycles_run = 0, missed = 0, overruns = 0, compute_overruns = 0, late_wakeups = 0;
+  bool interrupted = false;
   std::int64_t tripped_cycles = 0, first_trip_cycle = -1;
   std::int64_t wall_ns = 0;
 };
@@ -124,7 +125,11 @@ void loop_body(LoopJob& job) noexcept {
   const std::int64_t wall_start = now_ns();
   std::int64_t last_wake = -1;
   std::int64_t k = 0;
-  while (k < job.cycles && !job.stop->load(std::memory_order_relaxed)) {
+  auto stop_requested = [&] {
+    return job.stop->load(std::memory_order_relaxed) ||
+           (cfg.external_stop != nullptr && cfg.external_stop->load(std::memory_order_relaxed));
+  };
+  while (k < job.cycles && !stop_requested()) {
     const std::int64_t deadline = t0 + k * period;
     if (realtime) sleep_until(deadline);
     const std::int64_t wake = now_ns();
@@ -183,6 +188,7 @@ void loop_body(LoopJob& job) noexcept {
     }
     k = next;
   }
+  job.interrupted = k < job.cycles && stop_requested();
   job.wall_ns = now_ns() - wall_start;
   io.stop();
 }
@@ -316,6 +322,7 @@ LoopReport LoopRunner::run(Controller& controller, IoPort& io) {
   if (locked) munlockall();
 
   report.cycles_run = job.cycles_run;
+  report.interrupted = job.interrupted;
   report.missed_cycles = job.missed;
   report.overruns = job.overruns;
   report.compute_overruns = job.compute_overruns;
@@ -343,6 +350,7 @@ Json to_json(const LoopReport& r) {
               {"pacing", r.pacing == Pacing::kRealTime ? "realtime" : "free_running"},
               {"cycles_planned", r.cycles_planned},
               {"cycles_run", r.cycles_run},
+              {"interrupted", r.interrupted},
               {"missed_cycles", r.missed_cycles},
               {"overruns", r.overruns},
               {"compute_overruns", r.compute_overruns},

@@ -66,6 +66,9 @@ struct LoopConfig {
   std::int64_t max_recorded_cycles = 4'000'000;
   /// Time from run() to the first deadline, s (thread start-up, prefaulting).
   double start_delay_s = 2e-3;
+  /// Checked before every cycle like request_stop(): a flag a signal handler can raise before or
+  /// during run() (Ctrl-C). Null: none. The pointee must outlive run().
+  const std::atomic<bool>* external_stop = nullptr;
 };
 
 /// Summary of a set of durations in microseconds.
@@ -82,10 +85,11 @@ struct LoopReport {
   double rate_hz = 0.0;
   double period_s = 0.0;
   Pacing pacing = Pacing::kRealTime;
-  std::int64_t cycles_planned = 0;             ///< round(duration·rate)
-  std::int64_t cycles_run = 0;                 ///< cycles executed
-  std::int64_t missed_cycles = 0;              ///< deadlines skipped after overruns
-  std::int64_t overruns = 0;                   ///< cycles reported to the controller
+  std::int64_t cycles_planned = 0;  ///< round(duration·rate)
+  std::int64_t cycles_run = 0;      ///< cycles executed
+  bool interrupted = false;         ///< ended early by request_stop() or LoopConfig::external_stop
+  std::int64_t missed_cycles = 0;   ///< deadlines skipped after overruns
+  std::int64_t overruns = 0;        ///< cycles reported to the controller
   std::int64_t compute_overruns = 0;           ///< compute time > period
   std::int64_t late_wakeups = 0;               ///< woke after the next deadline
   bool trip_on_overrun = true;                 ///< LoopConfig::trip_on_overrun of the run

@@ -3,6 +3,9 @@
 // the CPU from others; assertions on structure, not on jitter (CI machines are loaded).
 #include <gtest/gtest.h>
 
+#include <chrono>
+#include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -54,6 +57,30 @@ TEST(RunVerb, BadInputIsExitTwoWithNothingOnStdout) {
     EXPECT_TRUE(r.out.empty()) << args.back();
     EXPECT_EQ(r.err.rfind("error: ", 0), 0u) << r.err;
   }
+}
+
+// Ctrl-C (SIGINT, sent here by `timeout -s INT` after 1 s of a 60 s run) ends the loop after its
+// current cycle: the statistics of the cycles run are printed, marked interrupted, exit 130.
+TEST(RunVerb, InterruptPrintsTheStatisticsSoFarAndExits130) {
+  namespace fs = std::filesystem;
+  const fs::path out = fs::temp_directory_path() / ("maglev_run_int_" + std::to_string(::getpid()));
+  const std::string cmd = "timeout --preserve-status -s INT 1 " + shell_quote(MAGLEV_BINARY) +
+                          " run --seconds 60 --controller pid --priority 0 --no-mlock "
+                          "--tolerate-overruns >" +
+                          shell_quote(out.string()) + " 2>/dev/null </dev/null";
+  const auto t0 = std::chrono::steady_clock::now();
+  const int status = std::system(cmd.c_str());
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 130);
+  EXPECT_LT(wall, 30.0);  // stopped at the signal, not at the end of the 60 s
+  std::ifstream in(out);
+  const nlohmann::json j = nlohmann::json::parse(in);
+  fs::remove(out);
+  EXPECT_TRUE(j["timing"]["interrupted"].get<bool>());
+  EXPECT_EQ(j["timing"]["cycles_planned"], 600000);
+  EXPECT_LT(j["timing"]["cycles_run"].get<long>(), 600000);
+  EXPECT_GT(j["timing"]["cycles_run"].get<long>(), 0);
 }
 
 }  // namespace
