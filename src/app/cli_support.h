@@ -2,13 +2,40 @@
 /// @file Small pieces every verb uses: option validators, timing of `--repeat N`, output text.
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <atomic>
 #include <chrono>
+#include <csignal>
 #include <string>
 #include <vector>
 
 #include "core/json_io.h"
 
 namespace maglev::app {
+
+/// While alive, SIGINT and SIGTERM raise a flag instead of ending the process (the long verbs
+/// poll it and stop cleanly); the default actions are restored on destruction. One at a time.
+class StopOnSignal {
+ public:
+  StopOnSignal() {
+    flag().store(false);
+    std::signal(SIGINT, raise_flag);
+    std::signal(SIGTERM, raise_flag);
+  }
+  ~StopOnSignal() {
+    std::signal(SIGINT, SIG_DFL);
+    std::signal(SIGTERM, SIG_DFL);
+  }
+  StopOnSignal(const StopOnSignal&) = delete;
+  StopOnSignal& operator=(const StopOnSignal&) = delete;
+  const std::atomic<bool>* stop() const { return &flag(); }
+
+ private:
+  static std::atomic<bool>& flag() {
+    static std::atomic<bool> f{false};  // lock-free: safe to store from a handler
+    return f;
+  }
+  static void raise_flag(int) { flag().store(true); }
+};
 
 /// Runs `solve` `repeats` times and returns the median wall time of one call in seconds
 /// (INTERFACES.md `--repeat N`: in process, parsing excluded). The last result is kept by the

@@ -1,19 +1,16 @@
 // maglev reproduce [--config FILE] [--sweep] --out DIR: the paper's whole experiment matrix
 // (INTERFACES.md). Parses, calls experiments::reproduce, reports. No math here.
 #include <atomic>
-#include <csignal>
 #include <cstdio>
 #include <memory>
 #include <string>
 
+#include "app/cli_support.h"
 #include "app/verb_registry.h"
 #include "core/errors.h"
 #include "experiments/reproduce.h"
 
 namespace {
-
-std::atomic<bool> g_stop{false};
-void on_signal(int) { g_stop.store(true); }
 
 struct Opts {
   std::string config;
@@ -40,15 +37,14 @@ const bool registered = maglev::app::register_verb(
          using namespace maglev::experiments;
          const Configuration cfg =
              o->config.empty() ? default_configuration() : read_configuration(o->config);
-         std::signal(SIGINT, on_signal);
-         std::signal(SIGTERM, on_signal);
          ReproduceOptions opt;
          opt.sweep = o->sweep;
-         opt.stop = &g_stop;
          opt.progress = o->quiet ? nullptr : stderr;
-         const ReproduceSummary s = reproduce(cfg, o->out, opt);
-         std::signal(SIGINT, SIG_DFL);
-         std::signal(SIGTERM, SIG_DFL);
+         const ReproduceSummary s = [&] {
+           const maglev::app::StopOnSignal ctrl_c;
+           opt.stop = ctrl_c.stop();
+           return reproduce(cfg, o->out, opt);
+         }();
          if (s.stopped) {
            std::fprintf(stderr, "error: interrupted, nothing written, %s\n", o->out.c_str());
            return maglev::app::kExitInterrupted;

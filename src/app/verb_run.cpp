@@ -3,7 +3,6 @@
 // error as JSON (experiments/realtime_run.h). Warnings about refused real-time scheduling or
 // memory locking go to stderr. Ctrl-C ends the run early: the statistics so far, exit 130.
 #include <atomic>
-#include <csignal>
 #include <memory>
 #include <string>
 
@@ -13,9 +12,6 @@
 #include "experiments/realtime_run.h"
 
 namespace {
-
-std::atomic<bool> g_stop{false};
-void on_signal(int) { g_stop.store(true); }
 
 struct Opts {
   std::string config;
@@ -58,12 +54,11 @@ const bool registered = maglev::app::register_verb(
          // Ctrl-C (or SIGTERM) ends the loop after its current cycle; the statistics of the
          // cycles run are still printed, with "interrupted": true, and the exit code is 130
          // (128 + SIGINT, the shell's convention for a run ended by the user).
-         opts.stop = &g_stop;
-         std::signal(SIGINT, on_signal);
-         std::signal(SIGTERM, on_signal);
-         const auto result = maglev::experiments::run_realtime(config, opts);
-         std::signal(SIGINT, SIG_DFL);
-         std::signal(SIGTERM, SIG_DFL);
+         const auto result = [&] {
+           const maglev::app::StopOnSignal ctrl_c;
+           opts.stop = ctrl_c.stop();
+           return maglev::experiments::run_realtime(config, opts);
+         }();
          out.stdout_text = maglev::app::json_output(maglev::experiments::to_json(result));
          out.print_when_interrupted = true;
          return result.timing.interrupted ? maglev::app::kExitInterrupted : 0;

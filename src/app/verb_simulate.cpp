@@ -1,7 +1,6 @@
 // maglev simulate --config FILE --out DIR: one closed-loop run ([simulate] of the configuration),
 // writing its time series (CSV) and summary (JSON). Parses, calls experiments::simulate.
 #include <atomic>
-#include <csignal>
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -11,9 +10,6 @@
 #include "experiments/reproduce.h"
 
 namespace {
-
-std::atomic<bool> g_stop{false};
-void on_signal(int) { g_stop.store(true); }
 
 struct Opts {
   std::string config;
@@ -29,14 +25,13 @@ const bool registered = maglev::app::register_verb(
        return [o](maglev::app::Output& out) {
          using namespace maglev::experiments;
          const Configuration cfg = read_configuration(o->config);
-         std::signal(SIGINT, on_signal);
-         std::signal(SIGTERM, on_signal);
-         const SimulateSummary s = simulate(cfg, o->out, &g_stop);
-         std::signal(SIGINT, SIG_DFL);
-         std::signal(SIGTERM, SIG_DFL);
+         const SimulateSummary s = [&] {
+           const maglev::app::StopOnSignal ctrl_c;
+           return simulate(cfg, o->out, ctrl_c.stop());
+         }();
          if (s.stopped) {
            std::fprintf(stderr, "error: interrupted, nothing written, %s\n", o->out.c_str());
-           return 130;
+           return maglev::app::kExitInterrupted;
          }
          out.stdout_text = maglev::app::json_output(s.summary);
          return 0;
