@@ -1,4 +1,5 @@
 #include "core/json_io.h"
+#include "core/text_file.h"
 
 #include <cmath>
 #include <fstream>
@@ -10,8 +11,8 @@ namespace maglev {
 
 Json parse_json(std::string_view text, std::string_view where, const JsonLimits& limits) {
   if (text.size() > limits.max_bytes)
-    throw InvalidInput(std::string(where) + ": larger than " +
-                       std::to_string(limits.max_bytes) + " bytes");
+    throw InvalidInput(std::string(where) + ": larger than " + std::to_string(limits.max_bytes) +
+                       " bytes");
   bool too_deep = false;
   // nlohmann's parser is iterative; the callback only watches the depth so that an absurdly
   // nested document is refused instead of being built.
@@ -37,18 +38,7 @@ Json parse_json(std::string_view text, std::string_view where, const JsonLimits&
 }
 
 Json read_json_file(const std::string& path, const JsonLimits& limits) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InvalidInput("cannot read file, " + path);
-  in.seekg(0, std::ios::end);
-  const auto size = in.tellg();
-  if (size < 0) throw InvalidInput("cannot read file (not a regular file?), " + path);
-  if (static_cast<std::size_t>(size) > limits.max_bytes)
-    throw InvalidInput("file larger than " + std::to_string(limits.max_bytes) + " bytes, " + path);
-  in.seekg(0);
-  std::string text(static_cast<std::size_t>(size), '\0');
-  in.read(text.data(), size);
-  if (!in) throw InvalidInput("cannot read file, " + path);
-  return parse_json(text, path, limits);
+  return parse_json(read_text_file(path, limits.max_bytes), path, limits);
 }
 
 double number_from_json(const Json& j, std::string_view where) {

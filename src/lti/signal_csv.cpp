@@ -1,4 +1,5 @@
 #include "lti/signal_csv.h"
+#include "core/text_file.h"
 
 #include <charconv>
 #include <cmath>
@@ -128,18 +129,7 @@ SampledSignal parse_signal_csv(std::string_view text, std::string_view where,
 
 SampledSignal read_signal_csv(const std::string& path, std::string_view prefix,
                               Eigen::Index columns, const CsvLimits& limits) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InvalidInput("cannot read file, " + path);
-  in.seekg(0, std::ios::end);
-  const auto size = in.tellg();
-  if (size < 0) throw InvalidInput("cannot read file (not a regular file?), " + path);
-  if (static_cast<std::size_t>(size) > limits.max_bytes)
-    throw InvalidInput("file larger than " + std::to_string(limits.max_bytes) + " bytes, " + path);
-  in.seekg(0);
-  std::string text(static_cast<std::size_t>(size), '\0');
-  in.read(text.data(), size);
-  if (!in) throw InvalidInput("cannot read file, " + path);
-  return parse_signal_csv(text, path, prefix, columns, limits);
+  return parse_signal_csv(read_text_file(path, limits.max_bytes), path, prefix, columns, limits);
 }
 
 std::string signal_csv(const Vector& t, const Matrix& values, std::string_view prefix) {

@@ -1,4 +1,5 @@
 #include "manipulator/config.h"
+#include "core/text_file.h"
 
 #include <cmath>
 #include <fstream>
@@ -415,13 +416,11 @@ DesignConfig design_config_from_toml(const toml::table& root, std::string_view s
 }
 
 DesignConfig read_design_config(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InvalidInput(path + ": cannot open the configuration file");
-  std::ostringstream text;
-  text << in.rdbuf();
+  constexpr std::size_t kMaxConfigBytes = 16u << 20;  // a configuration is a few kB
+  const std::string text = read_text_file(path, kMaxConfigBytes);
   toml::table root;
   try {
-    root = toml::parse(text.str(), path);
+    root = toml::parse(text, path);
   } catch (const toml::parse_error& e) {
     throw InvalidInput(path + ": invalid TOML at line " + std::to_string(e.source().begin.line) +
                        ": " + std::string(e.description()));

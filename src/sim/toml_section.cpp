@@ -1,4 +1,5 @@
 #include "sim/toml_section.h"
+#include "core/text_file.h"
 
 #include <cmath>
 #include <fstream>
@@ -187,13 +188,8 @@ toml::table parse_toml_text(std::string_view text, const std::string& where) {
 }
 
 toml::table parse_toml_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InvalidInput("cannot read configuration file, " + path);
-  std::ostringstream s;
-  s << in.rdbuf();
-  const std::string text = s.str();
-  if (text.size() > (16u << 20)) throw InvalidInput("configuration file too large, " + path);
-  return parse_toml_text(text, path);
+  constexpr std::size_t kMaxConfigBytes = 16u << 20;  // a configuration is a few kB
+  return parse_toml_text(read_text_file(path, kMaxConfigBytes), path);
 }
 
 }  // namespace maglev::sim
