@@ -111,8 +111,13 @@ TEST(Matrix, SystemMdSmallIndependentCheck) {
   c.experiment.disturbance = "off";
   c.experiment.periods = 1;
   c.experiment.transient_s = 1.5;
-  const MatrixResult r = run_matrix(c, paper_matrix(c.experiment), make_manipulator_controller);
   auto vec = [](const sim::ErrorStats& s) { return std::hypot(s.rms_x, s.rms_y) * 1e6; };
+  // SYSTEM.md does not say how its check obtains q̇ for eq. 8. A model-free estimate, the
+  // filtered difference (1 kHz), reproduces its MR-H∞ numbers. The project's default Kalman
+  // estimator uses the design model, which is 10 % off here, and raises the floor (seen: 3.58 →
+  // 4.13 µm): checked below as a difference, not as agreement.
+  c.controller.estimator.kind = manipulator::VelocityEstimatorKind::kFilteredDifference;
+  const MatrixResult r = run_matrix(c, paper_matrix(c.experiment), make_manipulator_controller);
   const double pid_slow = vec(r.runs[0].result.vs_path), pre_slow = vec(r.runs[1].result.vs_path);
   const double pid_fast = vec(r.runs[2].result.vs_path), pre_fast = vec(r.runs[3].result.vs_path);
   std::printf("SYSTEM.md check: PID %.3f -> %.3f um, MR-Hinf pre-shaped %.3f -> %.3f um\n",
@@ -120,13 +125,29 @@ TEST(Matrix, SystemMdSmallIndependentCheck) {
   constexpr double kTol = 0.10;
   EXPECT_NEAR(pid_slow / 1.78, 1.0, kTol);
   EXPECT_NEAR(pid_fast / 16.45, 1.0, kTol);
-  // MR-H∞: ours is ≈ 24 % above SYSTEM.md's (3.58 → 4.13 µm against 2.9 → 3.3); the ratio fast/slow
-  // (1.15 against 1.14) agrees. The level is set by the model-error floor, which depends on how q̇
-  // is obtained (here manipulator's Kalman estimate, SYSTEM.md's check does not say) and on the
-  // discretisation of eq. 16. Tolerance 30 % on the level, 5 % on the ratio.
-  EXPECT_NEAR(pre_slow / 2.9, 1.0, 0.30);
-  EXPECT_NEAR(pre_fast / 3.3, 1.0, 0.30);
-  EXPECT_NEAR((pre_fast / pre_slow) / (3.3 / 2.9), 1.0, 0.05);
+  // Seen: 2.90 → 3.23 µm against SYSTEM.md's 2.9 → 3.3 (rounded to two digits: ±2 %). The same
+  // 10 % as for PID covers the discretisation of eq. 16 and the estimator's filter, which
+  // SYSTEM.md does not state.
+  EXPECT_NEAR(pre_slow / 2.9, 1.0, kTol);
+  EXPECT_NEAR(pre_fast / 3.3, 1.0, kTol);
+
+  // With the model-based (Kalman) estimate the floor is higher: the estimator's model error
+  // enters the velocity feedback of eq. 8.
+  c.controller.estimator.kind = manipulator::VelocityEstimatorKind::kKalman;
+  c.experiment.controllers = {"mrhinf_preshaped"};
+  c.experiment.omega_over_pi = {0.5};
+  const MatrixResult k = run_matrix(c, paper_matrix(c.experiment), make_manipulator_controller);
+  const double kalman_slow = vec(k.runs[0].result.vs_path);
+  std::printf("  with the Kalman estimate: %.3f um at pi/2\n", kalman_slow);
+  EXPECT_GT(kalman_slow, 1.1 * pre_slow);
+
+  // With a perfect model SYSTEM.md's MR-H∞ error "falls to ≈ 0.004 µm" (seen: 0.005 µm, both
+  // estimators; what remains is the one sample of delay). Bound: 0.01 µm, 300× below the
+  // model-error floor above.
+  c.sim.stiffness_error = 0;
+  c.sim.force_gain_error = 0;
+  const MatrixResult p = run_matrix(c, paper_matrix(c.experiment), make_manipulator_controller);
+  EXPECT_LT(vec(p.runs[0].result.vs_path), 0.01);
 }
 
 }  // namespace
