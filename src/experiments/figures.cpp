@@ -18,17 +18,13 @@ namespace {
 
 using cplx = std::complex<double>;
 
-std::string omega_label(double w) {
+std::string fmt_percent(double fraction) {
   std::ostringstream os;
-  const double k = w / std::numbers::pi;
-  if (std::abs(k - 0.5) < 1e-9)
-    os << "ω = π/2 rad/s";
-  else if (std::abs(k - 1.0) < 1e-9)
-    os << "ω = π rad/s";
-  else
-    os << "ω = " << k << "π rad/s";
+  os << 100 * fraction << " %";
   return os.str();
 }
+
+std::string omega_label(double w) { return "ω = " + omega_text(w / std::numbers::pi) + " rad/s"; }
 
 const RunOutcome* find_run(const MatrixResult& m, const std::string& c, int w, bool d) {
   for (const auto& o : m.runs)
@@ -92,11 +88,11 @@ void rms_figure(const Configuration& cfg, const MatrixResult& m, const std::stri
   std::vector<Measure> measures{{"pid", false, "PID vs circle"}};
   for (const auto& mm : mrhinf_measures(e)) measures.push_back(mm);
   const int colors[] = {1, 7, 2, 3, 4, 6, 5};
-  Figure f;
-  f.rows = 1;
-  f.cols = 3;
-  f.width_px = 1800;
-  f.height_px = 650;
+  Figure f;  // 2×2: the three panels and their shared legend in the fourth cell
+  f.rows = 2;
+  f.cols = 2;
+  f.width_px = 1400;
+  f.height_px = 1100;
   const char* titles[] = {"no disturbance (cf. Fig. 5)", "with disturbance (cf. Fig. 9)",
                           "disturbed/undisturbed (cf. Fig. 10)"};
   for (int panel = 0; panel < 3; ++panel) {
@@ -106,6 +102,8 @@ void rms_figure(const Configuration& cfg, const MatrixResult& m, const std::stri
     p.ylabel = panel < 2 ? "RMS error (µm)" : "RMS ratio";
     p.log_x = true;
     p.log_y = panel < 2;
+    for (std::size_t w = 0; w < omegas.size(); ++w)
+      p.x_ticks.emplace_back(omegas[w], omega_text(e.omega_over_pi[w]));
     for (std::size_t k = 0; k < measures.size(); ++k) {
       Series s;
       s.label = measures[k].label;
@@ -123,10 +121,12 @@ void rms_figure(const Configuration& cfg, const MatrixResult& m, const std::stri
       }
       if (!s.x.empty()) p.series.push_back(std::move(s));
     }
-    p.legend = panel == 0;
-    p.legend_outside = true;  // six series: inside, the legend would hide the slow-ω points
+    p.legend = false;
     f.panels.push_back(std::move(p));
   }
+  Panel legend = f.panels.front();  // six series: inside a panel the legend would hide points
+  legend.legend_only = true;
+  f.panels.push_back(std::move(legend));
   draw_figure(f, stem);
 }
 
@@ -186,11 +186,12 @@ std::function<cplx(double)> ss_response(const lti::StateSpace& k) {
 void sweep_figure(const Configuration& cfg, const MatrixResult& s, const std::string& stem) {
   const auto& e = cfg.experiment;
   const int nw = static_cast<int>(e.omega_over_pi.size());
-  Figure f;
-  f.rows = 1;
-  f.cols = static_cast<int>(e.sweep_ka_ks.size());
-  f.width_px = 600 * f.cols;
-  f.height_px = 650;
+  Figure f;  // one panel per K_a·K_s and a cell for the shared legend, two columns
+  const int cells = static_cast<int>(e.sweep_ka_ks.size()) + 1;
+  f.cols = 2;
+  f.rows = (cells + 1) / 2;
+  f.width_px = 1400;
+  f.height_px = 520 * f.rows;
   Measure best{"mrhinf_preshaped", false, "pre-shaped"};
   bool have = false;
   for (const auto& c : e.sweep_controllers) have = have || c == "mrhinf_preshaped";
@@ -201,11 +202,17 @@ void sweep_figure(const Configuration& cfg, const MatrixResult& s, const std::st
   for (std::size_t g = 0; g < e.sweep_ka_ks.size(); ++g) {
     Panel p;
     std::ostringstream t;
-    t << "K#da#uK#ds#u = " << e.sweep_ka_ks[g] << ": MR-H∞ (" << best.label << ") / PID";
+    t << "K#da#uK#ds#u = " << e.sweep_ka_ks[g];
+    std::string unstable;
+    for (double dev : e.sweep_model_error)
+      if (!pid_on_true_plant(cfg, e.sweep_ka_ks[g], dev).stable)
+        unstable += (unstable.empty() ? "" : ", ") + fmt_percent(dev);
+    if (!unstable.empty()) t << " (PID unstable at " << unstable << ")";
     p.title = t.str();
     p.xlabel = "ω (rad/s)";
-    p.ylabel = "RMS ratio";
+    p.ylabel = "RMS ratio MR-H∞ (" + best.label + ") / PID";
     p.log_x = true;
+    for (double k : e.omega_over_pi) p.x_ticks.emplace_back(k * std::numbers::pi, omega_text(k));
     for (std::size_t d = 0; d < e.sweep_model_error.size(); ++d, ++point) {
       for (bool dist : {false, true}) {
         Series sr;
@@ -226,9 +233,12 @@ void sweep_figure(const Configuration& cfg, const MatrixResult& s, const std::st
         if (!sr.x.empty()) p.series.push_back(std::move(sr));
       }
     }
-    p.legend = g == 0;
+    p.legend = false;
     f.panels.push_back(std::move(p));
   }
+  Panel legend = f.panels.front();
+  legend.legend_only = true;
+  f.panels.push_back(std::move(legend));
   draw_figure(f, stem);
 }
 

@@ -48,9 +48,34 @@ struct Range {
 };
 
 double tx(double v, bool log) { return log ? std::log10(v) : v; }
+
+/// 1–2–5 labels on a log axis (range in log10) of at most three decades; none (PLplot's own
+/// decade labels) for a wider one.
+std::vector<std::pair<double, std::string>> log_ticks(const Range& r) {
+  std::vector<std::pair<double, std::string>> t;
+  if (r.hi - r.lo > 3.0) return t;
+  for (int e = static_cast<int>(std::floor(r.lo)); e <= static_cast<int>(std::ceil(r.hi)); ++e)
+    for (double m : {1.0, 2.0, 5.0}) {
+      const double v = m * std::pow(10.0, e);
+      if (std::log10(v) < r.lo || std::log10(v) > r.hi) continue;
+      char buf[32];
+      std::snprintf(buf, sizeof buf, "%g", v);
+      t.emplace_back(v, buf);
+    }
+  return t;
+}
 bool usable(double v, bool log) { return std::isfinite(v) && (!log || v > 0); }
 
+void draw_legend(plstream& p, const Panel& panel, double chr, PLINT position, double size);
+
 void draw_panel(plstream& p, const Panel& panel, double chr) {
+  if (panel.legend_only) {
+    p.adv(0);
+    p.vpor(0.05, 0.95, 0.05, 0.95);
+    p.wind(0, 1, 0, 1);
+    draw_legend(p, panel, chr, PL_POSITION_TOP | PL_POSITION_INSIDE, 1.3);
+    return;
+  }
   Range xr, yr;
   for (const auto& s : panel.series)
     for (std::size_t i = 0; i < std::min(s.x.size(), s.y.size()); ++i)
@@ -68,6 +93,16 @@ void draw_panel(plstream& p, const Panel& panel, double chr) {
   const double pad = 0.05 * (yr.hi - yr.lo);
   yr.lo -= pad;
   yr.hi += pad;
+  bool markers = false;
+  for (const auto& s : panel.series) markers = markers || s.markers;
+  if (markers) {  // a symbol on the frame would be cut in half
+    const double xpad = 0.04 * (xr.hi - xr.lo);
+    xr.lo -= xpad;
+    xr.hi += xpad;
+  }
+  const auto x_ticks = panel.x_ticks.empty() && panel.log_x ? log_ticks(xr) : panel.x_ticks;
+  const auto y_ticks = panel.y_ticks.empty() && panel.log_y ? log_ticks(yr) : panel.y_ticks;
+  const bool own_x = !x_ticks.empty(), own_y = !y_ticks.empty();
   p.adv(0);
   // A legend goes outside, right of the axes, so that it never hides data; the left margin
   // leaves room for the y label in narrow multi-panel figures.
@@ -75,10 +110,41 @@ void draw_panel(plstream& p, const Panel& panel, double chr) {
   p.wind(xr.lo, xr.hi, yr.lo, yr.hi);
   p.col0(9);
   p.width(0.5);
-  p.box(panel.log_x ? "ghlf" : "g", 0, 0, panel.log_y ? "ghlf" : "g", 0, 0);
+  p.box(own_x         ? ""
+        : panel.log_x ? "ghlf"
+                      : "g",
+        0, 0,
+        own_y         ? ""
+        : panel.log_y ? "ghlf"
+                      : "g",
+        0, 0);
+  // Own ticks: a grid line and a label at each chosen value.
+  for (const auto& [v, text] : x_ticks) {
+    const double x = tx(v, panel.log_x);
+    if (!(x >= xr.lo && x <= xr.hi)) continue;
+    p.col0(9);
+    p.join(x, yr.lo, x, yr.hi);
+    p.col0(1);
+    p.mtex("b", 1.6, (x - xr.lo) / (xr.hi - xr.lo), 0.5, text.c_str());
+  }
+  for (const auto& [v, text] : y_ticks) {
+    const double y = tx(v, panel.log_y);
+    if (!(y >= yr.lo && y <= yr.hi)) continue;
+    p.col0(9);
+    p.join(xr.lo, y, xr.hi, y);
+    p.col0(1);
+    p.mtex("lv", 0.6, (y - yr.lo) / (yr.hi - yr.lo), 1.0, text.c_str());
+  }
   p.col0(1);
   p.width(1.0);
-  p.box(panel.log_x ? "bcnstl" : "bcnst", 0, 0, panel.log_y ? "bcnstvl" : "bcnstv", 0, 0);
+  p.box(own_x         ? "bcst"
+        : panel.log_x ? "bcnstl"
+                      : "bcnst",
+        0, 0,
+        own_y         ? "bcstv"
+        : panel.log_y ? "bcnstvl"
+                      : "bcnstv",
+        0, 0);
   p.lab(panel.xlabel.c_str(), panel.ylabel.c_str(), panel.title.c_str());
   for (const auto& s : panel.series) {
     std::vector<PLFLT> x, y;
@@ -96,37 +162,40 @@ void draw_panel(plstream& p, const Panel& panel, double chr) {
   }
   p.lsty(1);
   p.width(1.0);
-  if (panel.legend && !panel.series.empty()) {
-    const auto n = static_cast<PLINT>(panel.series.size());
-    std::vector<PLINT> opt(static_cast<std::size_t>(n)), colors(static_cast<std::size_t>(n)),
-        styles(static_cast<std::size_t>(n)), sym_colors(static_cast<std::size_t>(n)),
-        sym_numbers(static_cast<std::size_t>(n));
-    std::vector<PLFLT> widths(static_cast<std::size_t>(n), 1.6),
-        sym_scales(static_cast<std::size_t>(n), 1.0);
-    std::vector<const char*> text(static_cast<std::size_t>(n)),
-        symbols(static_cast<std::size_t>(n));
-    for (PLINT i = 0; i < n; ++i) {
-      const auto k = static_cast<std::size_t>(i);
-      const Series& s = panel.series[k];
-      opt[k] = PL_LEGEND_LINE | (s.markers ? PL_LEGEND_SYMBOL : 0);
-      colors[k] = s.color;
-      styles[k] = static_cast<PLINT>(s.style);
-      sym_colors[k] = s.color;
-      sym_numbers[k] = 1;
-      text[k] = s.label.c_str();
-      symbols[k] = "#(728)";
-    }
-    PLFLT w = 0, h = 0;
-    p.schr(0, 0.55);
-    p.legend(&w, &h, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX,
-             panel.legend_outside ? PL_POSITION_RIGHT | PL_POSITION_OUTSIDE
-                                  : PL_POSITION_TOP | PL_POSITION_LEFT | PL_POSITION_INSIDE,
-             0.02, 0.02, 0.05, 0, 1, 1, 0, 0, n, opt.data(), 0.6, 0.5, 1.5, 0.0, colors.data(),
-             text.data(), nullptr, nullptr, nullptr, nullptr, colors.data(), styles.data(),
-             widths.data(), sym_colors.data(), sym_scales.data(), sym_numbers.data(),
-             symbols.data());
-    p.schr(0, chr);
+  if (panel.legend && !panel.series.empty())
+    draw_legend(p, panel, chr,
+                panel.legend_outside ? PL_POSITION_RIGHT | PL_POSITION_OUTSIDE
+                                     : PL_POSITION_TOP | PL_POSITION_LEFT | PL_POSITION_INSIDE,
+                0.55);
+}
+
+void draw_legend(plstream& p, const Panel& panel, double chr, PLINT position, double size) {
+  if (panel.series.empty()) return;
+  const auto n = static_cast<PLINT>(panel.series.size());
+  std::vector<PLINT> opt(static_cast<std::size_t>(n)), colors(static_cast<std::size_t>(n)),
+      styles(static_cast<std::size_t>(n)), sym_colors(static_cast<std::size_t>(n)),
+      sym_numbers(static_cast<std::size_t>(n));
+  std::vector<PLFLT> widths(static_cast<std::size_t>(n), 1.6),
+      sym_scales(static_cast<std::size_t>(n), 1.0);
+  std::vector<const char*> text(static_cast<std::size_t>(n)), symbols(static_cast<std::size_t>(n));
+  for (PLINT i = 0; i < n; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    const Series& s = panel.series[k];
+    opt[k] = PL_LEGEND_LINE | (s.markers ? PL_LEGEND_SYMBOL : 0);
+    colors[k] = s.color;
+    styles[k] = static_cast<PLINT>(s.style);
+    sym_colors[k] = s.color;
+    sym_numbers[k] = 1;
+    text[k] = s.label.c_str();
+    symbols[k] = "#(728)";
   }
+  PLFLT w = 0, h = 0;
+  p.schr(0, size);
+  p.legend(&w, &h, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX, position, 0.02, 0.02, 0.05, 0, 1,
+           1, 0, 0, n, opt.data(), 0.6, 0.5, 1.5, 0.0, colors.data(), text.data(), nullptr, nullptr,
+           nullptr, nullptr, colors.data(), styles.data(), widths.data(), sym_colors.data(),
+           sym_scales.data(), sym_numbers.data(), symbols.data());
+  p.schr(0, chr);
 }
 
 void render(const Figure& f, const char* device, const std::string& file) {

@@ -3,6 +3,7 @@
 /// (pngcairo) and SVG (svgcairo), through a temporary name and a rename, so a figure appears
 /// whole or not at all. PLplot keeps global state: call from one thread at a time.
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace maglev::experiments {
@@ -25,6 +26,12 @@ struct Panel {
   /// Axes narrowed to leave room right of them for the legend (set on every panel of a figure
   /// so that all keep one width); otherwise the legend sits inside, top left.
   bool legend_outside = false;
+  /// No axes, no data: only the legend of `series`, centred in the panel (a figure's shared
+  /// legend in a grid cell of its own, so that it hides nothing).
+  bool legend_only = false;
+  /// Tick labels at chosen data values (e.g. ω = π/2, π, 2π, 4π) instead of the automatic ones;
+  /// empty: automatic. A log axis spanning at most three decades gets 1–2–5 labels by itself.
+  std::vector<std::pair<double, std::string>> x_ticks, y_ticks;
 };
 
 struct Figure {

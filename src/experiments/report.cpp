@@ -28,6 +28,33 @@ std::string fmt(double v, int prec = 3) {
   return os.str();
 }
 
+}  // namespace
+
+PidOnTruePlant pid_on_true_plant(const Configuration& cfg, double ka_ks_xy, double deviation) {
+  // The true axis model of the sweep point (configuration_for's deviations) and PID's stable
+  // set on it.
+  manipulator::ManipulatorModel truth = cfg.model;
+  for (int axis : {rt::kX, rt::kY}) {
+    auto& a = truth.axes[static_cast<std::size_t>(axis)];
+    a.k_a = ka_ks_xy / a.k_s;
+    a.k_m *= 1.0 + deviation;
+    a.c_m *= 1.0 + deviation;
+    a.k_f *= 1.0 - deviation;
+  }
+  const manipulator::AdmissibleRanges ranges =
+      manipulator::admissible_ranges(truth, cfg.controller);
+  PidOnTruePlant out;
+  for (int axis : {rt::kX, rt::kY}) {
+    const double g = truth.axes[static_cast<std::size_t>(axis)].gain();
+    bool stable = false;
+    for (const auto& iv : ranges.axes[static_cast<std::size_t>(axis)].pid_g)
+      stable = stable || iv.contains(g);
+    if (!stable) return {false, axis, g};
+    out.gain = g;
+  }
+  return out;
+}
+
 std::string omega_text(double k) {
   if (std::abs(k - 0.5) < 1e-9) return "π/2";
   if (std::abs(k - 1.0) < 1e-9) return "π";
@@ -35,7 +62,6 @@ std::string omega_text(double k) {
   os << k << "π";
   return os.str();
 }
-}  // namespace
 
 std::vector<Measure> mrhinf_measures(const ExperimentConfig& e) {
   std::vector<Measure> m;
@@ -279,30 +305,12 @@ std::string report_markdown(const Configuration& cfg, const MatrixResult& m,
     int point = 0;
     for (double g : e.sweep_ka_ks)
       for (double d : e.sweep_model_error) {
-        // The true axis model of this point (configuration_for's deviations) and PID's stable
-        // set on it.
-        manipulator::ManipulatorModel truth = cfg.model;
-        for (int axis : {rt::kX, rt::kY}) {
-          auto& a = truth.axes[static_cast<std::size_t>(axis)];
-          a.k_a = g / a.k_s;
-          a.k_m *= 1.0 + d;
-          a.c_m *= 1.0 + d;
-          a.k_f *= 1.0 - d;
-        }
-        const manipulator::AdmissibleRanges ranges =
-            manipulator::admissible_ranges(truth, cfg.controller);
-        std::string verdict = "PID stable";
-        for (int axis : {rt::kX, rt::kY}) {
-          const auto& ax = ranges.axes[static_cast<std::size_t>(axis)];
-          const double g_true = truth.axes[static_cast<std::size_t>(axis)].gain();
-          bool stable = false;
-          for (const auto& iv : ax.pid_g) stable = stable || iv.contains(g_true);
-          if (!stable) {
-            verdict = std::string("**PID unstable on the true ") + (axis == rt::kX ? "x" : "y") +
-                      " axis** (g_true = " + fmt(g_true, 0) + ")";
-            break;
-          }
-        }
+        const PidOnTruePlant truth = pid_on_true_plant(cfg, g, d);
+        const std::string verdict =
+            truth.stable ? "PID stable"
+                         : std::string("**PID unstable on the true ") +
+                               std::string(manipulator::axis_name(truth.failing_axis)) +
+                               " axis** (g_true = " + fmt(truth.gain, 0) + ")";
         for (const auto& ms : sm) {
           auto ratio = [&](int w, bool dist) {
             return measure_rms(*sweep, ms, w, dist, point) /

@@ -29,6 +29,20 @@ struct Measure {
 /// circle, synthesised vs circle, synthesised vs q_m (those whose controller is in the matrix).
 std::vector<Measure> mrhinf_measures(const ExperimentConfig& e);
 
+/// Whether Table 1's PID has a stable loop on the true x and y axes of a sweep point (K_a·K_s on
+/// x, y; true stiffness and damping (1 + d)×, force gain (1 − d)×, as configuration_for): eq. 2
+/// with the true parameters closed by the configured PID (Routh–Hurwitz on the affine family,
+/// manipulator/admissible_range.h); the amplifier lag and the cross-coupling are left out.
+struct PidOnTruePlant {
+  bool stable = true;
+  int failing_axis = -1;  ///< the first of x, y without a stable loop
+  double gain = 0;        ///< g_true = b_true·K_a·K_s of that axis (of y when stable)
+};
+PidOnTruePlant pid_on_true_plant(const Configuration& config, double ka_ks_xy, double deviation);
+
+/// ω/π as the paper writes the speed: 0.5 → "π/2", 1 → "π", 4 → "4π".
+std::string omega_text(double omega_over_pi);
+
 /// RMS (√((x²+y²)/2), m) of `m` at speed index w, disturbance d; NaN when not run.
 double measure_rms(const MatrixResult& r, const Measure& m, int w, bool d, int sweep_point = -1);
 
