@@ -24,6 +24,16 @@ TEST(Configuration, ShippedDefaultEqualsBuiltInDefaults) {
             strip_first_line(to_toml_text(default_configuration())));
 }
 
+// The shipped alternative configuration reads, and changes only what it says it changes.
+TEST(Configuration, ShippedTautStringsChangesOnlyTheStrings) {
+  const Configuration taut =
+      read_configuration(std::string(MAGLEV_SOURCE_DIR) + "/config/taut_strings.toml");
+  Configuration expected = default_configuration();
+  expected.disturbance.stiffness_n_per_m = 5.0;
+  expected.disturbance.pretension_m = 0.005;
+  EXPECT_EQ(strip_first_line(to_toml_text(taut)), strip_first_line(to_toml_text(expected)));
+}
+
 void expect_refused(const std::string& text, const std::string& key) {
   try {
     configuration_from_toml(sim::parse_toml_text(text, "t.toml"), "t.toml");
