@@ -197,13 +197,15 @@ rt::StepStatus SixAxisMrHinf::step(const rt::AxisVector& y, const rt::Reference&
   // The input that acted on the plant over [k−1, k): emitted at k−2 with the loop's delay, at
   // k−1 when this controller holds its output (then the loop applies at once).
   const rt::AxisVector& u_acting = hold_ ? u_prev_ : u_prev2_;
-  rt::AxisVector law;
+  rt::AxisVector law, q_meas;
+  // The measurement in SI, q = y/K_s: a loop of its own so that the six divisions vectorise.
+  for (std::size_t i = 0; i < kAxes; ++i) q_meas[i] = y[i] / ks_[i];
   for (std::size_t i = 0; i < kAxes; ++i) {
     const double ks = ks_[i];
     double p = ref.position[i];
     if (preshape_) p += pre_v_[i] * ref.velocity[i] + pre_a_[i] * ref.acceleration[i];
     const double r = ks * p;
-    const rt::AxisEstimate est = est_[i].step(y[i] / ks, u_acting[i]);
+    const rt::AxisEstimate est = est_[i].step(q_meas[i], u_acting[i]);
     const double v = exact_velocity_ ? (*exact_velocity_)[i] : est.velocity;
     v_hat_[i] = est.velocity;
     const MrcGains& g = mrc_[i];

@@ -187,7 +187,7 @@ void DiscreteFilter::configure(const lti::StateSpace& sys, const DiscreteFilterO
   y_scratch_.assign(p_, 0.0);
 }
 
-double DiscreteFilter::step(double u) noexcept {
+double DiscreteFilter::step_generic(double u) noexcept {
   // SISO: y = c·x + d·u, x ← A x + b·u
   const double* a = a_.data();
   const double* b = b_.data();

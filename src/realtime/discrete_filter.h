@@ -18,6 +18,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <span>
+#include <utility>
 #include <vector>
 
 #include "lti/state_space.h"
@@ -46,8 +47,36 @@ class DiscreteFilter {
   void configure(const lti::StateSpace& sys, const DiscreteFilterOptions& options = {});
 
   /// SISO fast path: one sample. Precondition: nu() == ny() == 1 (checked in configure-time
-  /// `is_siso()`; calling it on a MIMO filter uses only u[0] and returns y[0]).
-  double step(double u) noexcept;
+  /// `is_siso()`; calling it on a MIMO filter uses only u[0] and returns y[0]). For n ≤
+  /// kUnrolledStates the loops run with the state dimension known at compile time (fully
+  /// unrolled); the summation order is the same for every n, so the result is bitwise the one of
+  /// the generic loop (and of the MIMO path).
+  double step(double u) noexcept {
+    switch (n_) {
+      case 0:
+        return step_fixed<0>(u);
+      case 1:
+        return step_fixed<1>(u);
+      case 2:
+        return step_fixed<2>(u);
+      case 3:
+        return step_fixed<3>(u);
+      case 4:
+        return step_fixed<4>(u);
+      case 5:
+        return step_fixed<5>(u);
+      case 6:
+        return step_fixed<6>(u);
+      case 7:
+        return step_fixed<7>(u);
+      case 8:
+        return step_fixed<8>(u);
+      default:
+        return step_generic(u);
+    }
+  }
+  /// State dimensions with a compile-time-unrolled SISO step.
+  static constexpr std::size_t kUnrolledStates = 8;
 
   /// MIMO: one sample, u of size nu(), y of size ny() (preconditions, not checked in release).
   void step(std::span<const double> u, std::span<double> y) noexcept;
@@ -92,6 +121,33 @@ class DiscreteFilter {
   double* x_cur() noexcept { return xs_.data() + cur_; }
   const double* x_cur() const noexcept { return xs_.data() + cur_; }
   double* x_next() noexcept { return xs_.data() + (n_ - cur_); }
+
+  double step_generic(double u) noexcept;
+  /// The one-sample delay of the output (SISO), when configured.
+  double finish(double y) noexcept {
+    if (delay_) std::swap(y, y_delayed_[0]);
+    return y;
+  }
+  /// y = c·x + d·u, x ← A x + b·u with n = N: the generic loop's operations in its order.
+  template <std::size_t N>
+  double step_fixed(double u) noexcept {
+    const double* a = a_.data();
+    const double* b = b_.data();
+    const double* c = c_.data();
+    const double* x = x_cur();
+    double* xn = x_next();
+    double y = 0.0;
+    for (std::size_t j = 0; j < N; ++j) y += c[j] * x[j];
+    y += d_[0] * u;
+    const std::size_t m = m_;
+    for (std::size_t i = 0; i < N; ++i) {
+      double s = 0.0;
+      for (std::size_t j = 0; j < N; ++j) s += a[i * N + j] * x[j];
+      xn[i] = s + b[i * m] * u;
+    }
+    cur_ = N - cur_;
+    return finish(y);
+  }
 };
 
 }  // namespace maglev::rt

@@ -59,16 +59,6 @@ void FilteredDifference::configure(double cutoff_hz, double Ts) {
   reset_to_next_measurement(0.0);
 }
 
-AxisEstimate FilteredDifference::step(double y, double /*u_prev*/) noexcept {
-  if (!have_prev_) {  // bumpless: the first difference is taken to be the assumed velocity v_
-    y_prev_ = y - h_ * v_;
-    have_prev_ = true;
-  }
-  const double raw = (y - y_prev_) / h_;
-  y_prev_ = y;
-  v_ = a_ * v_ + (1.0 - a_) * raw;
-  return {y, v_};
-}
 
 void FilteredDifference::reset(double y0, double v0) noexcept {
   y_prev_ = y0;
@@ -166,19 +156,6 @@ void SteadyStateKalman::configure_observer(const AxisModel& model, double l_q, d
   reset_to_next_measurement(0.0);
 }
 
-AxisEstimate SteadyStateKalman::step(double y, double u_prev) noexcept {
-  if (pending_init_) {
-    q_ = y;
-    pending_init_ = false;
-    return {q_, v_};
-  }
-  const double qp = phi_[0][0] * q_ + phi_[0][1] * v_ + gam_[0] * u_prev;
-  const double vp = phi_[1][0] * q_ + phi_[1][1] * v_ + gam_[1] * u_prev;
-  const double innovation = y - qp;
-  q_ = qp + lq_ * innovation;
-  v_ = vp + lv_ * innovation;
-  return {q_, v_};
-}
 
 void SteadyStateKalman::reset(double q0, double v0) noexcept {
   q_ = q0;
@@ -214,18 +191,6 @@ void AlphaBetaTracker::configure(const AlphaBeta& gains, double Ts) {
   reset_to_next_measurement(0.0);
 }
 
-AxisEstimate AlphaBetaTracker::step(double y, double /*u_prev*/) noexcept {
-  if (pending_init_) {
-    q_ = y;
-    pending_init_ = false;
-    return {q_, v_};
-  }
-  const double qp = q_ + h_ * v_;
-  const double residual = y - qp;
-  q_ = qp + gains_.alpha * residual;
-  v_ += gains_.beta / h_ * residual;
-  return {q_, v_};
-}
 
 void AlphaBetaTracker::reset(double q0, double v0) noexcept {
   q_ = q0;
@@ -272,17 +237,6 @@ void VelocityEstimator::configure(const VelocityEstimatorConfig& config, double 
   kind_ = config.kind;
 }
 
-AxisEstimate VelocityEstimator::step(double y, double u_prev) noexcept {
-  switch (kind_) {
-    case VelocityEstimatorKind::kFilteredDifference:
-      return fd_.step(y, u_prev);
-    case VelocityEstimatorKind::kKalman:
-      return kalman_.step(y, u_prev);
-    case VelocityEstimatorKind::kAlphaBeta:
-      return ab_.step(y, u_prev);
-  }
-  return {y, 0.0};
-}
 
 void VelocityEstimator::reset(double q0, double v0) noexcept {
   switch (kind_) {

@@ -158,4 +158,56 @@ class VelocityEstimator {
   AlphaBetaTracker ab_;
 };
 
+// step() of every estimator is inline: a six-axis controller calls six of them per sample.
+
+inline AxisEstimate FilteredDifference::step(double y, double /*u_prev*/) noexcept {
+  if (!have_prev_) {  // bumpless: the first difference is taken to be the assumed velocity v_
+    y_prev_ = y - h_ * v_;
+    have_prev_ = true;
+  }
+  const double raw = (y - y_prev_) / h_;
+  y_prev_ = y;
+  v_ = a_ * v_ + (1.0 - a_) * raw;
+  return {y, v_};
+}
+
+inline AxisEstimate SteadyStateKalman::step(double y, double u_prev) noexcept {
+  if (pending_init_) {
+    q_ = y;
+    pending_init_ = false;
+    return {q_, v_};
+  }
+  const double qp = phi_[0][0] * q_ + phi_[0][1] * v_ + gam_[0] * u_prev;
+  const double vp = phi_[1][0] * q_ + phi_[1][1] * v_ + gam_[1] * u_prev;
+  const double innovation = y - qp;
+  q_ = qp + lq_ * innovation;
+  v_ = vp + lv_ * innovation;
+  return {q_, v_};
+}
+
+inline AxisEstimate AlphaBetaTracker::step(double y, double /*u_prev*/) noexcept {
+  if (pending_init_) {
+    q_ = y;
+    pending_init_ = false;
+    return {q_, v_};
+  }
+  const double qp = q_ + h_ * v_;
+  const double residual = y - qp;
+  q_ = qp + gains_.alpha * residual;
+  v_ += gains_.beta / h_ * residual;
+  return {q_, v_};
+}
+
+inline AxisEstimate VelocityEstimator::step(double y, double u_prev) noexcept {
+  switch (kind_) {
+    case VelocityEstimatorKind::kFilteredDifference:
+      return fd_.step(y, u_prev);
+    case VelocityEstimatorKind::kKalman:
+      return kalman_.step(y, u_prev);
+    case VelocityEstimatorKind::kAlphaBeta:
+      return ab_.step(y, u_prev);
+  }
+  return {y, 0.0};
+}
+
 }  // namespace maglev::rt

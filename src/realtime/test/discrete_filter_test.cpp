@@ -349,3 +349,38 @@ TEST(DiscreteFilter, CopiesAreIndependent) {
 
 }  // namespace
 }  // namespace maglev::rt
+
+namespace maglev::rt {
+namespace {
+
+TEST(DiscreteFilter, UnrolledSisoStepIsBitwiseTheGenericLoopForEveryStateDimension) {
+  // step(double) runs a compile-time-unrolled kernel for n ≤ kUnrolledStates and the generic
+  // loop above; the span overload always runs the generic loop with the same order of summation.
+  // Both must give identical doubles (not merely close) for every n, with and without the
+  // output delay, so that the fast path changes no simulated result.
+  std::mt19937 gen(11);
+  std::normal_distribution<double> nd;
+  for (std::size_t n = 0; n <= DiscreteFilter::kUnrolledStates + 2; ++n) {
+    const auto ni = static_cast<Eigen::Index>(n);
+    Matrix a(ni, ni), b(ni, 1), c(1, ni), d(1, 1);
+    for (Matrix* m : {&a, &b, &c, &d})
+      for (Eigen::Index i = 0; i < m->size(); ++i) m->data()[i] = nd(gen);
+    if (n > 0) a *= 0.95 / a.eigenvalues().cwiseAbs().maxCoeff();
+    const lti::StateSpace s(a, b, c, d, 1e-4);
+    for (bool delay : {false, true}) {
+      DiscreteFilter fast, generic;
+      fast.configure(s, {Realisation::kScaled, delay});
+      generic.configure(s, {Realisation::kScaled, delay});
+      ASSERT_TRUE(fast.is_siso());
+      const auto u = random_input(300, 1, static_cast<unsigned>(20 + n));
+      for (std::size_t k = 0; k < u.size(); ++k) {
+        double yg = 0.0;
+        generic.step(u[k], std::span<double>(&yg, 1));
+        ASSERT_EQ(fast.step(u[k][0]), yg) << "n = " << n << ", k = " << k << ", delay " << delay;
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace maglev::rt
