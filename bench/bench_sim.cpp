@@ -55,8 +55,8 @@ void BM_ConfiguredController(benchmark::State& state) {
   experiments::RunController built =
       experiments::make_manipulator_controller(name, cfg.model, cfg.controller);
   const double Ts = cfg.controller.sample_time();
-  sim::SimulatedManipulator machine(experiments::design_model(cfg.model), cfg.sim,
-                                    cfg.disturbance, Ts);
+  sim::SimulatedManipulator machine(experiments::design_model(cfg.model), cfg.sim, cfg.disturbance,
+                                    Ts);
   sim::RunSpec spec;
   spec.path.kind = sim::PathKind::kCircle;
   spec.path.radius_m = cfg.experiment.radius_m;

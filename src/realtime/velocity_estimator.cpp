@@ -59,7 +59,6 @@ void FilteredDifference::configure(double cutoff_hz, double Ts) {
   reset_to_next_measurement(0.0);
 }
 
-
 void FilteredDifference::reset(double y0, double v0) noexcept {
   y_prev_ = y0;
   v_ = v0;
@@ -156,7 +155,6 @@ void SteadyStateKalman::configure_observer(const AxisModel& model, double l_q, d
   reset_to_next_measurement(0.0);
 }
 
-
 void SteadyStateKalman::reset(double q0, double v0) noexcept {
   q_ = q0;
   v_ = v0;
@@ -190,7 +188,6 @@ void AlphaBetaTracker::configure(const AlphaBeta& gains, double Ts) {
   gains_ = gains;
   reset_to_next_measurement(0.0);
 }
-
 
 void AlphaBetaTracker::reset(double q0, double v0) noexcept {
   q_ = q0;
@@ -236,7 +233,6 @@ void VelocityEstimator::configure(const VelocityEstimatorConfig& config, double 
   }
   kind_ = config.kind;
 }
-
 
 void VelocityEstimator::reset(double q0, double v0) noexcept {
   switch (kind_) {

@@ -63,6 +63,7 @@ RunResult run_closed_loop(rt::Controller& controller, SimulatedManipulator& mach
   const auto t0 = std::chrono::steady_clock::now();
   std::int64_t k = 0;
   std::int64_t reported = 0;
+  int until_record = 1;  // rows at k = 0, record_every, 2·record_every, …
   for (; k < steps; ++k) {
     if (control.stop != nullptr && control.stop->load(std::memory_order_relaxed)) {
       res.stopped = true;
@@ -89,8 +90,10 @@ RunResult run_closed_loop(rt::Controller& controller, SimulatedManipulator& mach
       acc_path.add(ex, ey);
       if (model != nullptr) acc_model.add(emx, emy);
     }
-    const bool record = k % spec.record_every == 0;
+    // A countdown instead of k % record_every (a 64-bit division per sample).
+    const bool record = --until_record == 0;
     if (record) {
+      until_record = spec.record_every;
       const rt::AxisVector f = machine.string_force();
       const double row[kTraceColumns] = {t,
                                          ref.position[rt::kX],

@@ -100,10 +100,9 @@ struct ZigguratTables {
     for (int i = 0; i <= 128; ++i) f[i] = std::exp(-0.5 * x[i] * x[i]);
   }
 };
-inline const ZigguratTables& ziggurat_tables() noexcept {
-  static const ZigguratTables t;
-  return t;
-}
+/// Built at static initialisation (not a function-local static: no guard check per deviate).
+inline const ZigguratTables kZigguratTables{};
+inline const ZigguratTables& ziggurat_tables() noexcept { return kZigguratTables; }
 }  // namespace detail
 
 inline double RandomStream::normal() noexcept {

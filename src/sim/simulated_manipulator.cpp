@@ -40,7 +40,7 @@ void SimulatedManipulator::read(std::int64_t k, double t, rt::AxisVector& y,
     const auto a = static_cast<std::size_t>(i);
     double v = ks_[a] * (plant_.position(i) + sigma_[a] * noise_rng_.normal());
     v = std::clamp(v, -full_scale_, full_scale_);
-    if (lsb_ > 0.0) v = lsb_ * std::nearbyint(v / lsb_);  // mid-tread ADC
+    if (lsb_ > 0.0) v = lsb_ * round_half_even(v / lsb_);  // mid-tread ADC
     y[a] = v;
   }
   if (path_.kind == PathKind::kCircle) {

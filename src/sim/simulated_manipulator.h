@@ -6,6 +6,7 @@
 /// the reference of sample k, write(k) takes the command computed in sample k and advances the
 /// plant to sample k+1. The command applied over [t_k, t_{k+1}) is the one written in sample
 /// k − computation_delay_samples (zero-order hold on the output, SYSTEM.md).
+#include <cmath>
 #include <cstdint>
 #include <optional>
 
@@ -17,6 +18,16 @@
 #include "sim/true_plant.h"
 
 namespace maglev::sim {
+
+/// std::nearbyint in the default rounding mode (to nearest, ties to even) for |x| < 2^52 (the
+/// ADC's codes are below 2^31), without the library call: adding 2^52 to |x| leaves no fraction
+/// bits, so the addition itself rounds to an integer; the sign is put back so that −0.3 gives −0
+/// as nearbyint does. Bitwise nearbyint's result (tested).
+inline double round_half_even(double x) noexcept {
+  constexpr double kTwo52 = 4503599627370496.0;
+  const double a = std::fabs(x);
+  return std::copysign((a + kTwo52) - kTwo52, x);
+}
 
 class SimulatedManipulator {
  public:

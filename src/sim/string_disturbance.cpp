@@ -35,6 +35,24 @@ StringDisturbance::StringDisturbance(const DisturbanceConfig& c, double Ts) {
     k_[static_cast<std::size_t>(s)] = k0_;
     rest_[static_cast<std::size_t>(s)] = l0_;
   }
+  for (int s = 0; s < kMaxStrings; ++s) {
+    const auto& g = geo_[static_cast<std::size_t>(s < n_ ? s : 0)];
+    ring_x_[s] = g.ring[0];
+    ring_y_[s] = g.ring[1];
+    ring_z_[s] = g.ring[2];
+    anchor_x_[s] = g.anchor[0];
+    anchor_y_[s] = g.anchor[1];
+    anchor_z_[s] = g.anchor[2];
+  }
+  sync_lanes();
+}
+
+void StringDisturbance::sync_lanes() noexcept {
+  for (int s = 0; s < kMaxStrings; ++s) {
+    const auto i = static_cast<std::size_t>(s < n_ ? s : 0);
+    k_lanes_[s] = k_[i];
+    rest_lanes_[s] = rest_[i];
+  }
 }
 
 void StringDisturbance::reset(RandomStream& rng) noexcept {
@@ -45,6 +63,7 @@ void StringDisturbance::reset(RandomStream& rng) noexcept {
     k_[i] = std::max(0.0, k0_ * (1.0 + sig_k_ * xi_[i]));
     rest_[i] = l0_ + sig_l_ * eta_[i];
   }
+  sync_lanes();
 }
 
 void StringDisturbance::advance(RandomStream& rng) noexcept {
@@ -56,6 +75,7 @@ void StringDisturbance::advance(RandomStream& rng) noexcept {
     k_[i] = std::max(0.0, k0_ * (1.0 + sig_k_ * xi_[i]));
     rest_[i] = l0_ + sig_l_ * eta_[i];
   }
+  sync_lanes();
 }
 
 double StringDisturbance::tension_and_direction(int s, const double* q, const double* qd,
@@ -89,18 +109,50 @@ double StringDisturbance::tension(int s, const double* q, const double* qd) cons
 
 rt::AxisVector StringDisturbance::generalised_force(const double* q,
                                                     const double* qd) const noexcept {
+  using L4 = Eigen::Array<double, kLanes, 1>;
+  // Per string, lane-wise, the operations of tension_and_direction in the same order.
+  alignas(16) double tension[kMaxStrings], dir_x[kMaxStrings], dir_y[kMaxStrings],
+      dir_z[kMaxStrings], arm_x[kMaxStrings], arm_y[kMaxStrings], arm_z[kMaxStrings];
+  const double ax = q[3], ay = q[4], az = q[5];
+  const double wx = qd[3], wy = qd[4], wz = qd[5];
+  for (int c0 = 0; c0 < n_; c0 += kLanes) {
+    const L4 rx = ring_x_.segment<kLanes>(c0), ry = ring_y_.segment<kLanes>(c0),
+             rz = ring_z_.segment<kLanes>(c0);
+    const L4 a0 = rx + ay * rz - az * ry;
+    const L4 a1 = ry + az * rx - ax * rz;
+    const L4 a2 = rz + ax * ry - ay * rx;
+    const L4 v0 = qd[0] + wy * a2 - wz * a1;
+    const L4 v1 = qd[1] + wz * a0 - wx * a2;
+    const L4 v2 = qd[2] + wx * a1 - wy * a0;
+    const L4 d0 = anchor_x_.segment<kLanes>(c0) - (q[0] + a0);
+    const L4 d1 = anchor_y_.segment<kLanes>(c0) - (q[1] + a1);
+    const L4 d2 = anchor_z_.segment<kLanes>(c0) - (q[2] + a2);
+    const L4 len = (d0 * d0 + d1 * d1 + d2 * d2).sqrt();
+    const L4 e0 = d0 / len, e1 = d1 / len, e2 = d2 / len;
+    const L4 stretch = len - rest_lanes_.segment<kLanes>(c0);
+    const L4 ldot = -(e0 * v0 + e1 * v1 + e2 * v2);
+    const L4 pull = k_lanes_.segment<kLanes>(c0) * stretch + c_ * ldot;
+    // max(0, pull) when stretched, 0 when slack (a string cannot push).
+    const L4 t = (stretch > 0.0).select((pull > 0.0).select(pull, L4::Zero()), L4::Zero());
+    Eigen::Map<L4>(tension + c0) = t;
+    Eigen::Map<L4>(dir_x + c0) = e0;
+    Eigen::Map<L4>(dir_y + c0) = e1;
+    Eigen::Map<L4>(dir_z + c0) = e2;
+    Eigen::Map<L4>(arm_x + c0) = a0;
+    Eigen::Map<L4>(arm_y + c0) = a1;
+    Eigen::Map<L4>(arm_z + c0) = a2;
+  }
   rt::AxisVector f{};
-  for (int s = 0; s < n_; ++s) {
-    double dir[3], arm[3];
-    const double T = tension_and_direction(s, q, qd, dir, arm);
+  for (int s = 0; s < n_; ++s) {  // summed in string order, as before
+    const double T = tension[s];
     if (T == 0.0) continue;
-    const double F[3] = {T * dir[0], T * dir[1], T * dir[2]};
+    const double F[3] = {T * dir_x[s], T * dir_y[s], T * dir_z[s]};
     f[0] += F[0];
     f[1] += F[1];
     f[2] += F[2];
-    f[3] += arm[1] * F[2] - arm[2] * F[1];
-    f[4] += arm[2] * F[0] - arm[0] * F[2];
-    f[5] += arm[0] * F[1] - arm[1] * F[0];
+    f[3] += arm_y[s] * F[2] - arm_z[s] * F[1];
+    f[4] += arm_z[s] * F[0] - arm_x[s] * F[2];
+    f[5] += arm_x[s] * F[1] - arm_y[s] * F[0];
   }
   return f;
 }

@@ -11,6 +11,7 @@
 /// Irregularity: k_s(t) = k(1 + σ_k ξ_s(t)) (floored at 0) and L0_s(t) = L0 + σ_L η_s(t), ξ, η
 /// unit-variance Ornstein–Uhlenbeck processes with correlation times τ_k, τ_L, sampled exactly
 /// once per control sample (ξ ← ρ ξ + √(1−ρ²) N(0,1), ρ = e^{−Ts/τ}).
+#include <Eigen/Core>
 #include <array>
 
 #include "realtime/controller.h"
@@ -51,6 +52,15 @@ class StringDisturbance {
                                double arm[3]) const noexcept;
 
   std::array<Geometry, kMaxStrings> geo_{};
+  // The same geometry by coordinate, for generalised_force(): the strings are evaluated four at
+  // a time with Eigen's packet arithmetic (IEEE lane by lane: bitwise the scalar formulas of
+  // tension_and_direction; tested). Unused lanes repeat string 0 and are never summed.
+  static constexpr int kLanes = 4;
+  using Lanes = Eigen::Array<double, kMaxStrings, 1>;
+  Lanes ring_x_ = Lanes::Zero(), ring_y_ = Lanes::Zero(), ring_z_ = Lanes::Zero();
+  Lanes anchor_x_ = Lanes::Zero(), anchor_y_ = Lanes::Zero(), anchor_z_ = Lanes::Zero();
+  Lanes k_lanes_ = Lanes::Zero(), rest_lanes_ = Lanes::Zero();
+  void sync_lanes() noexcept;
   std::array<double, kMaxStrings> xi_{}, eta_{};
   std::array<double, kMaxStrings> k_{}, rest_{};
   int n_ = 0;

@@ -3,6 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <vector>
+
+#include "sim/simulated_manipulator.h"
 
 namespace maglev::sim {
 namespace {
@@ -56,6 +59,31 @@ TEST(RandomStream, SameSeedSameStream) {
   }
   EXPECT_NE(derive_seed(1, 2), derive_seed(1, 3));
   EXPECT_NE(derive_seed(1, 2), derive_seed(2, 2));
+}
+
+}  // namespace
+}  // namespace maglev::sim
+
+namespace maglev::sim {
+namespace {
+
+// The ADC's rounding must be bitwise std::nearbyint (ties to even, signed zeros) over the codes
+// of a 32-bit converter: exact halves, their neighbours one ulp away, and random values.
+TEST(AdcRounding, IsBitwiseNearbyint) {
+  std::vector<double> xs = {0.0,  -0.0, 0.3,  -0.3,    0.5,      -0.5,         1.5,
+                            -1.5, 2.5,  -2.5, 32767.5, -32768.5, 2147483647.5, -2147483648.0};
+  for (double h : {0.5, 1.5, 2.5, 1000.5, 32767.5}) {
+    xs.push_back(std::nextafter(h, 0.0));
+    xs.push_back(std::nextafter(h, 1e9));
+    xs.push_back(-std::nextafter(h, 0.0));
+  }
+  RandomStream g(5);
+  for (int k = 0; k < 100000; ++k) xs.push_back(g.uniform_pm1() * std::ldexp(1.0, k % 32));
+  for (double x : xs) {
+    const double want = std::nearbyint(x), got = round_half_even(x);
+    ASSERT_EQ(std::signbit(got), std::signbit(want)) << x;
+    ASSERT_EQ(got, want) << x;
+  }
 }
 
 }  // namespace
