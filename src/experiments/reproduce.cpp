@@ -142,10 +142,12 @@ ReproduceSummary reproduce(const Configuration& config, const std::string& out_d
   if (log)
     std::fprintf(log, "reproduce: %d runs on %d workers\n", total, config.experiment.workers);
   MatrixControl control{options.stop, on_done, &steps};
-  const MatrixResult matrix = run_matrix(config, cases, options.factory, control);
+  // One construction per distinct controller (and sweep point), not one per run.
+  const ReusingFactory reuse = reusing_factory(options.factory);
+  const MatrixResult matrix = run_matrix(config, cases, reuse.factory, control);
   MatrixResult sweep;
   if (!matrix.stopped && options.sweep)
-    sweep = run_matrix(config, sweep_cases, options.factory, control);
+    sweep = run_matrix(config, sweep_cases, reuse.factory, control);
   sum.simulation_wall_s = matrix.wall_s + sweep.wall_s;
   sum.steps = matrix.steps + sweep.steps;
   const double run_s = matrix.run_seconds + sweep.run_seconds;

@@ -6,6 +6,7 @@
 /// sample and nothing is written.
 #include <atomic>
 #include <cstdio>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -14,6 +15,18 @@
 #include "experiments/matrix.h"
 
 namespace maglev::experiments {
+
+/// A ControllerFactory that builds each distinct (name, model, controller configuration) once and
+/// lends the instance out again when a later run asks for the same one while it is free (runs
+/// reset() their controller first, which returns it to its state after construction: results are
+/// bitwise those of a fresh construction, tested). A run returns its controller when it drops
+/// the RunController. Thread-safe; the instances live until the last lent one and the factory
+/// are gone. Saves the H∞ syntheses of z, ψ, φ in every MR-H∞ run of the matrix.
+struct ReusingFactory {
+  ControllerFactory factory;
+  std::function<int()> built;  ///< how many controllers `inner` has built so far
+};
+ReusingFactory reusing_factory(ControllerFactory inner);
 
 struct ReproduceOptions {
   bool sweep = false;                       ///< also the K_a·K_s × model-deviation sweep

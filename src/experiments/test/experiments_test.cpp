@@ -131,3 +131,52 @@ TEST(Matrix, SystemMdSmallIndependentCheck) {
 
 }  // namespace
 }  // namespace maglev::experiments
+
+namespace maglev::experiments {
+namespace {
+
+// reusing_factory: a controller lent again after a run (reset by the next run) gives bitwise the
+// results of one constructed anew, and each distinct configuration is built once. One worker,
+// so that every run after the first of its controller reuses the instance; the sweep point's
+// different K_a gives a different configuration (its own instance).
+TEST(ReusingFactory, ReusedControllersGiveBitwiseTheResultsOfFreshOnes) {
+  Configuration c = small_config();
+  c.experiment.controllers = {"pid", "mrhinf", "mrhinf_preshaped"};
+  c.experiment.omega_over_pi = {2.0, 4.0};
+  c.experiment.transient_s = 0.1;
+  c.experiment.workers = 1;
+  std::vector<RunCase> cases = paper_matrix(c.experiment);  // 2 ω × 2 disturbance × 3
+  RunCase other = cases[1];                                 // mrhinf at another K_a·K_s
+  other.ka_ks_xy = 400.0;
+  other.model_error = 0.1;
+  other.sweep_point = 0;
+  cases.push_back(other);
+  cases.push_back(other);
+  int fresh_builds = 0;
+  const ControllerFactory counting = [&](const std::string& n,
+                                         const manipulator::ManipulatorModel& m,
+                                         const manipulator::ControllerConfig& cc) {
+    ++fresh_builds;
+    return make_manipulator_controller(n, m, cc);
+  };
+  const MatrixResult fresh = run_matrix(c, cases, counting);
+  ASSERT_EQ(fresh_builds, static_cast<int>(cases.size()));
+  const ReusingFactory reuse = reusing_factory(make_manipulator_controller);
+  const MatrixResult reused = run_matrix(c, cases, reuse.factory);
+  EXPECT_EQ(reuse.built(), 4);  // pid, mrhinf, mrhinf_preshaped, mrhinf at K_a·K_s = 400
+  ASSERT_EQ(fresh.runs.size(), reused.runs.size());
+  for (std::size_t i = 0; i < fresh.runs.size(); ++i) {
+    const sim::RunResult &a = fresh.runs[i].result, &b = reused.runs[i].result;
+    EXPECT_EQ(a.trace, b.trace) << "run " << i;  // bitwise, every recorded sample
+    EXPECT_EQ(a.vs_path.rms_x, b.vs_path.rms_x) << "run " << i;
+    EXPECT_EQ(a.vs_path.max_y, b.vs_path.max_y) << "run " << i;
+    EXPECT_EQ(a.vs_model.rms_x, b.vs_model.rms_x) << "run " << i;
+    EXPECT_EQ(a.vs_model.samples, b.vs_model.samples) << "run " << i;
+    EXPECT_EQ(a.tripped, b.tripped) << "run " << i;
+  }
+  EXPECT_EQ(dump_json(results_json(c, fresh, nullptr)["runs"]),
+            dump_json(results_json(c, reused, nullptr)["runs"]));
+}
+
+}  // namespace
+}  // namespace maglev::experiments
