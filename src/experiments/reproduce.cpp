@@ -1,5 +1,6 @@
 #include "experiments/reproduce.h"
 
+#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -33,13 +34,18 @@ std::string trace_csv(const sim::RunResult& r, const std::string& comment) {
     out += sim::trace_column_name(c);
   }
   out += '\n';
+  // std::to_chars with a precision is specified as printf's %.6f / %.9g in the "C" locale (the
+  // same text), without printf's format parsing and locale: the CSVs are most of the output.
+  out.reserve(out.size() + static_cast<std::size_t>(r.rows()) * sim::kTraceColumns * 16);
   char buf[64];
   for (std::int64_t k = 0; k < r.rows(); ++k) {
     for (int c = 0; c < sim::kTraceColumns; ++c) {
       const double v = r.trace[static_cast<std::size_t>(k * sim::kTraceColumns + c)];
-      std::snprintf(buf, sizeof buf, c == 0 ? "%.6f" : "%.9g", v);
+      const auto res = c == 0
+                           ? std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed, 6)
+                           : std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, 9);
       if (c) out += ',';
-      out += buf;
+      out.append(buf, res.ptr);
     }
     out += '\n';
   }
