@@ -163,12 +163,14 @@ void SixAxisMrHinf::configure(const ManipulatorModel& model, const ControllerCon
     pre_v_[i] = 2.0 * z / wn;
     pre_a_[i] = 1.0 / (wn * wn);
   }
+  bank_.configure(k_);  // false (the filters stepped one by one) beyond 8 states
   safety_.configure(safety_config(model, config));
   reset();
 }
 
 void SixAxisMrHinf::reset() noexcept {
   for (auto& k : k_) k.reset();
+  bank_.reset();
   for (auto& e : est_) e.reset_to_next_measurement(0.0);
   safety_.reset();
   qm1_.fill(0.0);
@@ -197,9 +199,17 @@ rt::StepStatus SixAxisMrHinf::step(const rt::AxisVector& y, const rt::Reference&
   // The input that acted on the plant over [k−1, k): emitted at k−2 with the loop's delay, at
   // k−1 when this controller holds its output (then the loop applies at once).
   const rt::AxisVector& u_acting = hold_ ? u_prev_ : u_prev2_;
-  rt::AxisVector law, q_meas;
+  rt::AxisVector law, q_meas, err, u_h;
   // The measurement in SI, q = y/K_s: a loop of its own so that the six divisions vectorise.
   for (std::size_t i = 0; i < kAxes; ++i) q_meas[i] = y[i] / ks_[i];
+  // u_h = K (q_p − q_m) on all six axes at once (the bank's lanes: the same numbers as the six
+  // filters stepped one by one).
+  for (std::size_t i = 0; i < kAxes; ++i) err[i] = y[i] - qm1_[i];
+  if (bank_.configured()) {
+    bank_.step(err, u_h);
+  } else {
+    for (std::size_t i = 0; i < kAxes; ++i) u_h[i] = k_[i].step(err[i]);
+  }
   for (std::size_t i = 0; i < kAxes; ++i) {
     const double ks = ks_[i];
     double p = ref.position[i];
@@ -210,8 +220,7 @@ rt::StepStatus SixAxisMrHinf::step(const rt::AxisVector& y, const rt::Reference&
     v_hat_[i] = est.velocity;
     const MrcGains& g = mrc_[i];
     const double u_r = g.k_q * y[i] + g.k_v * ks * v + g.k_r * r;  // eq. 8
-    const double u_h = k_[i].step(y[i] - qm1_[i]);                 // u_h = K (q_p − q_m)
-    law[i] = clamp(u_r - u_h, limit_);                             // eq. 5
+    law[i] = clamp(u_r - u_h[i], limit_);                          // eq. 5
     q_m_si_[i] = qm1_[i] / ks;
     // eq. 4 advanced over the sample with r held.
     const RefModel& m = ref_[i];

@@ -126,6 +126,7 @@ class SixAxisMrHinf final : public ManipulatorController {
     double p11, p12, p21, p22, g1, g2;  ///< exact zoh of (A_m, B_m)
   };
   std::array<rt::DiscreteFilter, kAxes> k_{};
+  rt::SisoFilterBank<kAxes> bank_;  ///< k_ stepped lane-wise (when every k_ fits)
   std::array<lti::StateSpace, kAxes> k_discrete_{};
   std::array<rt::VelocityEstimator, kAxes> est_{};
   std::array<MrcGains, kAxes> mrc_{};

@@ -15,6 +15,8 @@
 /// [A B; C 0]; Gramian balancing (Moore 1981, IEEE TAC 26(1); Laub et al. 1987, IEEE TAC 32(2))
 /// makes the controllability and observability Gramians equal and diagonal, the realisation
 /// least sensitive to coefficient rounding among the classic ones (Mullis & Roberts 1976).
+#include <algorithm>
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <span>
@@ -99,6 +101,7 @@ class DiscreteFilter {
   std::size_t nu() const noexcept { return m_; }
   std::size_t ny() const noexcept { return p_; }
   bool is_siso() const noexcept { return m_ == 1 && p_ == 1; }
+  bool has_output_delay() const noexcept { return delay_; }
   double sample_time() const noexcept { return ts_; }
   /// The realisation actually run (after the change of coordinates), for inspection and tests.
   lti::StateSpace realisation() const;
@@ -148,6 +151,109 @@ class DiscreteFilter {
     cur_ = N - cur_;
     return finish(y);
   }
+};
+
+}  // namespace maglev::rt
+
+namespace maglev::rt {
+
+/// L SISO DiscreteFilters of at most kMaxStates states stepped together, lane by lane: the
+/// coefficients are stored by (row, column, lane), so that each multiply-add of the recurrence
+/// runs over the L lanes at once (SIMD) instead of one filter after the other. A six-axis
+/// controller steps its six axis filters this way.
+///
+/// Each lane computes exactly the operations of its filter's DiscreteFilter::step(double), in
+/// the same order; a lane with fewer states than the widest is padded with zero coefficients
+/// after its own, which add +0 terms (the value is unchanged; at most the sign of an exact zero
+/// differs). So the outputs equal the individual filters' (tested). No allocation after
+/// configure(); step() is noexcept.
+template <std::size_t L>
+class SisoFilterBank {
+ public:
+  static constexpr std::size_t kMaxStates = 8;
+
+  /// Copies the realisations of `filters` (each SISO with nx() ≤ kMaxStates, no output delay).
+  /// Returns false (and leaves the bank unconfigured) otherwise.
+  bool configure(const std::array<DiscreteFilter, L>& filters) {
+    n_ = 0;
+    configured_ = false;
+    for (const DiscreteFilter& f : filters) {
+      if (!f.is_siso() || f.nx() > kMaxStates || f.has_output_delay()) return false;
+      n_ = std::max(n_, f.nx());
+    }
+    a_.fill(0.0);
+    b_.fill(0.0);
+    c_.fill(0.0);
+    d_.fill(0.0);
+    for (std::size_t l = 0; l < L; ++l) {
+      const lti::StateSpace r = filters[l].realisation();
+      const auto nl = static_cast<std::size_t>(r.nx());
+      for (std::size_t i = 0; i < nl; ++i) {
+        const auto ii = static_cast<Eigen::Index>(i);
+        for (std::size_t j = 0; j < nl; ++j)
+          a_[(i * kMaxStates + j) * L + l] = r.A()(ii, static_cast<Eigen::Index>(j));
+        b_[i * L + l] = r.B()(ii, 0);
+        c_[i * L + l] = r.C()(0, ii);
+      }
+      d_[l] = r.D()(0, 0);
+    }
+    configured_ = true;
+    reset();
+    return true;
+  }
+  bool configured() const noexcept { return configured_; }
+  std::size_t nx() const noexcept { return n_; }
+
+  void reset() noexcept { x_.fill(0.0); }
+
+  /// y_l = c_l·x_l + d_l·u_l, x_l ← A_l x_l + b_l·u_l for every lane l.
+  void step(const std::array<double, L>& u, std::array<double, L>& y) noexcept {
+    switch (n_) {
+      case 1:
+        return step_fixed<1>(u, y);
+      case 2:
+        return step_fixed<2>(u, y);
+      case 3:
+        return step_fixed<3>(u, y);
+      case 4:
+        return step_fixed<4>(u, y);
+      case 5:
+        return step_fixed<5>(u, y);
+      case 6:
+        return step_fixed<6>(u, y);
+      case 7:
+        return step_fixed<7>(u, y);
+      case 8:
+        return step_fixed<8>(u, y);
+      default:
+        return step_fixed<0>(u, y);
+    }
+  }
+
+ private:
+  template <std::size_t N>
+  void step_fixed(const std::array<double, L>& u, std::array<double, L>& y) noexcept {
+    for (std::size_t l = 0; l < L; ++l) y[l] = 0.0;
+    for (std::size_t j = 0; j < N; ++j)
+      for (std::size_t l = 0; l < L; ++l) y[l] += c_[j * L + l] * x_[j * L + l];
+    for (std::size_t l = 0; l < L; ++l) y[l] += d_[l] * u[l];
+    alignas(16) double xn[(N > 0 ? N : 1) * L];
+    for (std::size_t i = 0; i < N; ++i) {
+      double s[L];
+      for (std::size_t l = 0; l < L; ++l) s[l] = 0.0;
+      for (std::size_t j = 0; j < N; ++j)
+        for (std::size_t l = 0; l < L; ++l)
+          s[l] += a_[(i * kMaxStates + j) * L + l] * x_[j * L + l];
+      for (std::size_t l = 0; l < L; ++l) xn[i * L + l] = s[l] + b_[i * L + l] * u[l];
+    }
+    for (std::size_t k = 0; k < N * L; ++k) x_[k] = xn[k];
+  }
+
+  alignas(16) std::array<double, kMaxStates * kMaxStates * L> a_{};
+  alignas(16) std::array<double, kMaxStates * L> b_{}, c_{}, x_{};
+  alignas(16) std::array<double, L> d_{};
+  std::size_t n_ = 0;
+  bool configured_ = false;
 };
 
 }  // namespace maglev::rt

@@ -1,6 +1,7 @@
 #include "realtime/safety.h"
 
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "core/checks.h"
@@ -37,22 +38,21 @@ void SafetyMonitor::configure(const SafetyConfig& config) {
 TripReason SafetyMonitor::check(const AxisVector& y, const Reference& ref) noexcept {
   if (reason_ != TripReason::kNone) return reason_;
   // Fast path, one branch per sample: |y_i| ≤ limit_i (false for NaN, and for ±Inf since the
-  // limits are finite) and every reference entry finite (x − x is 0 for finite x, NaN
-  // otherwise). When it holds no trip is possible; otherwise the ordered checks below find the
-  // reason and the axis exactly as before.
+  // limits are finite) and every reference entry finite, combined without branches or a
+  // floating-point dependency chain. When it holds no trip is possible; otherwise the ordered
+  // checks below find the reason and the axis exactly as before.
   bool healthy = true;
   for (int i = 0; i < kAxes; ++i) {
     const auto k = static_cast<unsigned>(i);
     healthy &= std::fabs(y[k]) <= limit_[k];
   }
   if (check_reference_) {
-    double probe = 0.0;
+    constexpr double kMax = std::numeric_limits<double>::max();
     for (int i = 0; i < kAxes; ++i) {
       const auto k = static_cast<unsigned>(i);
-      probe += (ref.position[k] - ref.position[k]) + (ref.velocity[k] - ref.velocity[k]) +
-               (ref.acceleration[k] - ref.acceleration[k]);
+      healthy &= (std::fabs(ref.position[k]) <= kMax) & (std::fabs(ref.velocity[k]) <= kMax) &
+                 (std::fabs(ref.acceleration[k]) <= kMax);
     }
-    healthy &= probe == 0.0;
   }
   if (healthy) return reason_;
   for (int i = 0; i < kAxes; ++i) {

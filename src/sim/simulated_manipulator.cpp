@@ -36,13 +36,16 @@ void SimulatedManipulator::begin(const PathSpec& path, bool disturbance,
 void SimulatedManipulator::read(std::int64_t k, double t, rt::AxisVector& y,
                                 rt::Reference& ref) noexcept {
   while (next_k_ < k) advance_one_sample();  // overrun gap: last command held
-  for (int i = 0; i < rt::kAxes; ++i) {
-    const auto a = static_cast<std::size_t>(i);
-    double v = ks_[a] * (plant_.position(i) + sigma_[a] * noise_rng_.normal());
-    v = std::clamp(v, -full_scale_, full_scale_);
-    if (lsb_ > 0.0) v = lsb_ * round_half_even(v / lsb_);  // mid-tread ADC
-    y[a] = v;
-  }
+  // The six deviates first (the generator is sequential), then the sensor and the ADC over the
+  // six axes as straight loops that vectorise (the same operations per axis as one at a time).
+  rt::AxisVector noise;
+  for (double& w : noise) w = noise_rng_.normal();
+  const double* q = plant_.state().data();
+  for (std::size_t a = 0; a < rt::kAxes; ++a)
+    y[a] = std::clamp(ks_[a] * (q[a] + sigma_[a] * noise[a]), -full_scale_, full_scale_);
+  if (lsb_ > 0.0)
+    for (std::size_t a = 0; a < rt::kAxes; ++a)
+      y[a] = lsb_ * round_half_even(y[a] / lsb_);  // mid-tread ADC
   if (path_.kind == PathKind::kCircle) {
     if (k == phase_k_ + 1 && k % kResync != 0) {
       const double c = cos_wt_ * cos_step_ - sin_wt_ * sin_step_;

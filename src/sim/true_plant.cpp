@@ -67,9 +67,17 @@ TruePlant::TruePlant(const DesignModel& model, const SimConfig& c, double Ts) {
     B3(2, 0) = 1.0 / tau;
     B3(1, 1) = 1.0;
     const Matrix PG = zoh_discretise(A3, B3, h_);
-    auto& mp = map_[static_cast<std::size_t>(i)];
-    mp = {PG(0, 0), PG(0, 1), PG(1, 0), PG(1, 1), PG(0, 2),
-          PG(1, 2), PG(0, 3), PG(1, 3), PG(0, 4), PG(1, 4)};
+    const auto k = static_cast<std::size_t>(i);
+    map_.p00[k] = PG(0, 0);
+    map_.p01[k] = PG(0, 1);
+    map_.p10[k] = PG(1, 0);
+    map_.p11[k] = PG(1, 1);
+    map_.psi0[k] = PG(0, 2);
+    map_.psi1[k] = PG(1, 2);
+    map_.th0[k] = PG(0, 3);
+    map_.th1[k] = PG(1, 3);
+    map_.ga0[k] = PG(0, 4);
+    map_.ga1[k] = PG(1, 4);
     ka_[static_cast<std::size_t>(i)] = model[static_cast<std::size_t>(i)].ka;
   }
   G_ = A_.block(n, 2 * n, n, n);
@@ -84,13 +92,16 @@ void TruePlant::hold_command(const rt::AxisVector& u) noexcept {
 void TruePlant::advance(const rt::AxisVector& acc) noexcept {
   constexpr int n = rt::kAxes;
   const Eigen::Matrix<double, n, 1> f0 = G_ * x_.segment<n>(2 * n);
-  for (int i = 0; i < n; ++i) {
-    const auto k = static_cast<std::size_t>(i);
-    const AxisMap& m = map_[k];
-    const double q = x_[i], v = x_[n + i];
-    x_[i] = m.p00 * q + m.p01 * v + m.psi0 * f0[i] + m.th0 * held_force_[i] + m.ga0 * acc[k];
-    x_[n + i] = m.p10 * q + m.p11 * v + m.psi1 * f0[i] + m.th1 * held_force_[i] + m.ga1 * acc[k];
-    x_[2 * n + i] = alpha_ * x_[2 * n + i] + (1.0 - alpha_) * held_current_[i];
+  const AxisMaps& m = map_;
+  double* x = x_.data();
+  const double* hf = held_force_.data();
+  const double* hc = held_current_.data();
+  for (std::size_t k = 0; k < static_cast<std::size_t>(n); ++k) {
+    const double q = x[k], v = x[n + k];
+    x[k] = m.p00[k] * q + m.p01[k] * v + m.psi0[k] * f0[k] + m.th0[k] * hf[k] + m.ga0[k] * acc[k];
+    x[n + k] =
+        m.p10[k] * q + m.p11[k] * v + m.psi1[k] * f0[k] + m.th1[k] * hf[k] + m.ga1[k] * acc[k];
+    x[2 * n + k] = alpha_ * x[2 * n + k] + (1.0 - alpha_) * hc[k];
   }
 }
 
@@ -100,16 +111,23 @@ void TruePlant::saturate(rt::AxisVector& u) const noexcept {
 
 void TruePlant::add_gap_acceleration(rt::AxisVector& acc) const noexcept {
   if (gap_exponent_ == 0.0) return;
-  for (int i = 0; i < rt::kAxes; ++i) {
-    const auto k = static_cast<std::size_t>(i);
+  // Axis by axis the same operations; written as loops over the six axes with the Horner steps
+  // outside, so that they vectorise across axes.
+  const double* x = x_.data();
+  double d2[rt::kAxes], s[rt::kAxes];
+  for (std::size_t k = 0; k < rt::kAxes; ++k) {
     // |δ/g0| < 1 is guaranteed while the controller keeps q within range (1 mm < g0).
-    const double d = x_[i] * gap_scale_[k];
-    const double d2 = d * d;
-    // g(δ) − 1 = Σ_{k≥1} c_k δ^{2k} by Horner (the constant term 1 removed).
-    double s = gap_series_[kGapTerms - 1];
-    for (int t = kGapTerms - 2; t >= 0; --t) s = s * d2 + gap_series_[static_cast<std::size_t>(t)];
-    acc[k] += force_gain_[k] * (s * d2) * x_[2 * rt::kAxes + i];
+    const double d = x[k] * gap_scale_[k];
+    d2[k] = d * d;
+    s[k] = gap_series_[kGapTerms - 1];
   }
+  // g(δ) − 1 = Σ_{k≥1} c_k δ^{2k} by Horner (the constant term 1 removed).
+  for (int t = kGapTerms - 2; t >= 0; --t) {
+    const double c = gap_series_[static_cast<std::size_t>(t)];
+    for (std::size_t k = 0; k < rt::kAxes; ++k) s[k] = s[k] * d2[k] + c;
+  }
+  for (std::size_t k = 0; k < rt::kAxes; ++k)
+    acc[k] += force_gain_[k] * (s[k] * d2[k]) * x[2 * rt::kAxes + k];
 }
 
 void TruePlant::substep(const rt::AxisVector& u, const rt::AxisVector& acc) noexcept {

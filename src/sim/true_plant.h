@@ -90,11 +90,12 @@ class TruePlant {
   // Factored exact map (see the file comment): per axis the mechanics' own transition Φ_m
   // (2×2), the responses ψ to the decaying initial-current force, θ to the rising commanded
   // force, γ to a held acceleration; α = e^{−h/τ}; G = B_true(I + coupling) (6×6).
-  struct AxisMap {
-    double p00, p01, p10, p11;
-    double psi0, psi1, th0, th1, ga0, ga1;
+  // Stored by coefficient across the six axes (so that advance() vectorises across axes).
+  struct AxisMaps {
+    std::array<double, rt::kAxes> p00, p01, p10, p11;
+    std::array<double, rt::kAxes> psi0, psi1, th0, th1, ga0, ga1;
   };
-  std::array<AxisMap, rt::kAxes> map_{};
+  AxisMaps map_{};
   Eigen::Matrix<double, rt::kAxes, rt::kAxes> G_;
   std::array<double, rt::kAxes> ka_{};
   Eigen::Matrix<double, rt::kAxes, 1> held_current_ = Eigen::Matrix<double, rt::kAxes, 1>::Zero();

@@ -384,3 +384,55 @@ TEST(DiscreteFilter, UnrolledSisoStepIsBitwiseTheGenericLoopForEveryStateDimensi
 
 }  // namespace
 }  // namespace maglev::rt
+
+namespace maglev::rt {
+namespace {
+
+TEST(SisoFilterBank, LanesEqualTheFiltersSteppedOneByOne) {
+  // Six lanes of different state dimensions (the bank pads to the widest, 8) plus eq. 16's
+  // badly scaled K_x: every output must equal the individual filter's (ASSERT_EQ on doubles).
+  std::mt19937 gen(3);
+  std::normal_distribution<double> nd;
+  std::array<DiscreteFilter, 6> filters, reference;
+  const std::size_t dims[5] = {1, 3, 8, 0, 5};
+  for (std::size_t l = 0; l < 5; ++l) {
+    const auto n = static_cast<Eigen::Index>(dims[l]);
+    Matrix a(n, n), b(n, 1), c(1, n), d(1, 1);
+    for (Matrix* m : {&a, &b, &c, &d})
+      for (Eigen::Index i = 0; i < m->size(); ++i) m->data()[i] = nd(gen);
+    if (n > 0) a *= 0.97 / a.eigenvalues().cwiseAbs().maxCoeff();
+    filters[l].configure(lti::StateSpace(a, b, c, d, 1e-4));
+  }
+  filters[5].configure(zoh(kx_continuous(), 1e-4));
+  reference = filters;
+  SisoFilterBank<6> bank;
+  ASSERT_TRUE(bank.configure(filters));
+  EXPECT_EQ(bank.nx(), 8u);
+  const auto u = random_input(2000, 6, 17);
+  for (int pass = 0; pass < 2; ++pass) {  // reset() restarts both identically
+    for (std::size_t k = 0; k < u.size(); ++k) {
+      std::array<double, 6> uk{}, yk{};
+      for (std::size_t l = 0; l < 6; ++l) uk[l] = u[k][l];
+      bank.step(uk, yk);
+      for (std::size_t l = 0; l < 6; ++l)
+        ASSERT_EQ(yk[l], reference[l].step(uk[l])) << "lane " << l << ", k " << k;
+    }
+    bank.reset();
+    for (auto& f : reference) f.reset();
+  }
+}
+
+TEST(SisoFilterBank, RefusesWhatItCannotRun) {
+  std::array<DiscreteFilter, 2> f;
+  f[0].configure(zoh(kx_continuous(), 1e-4));
+  f[1].configure(zoh(kx_continuous(), 1e-4), {Realisation::kScaled, true});  // output delay
+  SisoFilterBank<2> bank;
+  EXPECT_FALSE(bank.configure(f));
+  EXPECT_FALSE(bank.configured());
+  f[1].configure(lti::StateSpace(Matrix::Identity(9, 9) * 0.5, Matrix::Ones(9, 1),
+                                 Matrix::Ones(1, 9), Matrix::Zero(1, 1), 1e-4));  // 9 states
+  EXPECT_FALSE(bank.configure(f));
+}
+
+}  // namespace
+}  // namespace maglev::rt
