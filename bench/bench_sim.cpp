@@ -9,7 +9,9 @@
 // them. Construction (and the H∞ syntheses on z, ψ, φ) happens once, outside the timing.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <numbers>
+#include <vector>
 
 #include "experiments/config.h"
 #include "experiments/matrix.h"
@@ -39,8 +41,13 @@ void BM_ClosedLoopSteps(benchmark::State& state) {
   state.counters["steps_per_s"] =
       benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate);
 }
+double fastest_time(const std::vector<double>& v);
+double fastest_rate(const std::vector<double>& v);
+
 BENCHMARK(BM_ClosedLoopSteps)
     ->ArgNames({"substeps", "strings"})
+    ->ComputeStatistics("min", fastest_time)
+    ->ComputeStatistics("max", fastest_rate)
     ->Args({1, 0})
     ->Args({2, 0})
     ->Args({1, 1})
@@ -81,8 +88,15 @@ void BM_ConfiguredController(benchmark::State& state) {
   state.counters["steps_per_s"] =
       benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate);
 }
+// On a shared machine run with --benchmark_repetitions=N: "fastest" is the best repetition
+// (the least disturbed by other processes), for time and steps_per_s alike.
+double fastest_time(const std::vector<double>& v) { return *std::min_element(v.begin(), v.end()); }
+double fastest_rate(const std::vector<double>& v) { return *std::max_element(v.begin(), v.end()); }
+
 BENCHMARK(BM_ConfiguredController)
     ->ArgNames({"controller", "strings"})
+    ->ComputeStatistics("min", fastest_time)
+    ->ComputeStatistics("max", fastest_rate)
     ->ArgsProduct({{0, 1, 2, 3}, {0, 1}})
     ->Unit(benchmark::kMillisecond);
 

@@ -29,6 +29,8 @@
 /// (Åström–Hägglund §3.6 "Mode switches"); set_gains() changes Kp, Ki, Kd between steps and, when
 /// PidConfig::bumpless_gain_change is set, moves the difference Kp_old·(b·r − y) − Kp_new·(b·r − y)
 /// into the integral so that the output does not jump (§3.7 "Parameter changes").
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <limits>
 
@@ -123,5 +125,41 @@ class Pid {
   bool saturated_ = false;
   double last_p_error_ = 0.0;  ///< b·r − y of the last step (bumpless gain change)
 };
+
+// Inline: a six-axis controller calls six of these per sample.
+inline double Pid::step(double r, double y, double feedforward) noexcept {
+  const double e = r - y;
+  const double ep = cfg_.setpoint_weight_p * r - y;
+  const double ed = cfg_.setpoint_weight_d * r - y;
+  if (!have_prev_) {  // after reset: no derivative kick from the jump 0 → first sample
+    ed_prev_ = ed;
+    have_prev_ = true;
+  }
+  const double p = cfg_.kp * ep;
+  d_ = ad_ * d_ + bd_ * (ed - ed_prev_);
+  ed_prev_ = ed;
+  last_p_error_ = ep;
+
+  v_ = p + i_ + d_ + feedforward;
+  const double u = std::clamp(v_, cfg_.u_min, cfg_.u_max);
+  // std::clamp returns v_ for NaN (comparisons false): NaN propagates, as documented.
+  saturated_ = (u != v_) && !std::isnan(v_);
+
+  switch (cfg_.anti_windup) {
+    case AntiWindup::kNone:
+      i_ += bi_ * e;
+      break;
+    case AntiWindup::kBackCalculation:
+      // Å–H eq. 3.23: dI/dt = Ki·e + (u − v)/Tt, forward Euler.
+      i_ += bi_ * e + ao_ * (u - v_);
+      break;
+    case AntiWindup::kConditionalIntegration: {
+      const bool winding_up = (v_ > cfg_.u_max && e > 0.0) || (v_ < cfg_.u_min && e < 0.0);
+      if (!winding_up) i_ += bi_ * e;
+      break;
+    }
+  }
+  return u;
+}
 
 }  // namespace maglev::rt
