@@ -71,7 +71,8 @@ class RandomStream {
 
   /// Uniform on [0, 1) with 53 random bits.
   double uniform() noexcept {
-    return static_cast<double>(engine_() >> 11) * (1.0 / 9007199254740992.0);
+    return static_cast<double>(static_cast<std::int64_t>(engine_() >> 11)) *
+           (1.0 / 9007199254740992.0);
   }
   /// Uniform on [−1, 1).
   double uniform_pm1() noexcept { return 2.0 * uniform() - 1.0; }
@@ -112,7 +113,9 @@ inline double RandomStream::normal() noexcept {
     const std::uint64_t bits = engine_();
     const int i = static_cast<int>(bits & 127u);
     const double sign = (bits & 128u) ? -1.0 : 1.0;
-    const double u = static_cast<double>(bits >> 11) * (1.0 / 9007199254740992.0);
+    // < 2^53: through int64 the conversion is one instruction (unsigned needs a fix-up), exact.
+    const double u =
+        static_cast<double>(static_cast<std::int64_t>(bits >> 11)) * (1.0 / 9007199254740992.0);
     const double z = u * T.x[i];
     if (z < T.x[i + 1]) return sign * z;  // inside the layer's core: accepted at once
     if (i == 0) {                         // the tail beyond r (Marsaglia 1964)
