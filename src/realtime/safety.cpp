@@ -1,6 +1,7 @@
 #include "realtime/safety.h"
 
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "core/checks.h"
@@ -36,6 +37,24 @@ void SafetyMonitor::configure(const SafetyConfig& config) {
 
 TripReason SafetyMonitor::check(const AxisVector& y, const Reference& ref) noexcept {
   if (reason_ != TripReason::kNone) return reason_;
+  // Fast path, one branch per sample: |y_i| ≤ limit_i (false for NaN, and for ±Inf since the
+  // limits are finite) and every reference entry finite, combined without branches or a
+  // floating-point dependency chain. When it holds no trip is possible; otherwise the ordered
+  // checks below find the reason and the axis exactly as before.
+  bool healthy = true;
+  for (int i = 0; i < kAxes; ++i) {
+    const auto k = static_cast<unsigned>(i);
+    healthy &= std::fabs(y[k]) <= limit_[k];
+  }
+  if (check_reference_) {
+    constexpr double kMax = std::numeric_limits<double>::max();
+    for (int i = 0; i < kAxes; ++i) {
+      const auto k = static_cast<unsigned>(i);
+      healthy &= (std::fabs(ref.position[k]) <= kMax) & (std::fabs(ref.velocity[k]) <= kMax) &
+                 (std::fabs(ref.acceleration[k]) <= kMax);
+    }
+  }
+  if (healthy) return reason_;
   for (int i = 0; i < kAxes; ++i) {
     const auto k = static_cast<unsigned>(i);
     if (!std::isfinite(y[k])) {
