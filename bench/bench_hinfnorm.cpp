@@ -3,7 +3,8 @@
 // chains (force on the first mass, position of the last; damping ratio ~1e-3), 4 to 60 states.
 // Run:  OPENBLAS_NUM_THREADS=1 build/bin/bench_hinfnorm
 // The "ratio" lines at the end: maglev CPU time / AB13DD CPU time per plant (CPU time, because
-// the machine is shared), and their geometric mean.
+// the machine is shared), and their geometric mean; then the same from alternating batches
+// (bench/paired_timing.h), the figure to quote on a shared machine.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -15,6 +16,7 @@
 
 #include "lti/state_space.h"
 #include "norms/hinf_norm.h"
+#include "paired_timing.h"
 
 extern "C" void ab13dd_(const char* dico, const char* jobe, const char* equil, const char* jobd,
                         const int* n, const int* m, const int* p, double* fpeak, double* a,
@@ -138,7 +140,15 @@ int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
   struct Collect : benchmark::ConsoleReporter {
     void ReportRuns(const std::vector<Run>& runs) override {
-      for (const auto& r : runs) times()[r.benchmark_name()] = r.GetAdjustedCPUTime();
+      // With --benchmark_repetitions the median of the repetitions (robust on a shared
+      // machine); without, the single run.
+      for (const auto& r : runs) {
+        if (r.run_type == Run::RT_Aggregate) {
+          if (r.aggregate_name == "median") times()[r.run_name.str()] = r.GetAdjustedCPUTime();
+        } else if (r.repetitions <= 1) {
+          times()[r.benchmark_name()] = r.GetAdjustedCPUTime();
+        }
+      }
       ConsoleReporter::ReportRuns(runs);
     }
   } reporter;
@@ -155,6 +165,22 @@ int main(int argc, char** argv) {
   }
   if (count > 0)
     std::printf("ratio geometric mean %.3f over %d plants\n", std::exp(log_sum / count), count);
+  // Paired measurement (bench/paired_timing.h): batches of maglev and AB13DD alternated, median
+  // of the per-round ratios; the robust figure on a shared machine (--benchmark_filter=^$ runs
+  // only this table).
+  double plog = 0.0;
+  for (const auto& pl : ps) {
+    const auto pr = maglev::bench::paired_ratio(
+        [&pl] {
+          benchmark::DoNotOptimize(maglev::norms::hinf_norm(pl.sys, {kTol, 60}));
+        },
+        [&pl] { benchmark::DoNotOptimize(ab13dd(pl.sys, kTol)); });
+    std::printf("paired maglev/AB13DD %-12s %10.1f us %10.1f us %.3f\n", pl.name.c_str(), pr.a_us,
+                pr.b_us, pr.ratio);
+    plog += std::log(pr.ratio);
+  }
+  std::printf("paired geometric mean %.3f over %zu plants\n",
+              std::exp(plog / static_cast<double>(ps.size())), ps.size());
   benchmark::Shutdown();
   return 0;
 }

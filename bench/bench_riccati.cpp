@@ -7,6 +7,9 @@
 //
 //   OPENBLAS_NUM_THREADS=1 build/bin/bench_riccati [--benchmark_min_time=0.2]
 //
+// Then a paired table (bench/paired_timing.h: alternating batches, median ratio), the figure to
+// quote on a shared machine; --paired=dare (or care, or none) limits it.
+//
 // Times are CPU times of one solve in µs (one thread: set OPENBLAS_NUM_THREADS=1 so that CPU time
 // is the whole cost; both sides call the same LAPACK/BLAS).
 //
@@ -25,6 +28,7 @@
 #include <vector>
 
 #include "mateq/riccati.h"
+#include "paired_timing.h"
 
 extern "C" void sb02od_(const char* dico, const char* jobb, const char* fact, const char* uplo,
                         const char* jobl, const char* sort, const int* n, const int* m,
@@ -161,8 +165,16 @@ class RatioReporter : public benchmark::ConsoleReporter {
  public:
   std::map<std::string, double> time_us;  // CPU time: the machine may be shared
   void ReportRuns(const std::vector<Run>& runs) override {
-    for (const Run& r : runs)
-      if (!r.error_occurred) time_us[r.benchmark_name()] = r.GetAdjustedCPUTime();
+    // With --benchmark_repetitions the median of the repetitions (robust on a shared machine);
+    // without, the single run.
+    for (const Run& r : runs) {
+      if (r.error_occurred) continue;
+      if (r.run_type == Run::RT_Aggregate) {
+        if (r.aggregate_name == "median") time_us[r.run_name.str()] = r.GetAdjustedCPUTime();
+      } else if (r.repetitions <= 1) {
+        time_us[r.benchmark_name()] = r.GetAdjustedCPUTime();
+      }
+    }
     ConsoleReporter::ReportRuns(runs);
   }
 };
@@ -195,6 +207,15 @@ int main(int argc, char** argv) {
             ->Unit(benchmark::kMicrosecond);
       }
   }
+  // --paired=care,dare (default both) or --paired=none: which equations get the paired table.
+  std::string paired = "care,dare";
+  for (int i = 1; i < argc; ++i)
+    if (std::string(argv[i]).rfind("--paired=", 0) == 0) {
+      paired = std::string(argv[i]).substr(9);
+      for (int j = i; j + 1 < argc; ++j) argv[j] = argv[j + 1];
+      --argc;
+      break;
+    }
   benchmark::Initialize(&argc, argv);
   RatioReporter rep;
   benchmark::RunSpecifiedBenchmarks(&rep);
@@ -230,6 +251,47 @@ int main(int argc, char** argv) {
   if (count > 0)
     std::printf("geometric mean time ratio maglev/SB02OD: full %.3f, lean %.3f (%d plants)\n",
                 std::exp(log_full / count), std::exp(log_lean / count), count);
+
+  // Paired measurement (bench/paired_timing.h): batches of maglev and SB02OD alternated, median
+  // of the per-round ratios; the robust figure on a shared machine. A filter that matches no
+  // benchmark (--benchmark_filter=^$) runs only this table.
+  std::printf("\npaired (alternating batches, median of 15 rounds)\n");
+  std::printf("%-5s %-7s %4s %12s %12s %12s %9s %9s\n", "eq", "plant", "n", "full_us", "lean_us",
+              "sb02od_us", "full/sb", "lean/sb");
+  for (const char* eq : {"care", "dare"}) {
+    if (paired.find(eq) == std::string::npos) continue;
+    const bool discrete = std::string(eq) == "dare";
+    double pf = 0, pl = 0;
+    int pc = 0;
+    for (const auto& kind : kKinds)
+      for (int n : kSizes) {
+        const Plant p = make_plant(kind, n, discrete);
+        Sb02od w(p);
+        maglev::mateq::RiccatiOptions full, lean;
+        lean.estimate_condition = false;
+        const Matrix S(0, 0);
+        auto mine = [&](const maglev::mateq::RiccatiOptions& o) {
+          return [&p, &S, &o, discrete] {
+            auto r = discrete ? maglev::mateq::solve_dare(p.A, p.B, p.Q, p.R, S, o)
+                              : maglev::mateq::solve_care(p.A, p.B, p.Q, p.R, S, o);
+            benchmark::DoNotOptimize(r.X.data());
+          };
+        };
+        auto theirs = [&w, &p, discrete] {
+          w.solve(p, discrete);
+          benchmark::DoNotOptimize(w.x.data());
+        };
+        const auto rf = maglev::bench::paired_ratio(mine(full), theirs);
+        const auto rl = maglev::bench::paired_ratio(mine(lean), theirs);
+        std::printf("%-5s %-7s %4d %12.1f %12.1f %12.1f %9.3f %9.3f\n", eq, kind.c_str(), n,
+                    rf.a_us, rl.a_us, 0.5 * (rf.b_us + rl.b_us), rf.ratio, rl.ratio);
+        pf += std::log(rf.ratio);
+        pl += std::log(rl.ratio);
+        ++pc;
+      }
+    std::printf("%s paired geometric mean maglev/SB02OD: full %.3f, lean %.3f (%d plants)\n", eq,
+                std::exp(pf / pc), std::exp(pl / pc), pc);
+  }
   benchmark::Shutdown();
   return 0;
 }
