@@ -8,6 +8,21 @@ namespace maglev::norms::detail {
 double sigma_max(const ComplexMatrix& G) {
   if (G.size() == 0) return 0.0;
   if (G.rows() == 1 || G.cols() == 1) return G.norm();
+  if (G.rows() == 2 || G.cols() == 2) {
+    // λ_max of the 2×2 Hermitian W = G Gᴴ (or Gᴴ G) in closed form: (a + d)/2 + √(((a − d)/2)² +
+    // |b|²), every term a sum of squares, so no cancellation.
+    double a = 0.0, d = 0.0, b = 0.0;
+    if (G.rows() == 2) {
+      a = G.row(0).squaredNorm();
+      d = G.row(1).squaredNorm();
+      b = std::abs(G.row(0).dot(G.row(1)));
+    } else {
+      a = G.col(0).squaredNorm();
+      d = G.col(1).squaredNorm();
+      b = std::abs(G.col(0).dot(G.col(1)));
+    }
+    return std::sqrt(0.5 * (a + d) + std::hypot(0.5 * (a - d), b));
+  }
   if (G.rows() <= G.cols()) {
     // σ̄² = λ_max(G Gᴴ): a small Hermitian eigenproblem is cheaper than an SVD.
     const ComplexMatrix W = G * G.adjoint();

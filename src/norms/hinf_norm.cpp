@@ -373,18 +373,26 @@ HinfNormResult hinf_norm(const lti::StateSpace& sys, const HinfNormOptions& opti
     // section search for the local maximum of σ̄ next to the peak found usually closes the gap to
     // rounding level at the price of a few O(n²) evaluations. It can only raise γ_lb (every value
     // is a σ̄ at some frequency), so the bound above still holds.
-    if (!(bracket_hi > bracket_lo)) {
+    const bool crossing_bracket = bracket_hi > bracket_lo;
+    if (!crossing_bracket) {
       const double half = kPolishHalfWidth * std::max(std::abs(w_peak), kPolishMinWidth);
       bracket_lo = w_peak - half;
       bracket_hi = w_peak + half;
     }
     bracket_lo = std::max(bracket_lo, 0.0);
     if (discrete) bracket_hi = std::min(bracket_hi, kPi);
-    const auto [w_max, g_max] = golden_section_max(eval, bracket_lo, bracket_hi);
-    // Gains within rounding of γ_lb are not an improvement (a flat peak at ω = 0 stays at 0).
-    if (g_max > gamma_lb * (1.0 + kPolishGain)) {
-      gamma_lb = g_max;
-      w_peak = w_max;
+    // A peak at ω = 0 without a crossing interval: σ̄ is even in ω (G(−jω) = conj G(jω)), so
+    // ω = 0 is stationary and σ̄(ω) ≈ σ̄(0) + ½σ̄''(0)ω² next to it; one evaluation inside the
+    // polish interval tells a maximum at 0 (nothing to polish) from a peak beside it.
+    const bool flat_at_zero = w_peak == 0.0 && bracket_lo == 0.0 && !crossing_bracket &&
+                              eval.sigma_max(0.5 * bracket_hi) <= gamma_lb * (1.0 + kPolishGain);
+    if (!flat_at_zero) {
+      const auto [w_max, g_max] = golden_section_max(eval, bracket_lo, bracket_hi);
+      // Gains within rounding of γ_lb are not an improvement (a flat peak at ω = 0 stays at 0).
+      if (g_max > gamma_lb * (1.0 + kPolishGain)) {
+        gamma_lb = g_max;
+        w_peak = w_max;
+      }
     }
   }
   r.norm = gamma_lb;
