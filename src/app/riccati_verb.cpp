@@ -23,6 +23,8 @@ const char* method_name(mateq::RiccatiMethod m) {
       return "hamiltonian_schur";
     case mateq::RiccatiMethod::kExtendedPencil:
       return "extended_pencil_qz";
+    case mateq::RiccatiMethod::kSymplectic:
+      return "symplectic_schur";
     case mateq::RiccatiMethod::kAuto:
       break;
   }

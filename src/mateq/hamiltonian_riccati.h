@@ -56,6 +56,18 @@ struct SubspaceSolution {
 SubspaceSolution riccati_from_hamiltonian(const Eigen::Ref<const Matrix>& H,
                                           const SubspaceOptions& options = {});
 
+/// Stabilising X of a DARE from the stable invariant subspace of its 2n×2n symplectic matrix
+/// Σ = [Ã + G Ã⁻ᵀ Q̃, −G Ã⁻ᵀ; −Ã⁻ᵀ Q̃, Ã⁻ᵀ] (the pencil [Ã 0; −Q̃ I] − λ[I G; 0 Ãᵀ] of
+/// ÃᵀXÃ − X − ÃᵀXG(I + XG)⁻¹XÃ + Q̃ = 0 with Ã invertible). The caller passes `Sinv` = Σ⁻¹
+/// = [Ã⁻¹, Ã⁻¹G; Q̃Ã⁻¹, Ãᵀ + Q̃Ã⁻¹G]; its ordered real Schur form (dgees + dtrsen) selecting
+/// |μ| > 1 gives the same subspace, and QR deflates a symplectic spectrum's large eigenvalues
+/// first, so few swaps are needed (as riccati_from_pencil's reciprocal pencil). Laub, IEEE TAC 24
+/// (1979) 913–921, §IV; Pappas, Laub & Sandell, IEEE TAC 25 (1980) 631–641. About half the work of
+/// the QZ of the pencil, at the price of Ã⁻¹ (the caller checks its conditioning and the
+/// residual). Eigenvalues are returned as those of Σ (λ = 1/μ), the n stable ones first.
+SubspaceSolution riccati_from_symplectic(const Eigen::Ref<const Matrix>& Sinv,
+                                         const SubspaceOptions& options = {});
+
 /// Stabilising X from the stable right deflating subspace of the 2n×2n pencil L − λM:
 /// the columns Z(:, 0:n) = [Z11; Z21] give X = Z21·Z11⁻¹. Used for the compressed extended pencil
 /// of CARE when R is ill-conditioned and for the symplectic pencil of DARE (Van Dooren 1981;

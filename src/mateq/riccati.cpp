@@ -185,17 +185,39 @@ Vector structured_balancing(const Matrix& A, const Matrix& G, const Matrix& Q) {
   for (int sweep = 0; sweep < kMaxSweeps; ++sweep) {
     bool changed = false;
     for (Eigen::Index i = 0; i < n; ++i) {
-      // Row sum of index i (A row, G row) and column sum (A column, Q column) after scaling.
-      const double r = d[i] * (absAt.col(i).dot(dinv) + absG.col(i).dot(d));
-      const double c = dinv[i] * (absA.col(i).dot(d) + absQ.col(i).dot(dinv));
-      if (!(r > 0.0) || !(c > 0.0) || !std::isfinite(r) || !std::isfinite(c)) continue;
-      // The factor f multiplies the row sum by f and divides the column sum by f.
-      const double e = std::round(0.5 * std::log2(c / r));
-      if (std::abs(e) < 1.0) continue;
-      const double enew = std::clamp(std::log2(d[i]) + e, -kMaxExp, kMaxExp);
-      const double f = std::exp2(enew) / d[i];
-      // Accept only when it reduces row + column sum noticeably (dgebal's 0.95 rule).
-      if (r * f + c / f < 0.95 * (r + c)) {
+      // Row sum of index i (A row, G row) and column sum (A column, Q column) after scaling,
+      // without the diagonal entries of G and Q: d_i → f·d_i multiplies the off-diagonal row
+      // by f and the column by 1/f, but G_ii by f² and Q_ii by 1/f².
+      const double gii = absG(i, i) * d[i] * d[i], qii = absQ(i, i) * dinv[i] * dinv[i];
+      const double r = d[i] * (absAt.col(i).dot(dinv) + absG.col(i).dot(d)) - gii;
+      const double c = dinv[i] * (absA.col(i).dot(d) + absQ.col(i).dot(dinv)) - qii;
+      if (!(r + gii > 0.0) || !(c + qii > 0.0) || !std::isfinite(r + gii) ||
+          !std::isfinite(c + qii))
+        continue;
+      // The part of Σ|H| that index i touches, as a function of f (convex in log f). The
+      // power of 2 is taken from the candidates that balance the off-diagonal sums
+      // (√(c/r), dgebal's choice), the diagonal terms ((q/g)^¼) or half the first, whichever
+      // gives the least.
+      const double before = r + c + 0.5 * (gii + qii);
+      auto touched = [&](double f) { return r * f + c / f + 0.5 * (gii * f * f + qii / (f * f)); };
+      const double le = std::log2(d[i]);
+      double f = 1.0, after = before;
+      const double e0 = std::round(0.5 * std::log2((c + qii) / (r + gii)));
+      for (double e : {e0, std::round(0.5 * e0),
+                       gii > 0.0 && qii > 0.0 ? std::round(0.25 * std::log2(qii / gii)) : 0.0}) {
+        if (!std::isfinite(e) || std::abs(e) < 1.0) continue;
+        const double fe = std::exp2(std::clamp(le + e, -kMaxExp, kMaxExp)) / d[i];
+        const double t = touched(fe);
+        if (t < after) {
+          after = t;
+          f = fe;
+        }
+      }
+      // Accept only a noticeable reduction (dgebal's 0.95 rule), counted exactly: every
+      // accepted step lowers Σ|H| by a fixed fraction, so the sweeps cannot cycle (they did when
+      // G_ii and Q_ii were counted at the rate f: 40 sweeps back and forth on a 4-state random
+      // plant).
+      if (f != 1.0 && after < 0.95 * before) {
         d[i] *= f;
         dinv[i] = 1.0 / d[i];
         changed = true;
@@ -314,6 +336,73 @@ void care_hamiltonian(const Problem& p, const RiccatiOptions& options, RiccatiRe
   r.K = rlu.solve(p.B.transpose() * r.X + p.S.transpose());
 }
 
+// DARE by the ordered Schur form of Σ⁻¹ for the equivalent equation without cross term
+// (Ã = A − B R⁻¹Sᵀ, G = B R⁻¹Bᵀ, Q̃ = Q − S R⁻¹Sᵀ), cost-scaled by σ as care_hamiltonian:
+// Σ⁻¹ = [Ã⁻¹, σÃ⁻¹G; Q̃Ã⁻¹/σ, Ãᵀ + Q̃Ã⁻¹G], X = σ·X̃. False (r untouched) when Ã is too
+// ill-conditioned to invert; the caller then uses the pencil.
+bool dare_symplectic(const Problem& p, const Eigen::PartialPivLU<Matrix>& rlu,
+                     const RiccatiOptions& options, RiccatiResult& r) {
+  const Eigen::Index n = p.A.rows();
+  const Matrix RiBt = rlu.solve(p.B.transpose());  // R⁻¹Bᵀ
+  const Matrix RiSt = rlu.solve(p.S.transpose());  // R⁻¹Sᵀ
+  Matrix G = p.B * RiBt;
+  G = 0.5 * (G + G.transpose());
+  Matrix Qt = p.Q - p.S * RiSt;
+  Qt = 0.5 * (Qt + Qt.transpose());
+  const Matrix At = p.A - p.B * RiSt;
+  const Eigen::PartialPivLU<Matrix> alu(At);
+  if (!(detail::rcond_1(alu, norm1(At)) >= options.symplectic_min_rcond_a)) return false;
+  const double sigma = options.scale ? cost_scaling(norm1(Qt), norm1(G)) : 1.0;
+  Matrix Sinv(2 * n, 2 * n);
+  Sinv.topRows(n).leftCols(n).setIdentity();
+  Sinv.topRows(n).rightCols(n) = sigma * G;
+  Sinv.topRows(n) = alu.solve(Sinv.topRows(n));  // [Ã⁻¹, σÃ⁻¹G]
+  Sinv.bottomLeftCorner(n, n).noalias() = (Qt / sigma) * Sinv.topLeftCorner(n, n);
+  Sinv.bottomRightCorner(n, n) = At.transpose();
+  Sinv.bottomRightCorner(n, n).noalias() += Qt * Sinv.topLeftCorner(n, n) * G;
+  const SubspaceSolution sub = riccati_from_symplectic(Sinv, options.subspace);
+  r.scaling_factor = sigma;
+  r.method_used = RiccatiMethod::kSymplectic;
+  copy_subspace_outcome(sub, n, r);
+  if (sub.status != Status::kSolved) return true;
+  r.X = sigma * sub.X;
+  const Matrix XB = r.X * p.B;
+  const Matrix Rb = p.R + p.B.transpose() * XB;
+  Eigen::PartialPivLU<Matrix> lu(Rb);
+  const double rc = detail::rcond_1(lu, norm1(Rb));
+  if (!(rc > kEps)) {
+    r.status = Status::kNumericalFailure;
+    r.message = "R + BᵀXB is singular (rcond " + format_double(rc) + ")";
+    return true;
+  }
+  r.K = lu.solve(XB.transpose() * p.A + p.S.transpose());
+  // One Newton step (Hewer, IEEE TAC 16 (1971) 382–384) in correction form: the Fréchet
+  // derivative of the DARE operator at X is Δ ↦ A_cᵀΔA_c − Δ (A_c = A − BK, K optimal for X), so
+  // A_cᵀΔA_c − Δ = −Res(X) and X + Δ has the residual of X squared, to first order. Ã⁻¹ in Σ⁻¹
+  // costs digits (cond(Ã)·ε; measured 1e-12 relative residual where the pencil gives 1e-14 on
+  // random 60-state plants); the step brings it back to rounding level for ~1/10 of the Schur
+  // form of Σ⁻¹.
+  const Matrix Ac = p.A - p.B * r.K;
+  const OrderedSchur sc = ordered_schur(Ac, [](Complex) { return false; });
+  if (sc.status == Status::kSolved) {
+    const Matrix AtX = p.A.transpose() * r.X;
+    const Matrix res = AtX * p.A - r.X - (AtX * p.B + p.S) * r.K + p.Q;
+    Matrix C = -(sc.U.transpose() * res * sc.U);
+    if (detail::solve_schur_discrete(sc.T, C, /*transpose=*/true)) {
+      const Matrix delta = sc.U * C * sc.U.transpose();
+      if (delta.allFinite()) {
+        r.X += 0.5 * (delta + delta.transpose());
+        const Matrix XB2 = r.X * p.B;
+        const Matrix Rb2 = p.R + p.B.transpose() * XB2;
+        Eigen::PartialPivLU<Matrix> lu2(Rb2);
+        if (detail::rcond_1(lu2, norm1(Rb2)) > kEps)
+          r.K = lu2.solve(XB2.transpose() * p.A + p.S.transpose());
+      }
+    }
+  }
+  return true;
+}
+
 // CARE or DARE by ordered QZ of the compressed extended pencil.
 void extended_pencil(const Problem& p, bool discrete, const RiccatiOptions& options,
                      RiccatiResult& r) {
@@ -381,8 +470,18 @@ RiccatiResult solve_riccati(const Problem& p, bool discrete, Eigen::Index m_user
   RiccatiMethod method = options.method;
   if (discrete) {
     demand(method != RiccatiMethod::kHamiltonian, "solve_dare",
-           "the Hamiltonian method is for CARE; DARE uses the symplectic pencil");
-    method = RiccatiMethod::kExtendedPencil;
+           "the Hamiltonian method is for CARE; DARE uses the symplectic pencil or matrix");
+    if (method == RiccatiMethod::kSymplectic) {
+      if (!(rcond_r > kEps)) {
+        r.status = Status::kNumericalFailure;
+        r.message = "R is singular (rcond " + format_double(rcond_r) +
+                    "): the symplectic matrix needs R⁻¹; use the extended pencil";
+        return r;
+      }
+    } else if (method == RiccatiMethod::kAuto) {
+      method = rcond_r >= options.hamiltonian_min_rcond_r ? RiccatiMethod::kSymplectic
+                                                          : RiccatiMethod::kExtendedPencil;
+    }
   } else if (method == RiccatiMethod::kAuto) {
     method = rcond_r >= options.hamiltonian_min_rcond_r ? RiccatiMethod::kHamiltonian
                                                         : RiccatiMethod::kExtendedPencil;
@@ -401,16 +500,47 @@ RiccatiResult solve_riccati(const Problem& p, bool discrete, Eigen::Index m_user
   }
   const bool balanced = (d.array() != 1.0).any();
   const Problem pb = balanced ? transformed(p, d) : p;
+  auto back_transform = [&] {
+    if (balanced) {
+      // x̃ = D·x: X = D·X̃·D, K = K̃·D.
+      r.X = d.asDiagonal() * r.X * d.asDiagonal();
+      r.K = r.K * d.asDiagonal();
+    }
+  };
+  if (method == RiccatiMethod::kSymplectic) {
+    // Under kAuto the result must earn its place: solved, with a residual at rounding level;
+    // anything else (Ã ill-conditioned, a failed check, a larger residual) is solved again by
+    // the pencil, which forms no inverse.
+    const bool fallback = options.method == RiccatiMethod::kAuto;
+    const bool tried = dare_symplectic(pb, rlu, options, r);
+    if (!tried && !fallback) {
+      r.status = Status::kNumericalFailure;
+      r.message =
+          "Ã = A − BR⁻¹Sᵀ is too ill-conditioned to invert for the symplectic matrix; "
+          "use the extended pencil";
+      return r;
+    }
+    if (tried && r.status == Status::kSolved) {
+      back_transform();
+      finish(p, discrete, options, r);
+      if (!fallback ||
+          (r.status == Status::kSolved && r.relative_residual <= kSymplecticAcceptResidual)) {
+        certify_margin(discrete, options, r);
+        if (m_user == 0) r.K = Matrix(0, n);
+        return r;
+      }
+    } else if (!fallback) {
+      return r;
+    }
+    r = RiccatiResult{};
+    method = RiccatiMethod::kExtendedPencil;
+  }
   if (method == RiccatiMethod::kHamiltonian)
     care_hamiltonian(pb, options, r);
   else
     extended_pencil(pb, discrete, options, r);
   if (r.status != Status::kSolved) return r;
-  if (balanced) {
-    // x̃ = D·x: X = D·X̃·D, K = K̃·D.
-    r.X = d.asDiagonal() * r.X * d.asDiagonal();
-    r.K = r.K * d.asDiagonal();
-  }
+  back_transform();
   finish(p, discrete, options, r);
   certify_margin(discrete, options, r);
   if (m_user == 0) r.K = Matrix(0, n);

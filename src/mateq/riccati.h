@@ -14,7 +14,10 @@
 /// Methods (docs/mateq.md):
 ///  - CARE, R well-conditioned: ordered real Schur form of the 2n×2n Hamiltonian of the
 ///    equivalent equation without cross term (Laub, IEEE TAC 24 (1979) 913–921).
-///  - CARE, R ill-conditioned or singular, and always DARE: the (2n+m) extended pencil
+///  - DARE, R and Ã = A − B R⁻¹Sᵀ well-conditioned (kAuto): ordered real Schur form of the
+///    inverse of the 2n×2n symplectic matrix (Laub 1979; about half the work of QZ), accepted
+///    only with a relative residual ≤ kSymplecticAcceptResidual, else solved again as below.
+///  - CARE, R ill-conditioned or singular, and any other DARE: the (2n+m) extended pencil
 ///    compressed to 2n×2n by an orthogonal QL factorisation of its last block column, then
 ///    ordered QZ (Van Dooren, SIAM J. Sci. Stat. Comput. 2 (1981) 121–135; Arnold & Laub,
 ///    Proc. IEEE 72 (1984) 1746–1754; SLICOT SB02OD). No inverse of A or R is formed on that
@@ -32,10 +35,24 @@
 namespace maglev::mateq {
 
 enum class RiccatiMethod {
-  kAuto,            ///< Hamiltonian Schur when rcond(R) ≥ hamiltonian_min_rcond_r, else pencil
+  kAuto,  ///< CARE: Hamiltonian Schur when rcond(R) ≥ hamiltonian_min_rcond_r, else pencil;
+          ///< DARE: symplectic Schur when R and Ã are well-conditioned and the residual is
+          ///< small, else pencil
   kHamiltonian,     ///< CARE only: ordered Schur of the Hamiltonian (R⁻¹ formed)
   kExtendedPencil,  ///< ordered QZ of the compressed extended pencil (R⁻¹ never formed)
+  kSymplectic,      ///< DARE only: ordered Schur of the symplectic matrix (R⁻¹, Ã⁻¹ formed)
 };
+
+/// rcond(Ã) (Ã = A − B R⁻¹Sᵀ) below which kAuto does not try the symplectic matrix for a DARE:
+/// Σ⁻¹ contains Ã⁻¹, whose rounding error is cond(Ã)·ε relative; at 1e-6 that is ~2e-10, inside
+/// the 1e-8 asked of X, and the residual check below catches the rest.
+inline constexpr double kDefaultSymplecticMinRcondA = 1e-6;
+
+/// Relative residual above which kAuto discards a DARE solution from the symplectic matrix and
+/// solves again by the extended pencil (which forms no inverse): 1e-12 is ~4500·ε, above the
+/// 1e-15 … 1e-13 both methods reach on well-conditioned problems, so the fallback only runs when
+/// the inverses cost accuracy.
+inline constexpr double kSymplecticAcceptResidual = 1e-12;
 
 /// Relative residual above which a solution is reported as kSolvedInaccurately: well above the
 /// 1e-15 … 1e-12 of a backward-stable solve of a reasonably conditioned equation, well below any
@@ -58,6 +75,7 @@ struct RiccatiOptions {
   bool scale = true;               ///< the scalar cost scaling described above
   bool estimate_condition = true;  ///< compute condition_estimate (a few extra O(n³) solves)
   double hamiltonian_min_rcond_r = kDefaultHamiltonianMinRcondR;
+  double symplectic_min_rcond_a = kDefaultSymplecticMinRcondA;  ///< DARE, kAuto: see above
   double residual_tolerance = kDefaultRiccatiResidualTolerance;
   SubspaceOptions subspace;  ///< axis/circle tolerance and the U11 test
 };
