@@ -18,13 +18,23 @@ double rcond_1(const Eigen::PartialPivLU<Matrix>& lu, double norm1_of_matrix) {
   for (int i = 0; i < n; ++i)
     if (!(std::isfinite(f(i, i)) && f(i, i) != 0.0)) return 0.0;
   if (!(norm1_of_matrix > 0.0) || !std::isfinite(norm1_of_matrix)) return 0.0;
-  std::vector<double> work(static_cast<std::size_t>(4 * n));
-  std::vector<int> iwork(static_cast<std::size_t>(n));
-  double rcond = 0.0;
-  int info = 0;
-  lapack::dgecon_("1", &n, f.data(), &n, &norm1_of_matrix, &rcond, work.data(), iwork.data(), &info,
-                  1);
-  return info == 0 && std::isfinite(rcond) ? rcond : 0.0;
+  // ‖A⁻¹‖₁ by Hager–Higham's estimator (dlacn2, the one inside dgecon) driven by plain solves
+  // with the LU factors. dgecon's dlatrs guards each triangular solve against overflow at a cost
+  // of several O(n²) passes per solve (a tenth of a small DARE); here an overflow shows up as a
+  // non-finite iterate instead, and means what dlatrs' scaling would have reported: rcond ≈ 0.
+  Vector v(n), x(n);
+  std::vector<int> isgn(static_cast<std::size_t>(n));
+  double est = 0.0;
+  int kase = 0, isave[3] = {0, 0, 0};
+  for (;;) {
+    lapack::dlacn2_(&n, v.data(), x.data(), isgn.data(), &est, &kase, isave);
+    if (kase == 0) break;
+    x = kase == 1 ? Vector(lu.solve(x)) : Vector(lu.transpose().solve(x));
+    if (!x.allFinite()) return 0.0;
+  }
+  if (!(est > 0.0) || !std::isfinite(est)) return 0.0;
+  const double rcond = 1.0 / est / norm1_of_matrix;
+  return std::isfinite(rcond) ? rcond : 0.0;
 }
 
 }  // namespace maglev::mateq::detail

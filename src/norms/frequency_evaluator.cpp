@@ -35,22 +35,28 @@ double sigma_max(const ComplexMatrix& G) {
 }
 
 FrequencyEvaluator::FrequencyEvaluator(const Matrix& A, const Matrix& B, const Matrix& C,
-                                       const Matrix& D, bool discrete)
-    : discrete_(discrete), D_(D) {
+                                       const Matrix& D, bool discrete) {
+  reset(A, B, C, D, discrete);
+}
+
+void FrequencyEvaluator::reset(const Matrix& A, const Matrix& B, const Matrix& C, const Matrix& D,
+                               bool discrete) {
+  discrete_ = discrete;
   const auto n = A.rows();
   if (n > 0) {
-    Eigen::HessenbergDecomposition<Matrix> hd(A);
-    H_ = hd.matrixH();
-    const Matrix Bq = hd.matrixQ().adjoint() * B;
-    const Matrix Cq = C * hd.matrixQ();
-    Bq_ = Bq.cast<Complex>();
-    Cq_ = Cq.cast<Complex>();
+    hd_.compute(A);
+    H_ = hd_.matrixH();
+    Bq_ = B;
+    Bq_.applyOnTheLeft(hd_.matrixQ().adjoint());
+    Cq_ = C;
+    Cq_.applyOnTheRight(hd_.matrixQ());
   } else {
     H_.resize(0, 0);
     Bq_.resize(0, D.cols());
     Cq_.resize(D.rows(), 0);
   }
-  Hc_ = H_.cast<Complex>();
+  Bqc_ = Bq_.cast<Complex>();
+  Cqc_ = Cq_.cast<Complex>();
   Dc_ = D.cast<Complex>();
   M_.resize(n, n);
   X_.resize(n, D.cols());
@@ -61,9 +67,9 @@ double FrequencyEvaluator::sigma_max(double w) {
   const auto n = H_.rows();
   if ((!discrete_ && std::isinf(w)) || n == 0) return detail::sigma_max(Dc_);
   const Complex z = discrete_ ? std::polar(1.0, w) : Complex(0.0, w);
-  M_ = -Hc_;
+  M_ = (-H_).cast<Complex>();
   M_.diagonal().array() += z;
-  X_ = Bq_;
+  X_ = Bqc_;
   // Elimination on the upper Hessenberg zI − H: only row k+1 has an entry below the diagonal
   // in column k, so partial pivoting compares two rows.
   for (Eigen::Index k = 0; k + 1 < n; ++k) {
@@ -82,7 +88,7 @@ double FrequencyEvaluator::sigma_max(double w) {
     if (k + 1 < n) X_.row(k) -= M_.row(k).tail(n - k - 1) * X_.bottomRows(n - k - 1);
     X_.row(k) /= piv;
   }
-  G_.noalias() = Cq_ * X_;
+  G_.noalias() = Cqc_ * X_;
   G_ += Dc_;
   return detail::sigma_max(G_);
 }

@@ -15,8 +15,12 @@ double sigma_max(const ComplexMatrix& G);
 /// column) and G = D + (CQ) X.
 class FrequencyEvaluator {
  public:
+  FrequencyEvaluator() = default;
   FrequencyEvaluator(const Matrix& A, const Matrix& B, const Matrix& C, const Matrix& D,
                      bool discrete);
+  /// Recomputes the Hessenberg form for a new system; the buffers of a previous system of the
+  /// same shape are reused (no allocation of the O(n²) storage).
+  void reset(const Matrix& A, const Matrix& B, const Matrix& C, const Matrix& D, bool discrete);
 
   /// The upper Hessenberg H (exact zeros below the subdiagonal).
   const Matrix& hessenberg() const { return H_; }
@@ -26,12 +30,13 @@ class FrequencyEvaluator {
   double sigma_max(double w);
 
  private:
-  bool discrete_;
-  Matrix H_, D_;
-  ComplexMatrix Bq_, Cq_, Dc_, G_;
+  bool discrete_ = false;
+  Eigen::HessenbergDecomposition<Matrix> hd_;
+  Matrix H_, Bq_, Cq_;
+  ComplexMatrix Cqc_, Dc_, G_;
   // Row-major: the elimination and the back substitution run along rows.
   using RowMajor = Eigen::Matrix<Complex, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-  RowMajor Hc_, M_, X_;
+  RowMajor Bqc_, M_, X_;
 };
 
 }  // namespace maglev::norms::detail

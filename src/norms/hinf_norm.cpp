@@ -101,21 +101,36 @@ double matrix_norm1(const Matrix& M) {
 
 // The static part of the test matrices that does not depend on γ.
 struct LevelSetData {
-  Matrix A, B, C, D;
+  const Matrix *A, *B, *C, *D;
   Matrix DtD, DDt, DtC;
+};
+
+// Buffers of one hinf_norm call, kept per thread between calls: a 60-state norm touches about
+// 8n² doubles, and glibc gives such blocks back to the kernel at free and page-faults them in
+// again in the next call (measured: a third of a 60-state norm). SLICOT's AB13DD gets the same
+// from its caller's DWORK.
+struct Workspace {
+  detail::BalancedStates bal;
+  detail::FrequencyEvaluator eval;
+  detail::SquaredHamiltonianEigenvalues ham_eig;
+  detail::GeneralizedEigenvalues gen_eig;
+  Matrix F, G12, G21, Lm, Mm, hess_scratch;
+  std::vector<double> hess_work;
+  std::vector<double> axis;
 };
 
 // Fills the blocks of H(γ) (continuous) as in the header, F = A − B R⁻¹DᵀC, G12 = −γ B R⁻¹ Bᵀ,
 // G21 = γ Cᵀ S⁻¹ C, with R = DᵀD − γ²I and S = DDᵀ − γ²I both negative definite because
 // γ > σ̄(D) (so −R and −S have Cholesky factors).
 void hamiltonian_blocks(const LevelSetData& d, double gamma, Matrix& F, Matrix& G12, Matrix& G21) {
-  const auto m = d.D.cols(), p = d.D.rows();
+  const auto m = d.D->cols(), p = d.D->rows();
   const Matrix minusR = gamma * gamma * Matrix::Identity(m, m) - d.DtD;
   const Matrix minusS = gamma * gamma * Matrix::Identity(p, p) - d.DDt;
   Eigen::LLT<Matrix> llt_r(minusR), llt_s(minusS);
-  F = d.A + d.B * llt_r.solve(d.DtC);
-  G12 = gamma * d.B * llt_r.solve(d.B.transpose());
-  G21 = -gamma * d.C.transpose() * llt_s.solve(d.C);
+  F = *d.A;
+  F.noalias() += *d.B * llt_r.solve(d.DtC);
+  G12.noalias() = gamma * *d.B * llt_r.solve(d.B->transpose());
+  G21.noalias() = -gamma * d.C->transpose() * llt_s.solve(*d.C);
 }
 
 }  // namespace
@@ -166,11 +181,15 @@ HinfNormResult hinf_norm(const lti::StateSpace& sys, const HinfNormOptions& opti
   }
 
   // Balance the state coordinates (does not change G), then reduce A to Hessenberg form once.
-  const detail::BalancedStates bal = detail::balance_states(sys.A(), sys.B(), sys.C());
-  detail::FrequencyEvaluator eval(bal.A, bal.B, bal.C, sys.D(), discrete);
+  thread_local Workspace ws;
+  detail::balance_states(sys.A(), sys.B(), sys.C(), ws.bal);
+  const detail::BalancedStates& bal = ws.bal;
+  ws.eval.reset(bal.A, bal.B, bal.C, sys.D(), discrete);
+  detail::FrequencyEvaluator& eval = ws.eval;
 
   // Poles from the Hessenberg form.
-  const ComplexVector poles = detail::hessenberg_eigenvalues(eval.hessenberg());
+  const ComplexVector poles =
+      detail::hessenberg_eigenvalues(eval.hessenberg(), ws.hess_scratch, ws.hess_work);
   if (poles.size() != n) {
     r.status = Status::kNumericalFailure;
     r.message = "the QR iteration for the poles did not converge";
@@ -264,24 +283,24 @@ HinfNormResult hinf_norm(const lti::StateSpace& sys, const HinfNormOptions& opti
     }
   }
 
-  LevelSetData d;
-  d.A = bal.A;
-  d.B = bal.B;
-  d.C = bal.C;
-  d.D = sys.D();
-  d.DtD = d.D.transpose() * d.D;
-  d.DDt = d.D * d.D.transpose();
-  d.DtC = d.D.transpose() * d.C;
+  LevelSetData d{&bal.A, &bal.B, &bal.C, &sys.D(), {}, {}, {}};
+  d.DtD = sys.D().transpose() * sys.D();
+  d.DDt = sys.D() * sys.D().transpose();
+  d.DtC = sys.D().transpose() * bal.C;
 
-  detail::SquaredHamiltonianEigenvalues ham_eig(discrete ? 0 : n);
-  detail::GeneralizedEigenvalues gen_eig(discrete ? 2 * n : 0);
-  Matrix F, G12, G21;
-  Matrix Lm, Mm;
+  detail::SquaredHamiltonianEigenvalues& ham_eig = ws.ham_eig;
+  detail::GeneralizedEigenvalues& gen_eig = ws.gen_eig;
+  Matrix &F = ws.F, &G12 = ws.G12, &G21 = ws.G21;
+  Matrix &Lm = ws.Lm, &Mm = ws.Mm;
+  F.resize(n, n);
+  G12.resize(n, n);
+  G21.resize(n, n);
   if (discrete) {
-    Lm = Matrix::Zero(2 * n, 2 * n);
-    Mm = Matrix::Zero(2 * n, 2 * n);
+    Lm.setZero(2 * n, 2 * n);
+    Mm.setZero(2 * n, 2 * n);
   }
-  std::vector<double> axis;
+  std::vector<double>& axis = ws.axis;
+  axis.clear();
   axis.reserve(static_cast<std::size_t>(2 * n));
 
   // The crossing interval [lo, hi] whose midpoint last raised γ_lb: σ̄ exceeded the level there,

@@ -19,17 +19,26 @@ void dggev_(const char* jobvl, const char* jobvr, const int* n, double* a, const
 namespace maglev::norms::detail {
 
 ComplexVector hessenberg_eigenvalues(const Matrix& H) {
+  Matrix scratch;
+  std::vector<double> work;
+  return hessenberg_eigenvalues(H, scratch, work);
+}
+
+ComplexVector hessenberg_eigenvalues(const Matrix& H, Matrix& h, std::vector<double>& work) {
   const int n = static_cast<int>(H.rows());
   if (n == 0) return ComplexVector(0);
-  Matrix h = H;
-  std::vector<double> wr(static_cast<std::size_t>(n)), wi(static_cast<std::size_t>(n));
+  h = H;
+  // work holds wr, wi, then dhseqr's workspace.
   const int one = 1, ldz = 1;
   double zdummy = 0.0, wq = 0.0;
   int lwork = -1, info = 0;
-  dhseqr_("E", "N", &n, &one, &n, h.data(), &n, wr.data(), wi.data(), &zdummy, &ldz, &wq, &lwork,
-          &info);
-  lwork = std::max(n, static_cast<int>(wq));
-  std::vector<double> work(static_cast<std::size_t>(lwork));
+  std::vector<double> wr(static_cast<std::size_t>(n)), wi(static_cast<std::size_t>(n));
+  if (work.size() < static_cast<std::size_t>(n)) {
+    dhseqr_("E", "N", &n, &one, &n, h.data(), &n, wr.data(), wi.data(), &zdummy, &ldz, &wq, &lwork,
+            &info);
+    work.resize(static_cast<std::size_t>(std::max(n, static_cast<int>(wq))));
+  }
+  lwork = static_cast<int>(work.size());
   dhseqr_("E", "N", &n, &one, &n, h.data(), &n, wr.data(), wi.data(), &zdummy, &ldz, work.data(),
           &lwork, &info);
   if (info != 0) return ComplexVector(0);
@@ -65,13 +74,16 @@ bool RealEigenvalues::compute(const Matrix& A) {
   return info == 0;
 }
 
-GeneralizedEigenvalues::GeneralizedEigenvalues(Eigen::Index n)
-    : n_(static_cast<int>(n)),
-      a_(n, n),
-      b_(n, n),
-      ar_(static_cast<std::size_t>(n)),
-      ai_(static_cast<std::size_t>(n)),
-      beta_(static_cast<std::size_t>(n)) {
+GeneralizedEigenvalues::GeneralizedEigenvalues(Eigen::Index n) { resize(n); }
+
+void GeneralizedEigenvalues::resize(Eigen::Index n) {
+  if (static_cast<int>(n) == n_) return;
+  n_ = static_cast<int>(n);
+  a_.resize(n, n);
+  b_.resize(n, n);
+  ar_.assign(static_cast<std::size_t>(n), 0.0);
+  ai_.assign(static_cast<std::size_t>(n), 0.0);
+  beta_.assign(static_cast<std::size_t>(n), 0.0);
   if (n_ == 0) return;
   const int one = 1;
   double dummy = 0.0, wq = 0.0;
@@ -82,6 +94,7 @@ GeneralizedEigenvalues::GeneralizedEigenvalues(Eigen::Index n)
 }
 
 bool GeneralizedEigenvalues::compute(const Matrix& A, const Matrix& B) {
+  resize(A.rows());
   if (n_ == 0) return true;
   a_ = A;
   b_ = B;

@@ -9,6 +9,8 @@ namespace maglev::norms::detail {
 
 /// Eigenvalues of an upper Hessenberg matrix (LAPACK dhseqr, job 'E'); empty on failure.
 ComplexVector hessenberg_eigenvalues(const Matrix& H);
+/// The same with caller-kept scratch (copy of H, LAPACK workspace), reused between calls.
+ComplexVector hessenberg_eigenvalues(const Matrix& H, Matrix& scratch, std::vector<double>& work);
 
 /// Eigenvalues of a real square matrix of a fixed order (LAPACK dgeev without vectors:
 /// balancing, Hessenberg reduction, Francis QR).
@@ -30,12 +32,14 @@ class RealEigenvalues {
 /// vectors: QZ). Infinite eigenvalues (β = 0) come back as (inf, 0).
 class GeneralizedEigenvalues {
  public:
-  explicit GeneralizedEigenvalues(Eigen::Index n);
+  explicit GeneralizedEigenvalues(Eigen::Index n = 0);
+  /// Sizes the buffers for order n (no allocation when n is unchanged).
+  void resize(Eigen::Index n);
   bool compute(const Matrix& A, const Matrix& B);
   Complex eigenvalue(Eigen::Index i) const;
 
  private:
-  int n_;
+  int n_ = -1;
   Matrix a_, b_;
   std::vector<double> ar_, ai_, beta_, work_;
 };

@@ -5,7 +5,16 @@
 namespace maglev::norms::detail {
 
 BalancedStates balance_states(const Matrix& A, const Matrix& B, const Matrix& C) {
-  BalancedStates r{A, B, C, Vector::Ones(A.rows())};
+  BalancedStates r;
+  balance_states(A, B, C, r);
+  return r;
+}
+
+void balance_states(const Matrix& A, const Matrix& B, const Matrix& C, BalancedStates& r) {
+  r.A = A;
+  r.B = B;
+  r.C = C;
+  r.scaling.setOnes(A.rows());
   const auto n = A.rows();
   // A sweep that improves c + r by less than 5 % for every state ends the iteration (dgebal's
   // 0.95 factor); the sweep limit only guards against cycling.
@@ -31,7 +40,6 @@ BalancedStates balance_states(const Matrix& A, const Matrix& B, const Matrix& C)
     }
     if (!changed) break;
   }
-  return r;
 }
 
 }  // namespace maglev::norms::detail

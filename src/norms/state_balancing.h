@@ -16,5 +16,7 @@ struct BalancedStates {
 /// conditioned. Osborne's iteration with radix 2 as in LAPACK's dgebal and SLICOT's TB01ID
 /// (Parlett & Reinsch, Numer. Math. 13 (1969) 293–304).
 BalancedStates balance_states(const Matrix& A, const Matrix& B, const Matrix& C);
+/// The same into `out`, whose storage is reused when the shapes repeat.
+void balance_states(const Matrix& A, const Matrix& B, const Matrix& C, BalancedStates& out);
 
 }  // namespace maglev::norms::detail
