@@ -97,14 +97,14 @@ SubspaceSolution riccati_from_hamiltonian(const Eigen::Ref<const Matrix>& H,
 }
 
 SubspaceSolution riccati_from_symplectic(const Eigen::Ref<const Matrix>& Sinv,
-                                         const SubspaceOptions& options) {
+                                         const SubspaceOptions& options, OrderedSchur* schur) {
   constexpr const char* kWhere = "riccati_from_symplectic";
   demand_square(Sinv, kWhere, "Sinv");
   demand(Sinv.rows() % 2 == 0, kWhere,
          "Sinv must be 2n×2n, got " + shape_string(Sinv.rows(), Sinv.cols()));
   demand_finite(Sinv, kWhere, "Sinv");
   SubspaceSolution r;
-  const OrderedSchur s = ordered_schur(Sinv, [](Complex mu) { return std::abs(mu) > 1.0; });
+  OrderedSchur s = ordered_schur(Sinv, [](Complex mu) { return std::abs(mu) > 1.0; });
   if (s.status != Status::kSolved) {
     r.status = s.status;
     r.message = s.message;
@@ -117,6 +117,7 @@ SubspaceSolution riccati_from_symplectic(const Eigen::Ref<const Matrix>& Sinv,
         s.eigenvalues[j] != 0.0 ? Complex(1.0, 0.0) / s.eigenvalues[j] : Complex(kInf, 0.0);
   r.stability_margin = boundary_margin(r.eigenvalues, TimeDomain::kDiscrete, 1.0);
   graph_solution(s.U.leftCols(s.selected), s.selected, TimeDomain::kDiscrete, options, r);
+  if (schur != nullptr) *schur = std::move(s);
   return r;
 }
 

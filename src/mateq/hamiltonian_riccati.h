@@ -65,8 +65,11 @@ SubspaceSolution riccati_from_hamiltonian(const Eigen::Ref<const Matrix>& H,
 /// (1979) 913–921, §IV; Pappas, Laub & Sandell, IEEE TAC 25 (1980) 631–641. About half the work of
 /// the QZ of the pencil, at the price of Ã⁻¹ (the caller checks its conditioning and the
 /// residual). Eigenvalues are returned as those of Σ (λ = 1/μ), the n stable ones first.
+/// `schur`, when given, receives the ordered real Schur form Sinv·U = U·T (the leading n×n
+/// block T11 holds the |μ| > 1 eigenvalues; the closed loop is A_c = U11·T11⁻¹·U11⁻¹).
 SubspaceSolution riccati_from_symplectic(const Eigen::Ref<const Matrix>& Sinv,
-                                         const SubspaceOptions& options = {});
+                                         const SubspaceOptions& options = {},
+                                         OrderedSchur* schur = nullptr);
 
 /// Stabilising X from the stable right deflating subspace of the 2n×2n pencil L − λM:
 /// the columns Z(:, 0:n) = [Z11; Z21] give X = Z21·Z11⁻¹. Used for the compressed extended pencil

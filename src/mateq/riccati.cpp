@@ -360,7 +360,8 @@ bool dare_symplectic(const Problem& p, const Eigen::PartialPivLU<Matrix>& rlu,
   Sinv.bottomLeftCorner(n, n).noalias() = (Qt / sigma) * Sinv.topLeftCorner(n, n);
   Sinv.bottomRightCorner(n, n) = At.transpose();
   Sinv.bottomRightCorner(n, n).noalias() += Qt * Sinv.topLeftCorner(n, n) * G;
-  const SubspaceSolution sub = riccati_from_symplectic(Sinv, options.subspace);
+  OrderedSchur schur;
+  const SubspaceSolution sub = riccati_from_symplectic(Sinv, options.subspace, &schur);
   r.scaling_factor = sigma;
   r.method_used = RiccatiMethod::kSymplectic;
   copy_subspace_outcome(sub, n, r);
@@ -380,24 +381,27 @@ bool dare_symplectic(const Problem& p, const Eigen::PartialPivLU<Matrix>& rlu,
   // derivative of the DARE operator at X is Δ ↦ A_cᵀΔA_c − Δ (A_c = A − BK, K optimal for X), so
   // A_cᵀΔA_c − Δ = −Res(X) and X + Δ has the residual of X squared, to first order. Ã⁻¹ in Σ⁻¹
   // costs digits (cond(Ã)·ε; measured 1e-12 relative residual where the pencil gives 1e-14 on
-  // random 60-state plants); the step brings it back to rounding level for ~1/10 of the Schur
-  // form of Σ⁻¹.
-  const Matrix Ac = p.A - p.B * r.K;
-  const OrderedSchur sc = ordered_schur(Ac, [](Complex) { return false; });
-  if (sc.status == Status::kSolved) {
-    const Matrix AtX = p.A.transpose() * r.X;
-    const Matrix res = AtX * p.A - r.X - (AtX * p.B + p.S) * r.K + p.Q;
-    Matrix C = -(sc.U.transpose() * res * sc.U);
-    if (detail::solve_schur_discrete(sc.T, C, /*transpose=*/true)) {
-      const Matrix delta = sc.U * C * sc.U.transpose();
-      if (delta.allFinite()) {
-        r.X += 0.5 * (delta + delta.transpose());
-        const Matrix XB2 = r.X * p.B;
-        const Matrix Rb2 = p.R + p.B.transpose() * XB2;
-        Eigen::PartialPivLU<Matrix> lu2(Rb2);
-        if (detail::rcond_1(lu2, norm1(Rb2)) > kEps)
-          r.K = lu2.solve(XB2.transpose() * p.A + p.S.transpose());
-      }
+  // random 60-state plants); the step brings it back to rounding level. The Schur form at hand
+  // gives A_c = U11·T11⁻¹·U11⁻¹, so with Δ = U11⁻ᵀ·Y·U11⁻¹ and W = U11·T11 the equation is the
+  // quasi-triangular Stein equation T11ᵀ·Y·T11 − Y = Wᵀ·Res·W (|μ_i μ_j| > 1: nonsingular); no
+  // second Schur form is needed. The step only has to be right to a few digits.
+  const Matrix U11 = schur.U.topLeftCorner(n, n);
+  const auto T11 = schur.T.topLeftCorner(n, n);
+  const Matrix AtX = p.A.transpose() * r.X;
+  const Matrix res = AtX * p.A - r.X - (AtX * p.B + p.S) * r.K + p.Q;
+  const Matrix W = U11 * T11;  // T11 is quasi-triangular: no triangularView
+  Matrix C = W.transpose() * res * W;
+  if (detail::solve_schur_discrete(T11, C, /*transpose=*/true)) {
+    const Eigen::PartialPivLU<Matrix> ult(U11.transpose());
+    const Matrix Z = ult.solve(C);                              // U11⁻ᵀ·Y
+    const Matrix delta = ult.solve(Z.transpose()).transpose();  // U11⁻ᵀ·Y·U11⁻¹
+    if (delta.allFinite()) {
+      r.X += 0.5 * (delta + delta.transpose());
+      const Matrix XB2 = r.X * p.B;
+      const Matrix Rb2 = p.R + p.B.transpose() * XB2;
+      Eigen::PartialPivLU<Matrix> lu2(Rb2);
+      if (detail::rcond_1(lu2, norm1(Rb2)) > kEps)
+        r.K = lu2.solve(XB2.transpose() * p.A + p.S.transpose());
     }
   }
   return true;
