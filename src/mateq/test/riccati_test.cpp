@@ -186,16 +186,98 @@ TEST(Care, CrossTermMatchesOctave) {
   }
 }
 
+Matrix random_matrix(int r, int c, unsigned seed);  // N(0, 1) entries, below
+
 TEST(Dare, CrossTermMatchesOctave) {
   const Case c = octave_cross_term(true);
+  for (RiccatiMethod m :
+       {RiccatiMethod::kAuto, RiccatiMethod::kSymplectic, RiccatiMethod::kExtendedPencil}) {
+    SCOPED_TRACE("method " + std::to_string(static_cast<int>(m)));
+    RiccatiOptions o;
+    o.method = m;
+    const RiccatiResult r = solve_dare(c.A, c.B, c.Q, c.R, c.S, o);
+    ASSERT_EQ(r.status, Status::kSolved) << r.message;
+    EXPECT_LT(rel(r.X, c.X), kPublishedTol);
+    EXPECT_LT(dare_residual(c, r.X), kResidualTol);
+    const Matrix Rb = c.R + c.B.transpose() * c.X * c.B;
+    const Matrix K = Rb.inverse() * (c.B.transpose() * c.X * c.A + c.S.transpose());
+    EXPECT_LT(rel(r.K, K), kPublishedTol);
+    expect_invariants(c, r, true);
+  }
+}
+
+// Every DARE method on the published cases. The symplectic matrix needs Ã = A − BR⁻¹Sᵀ and R
+// invertible: where rcond(Ã) is below kDefaultSymplecticMinRcondA (DAREX has singular A) an
+// explicit kSymplectic must refuse by name, and kAuto must still solve (by the pencil).
+TEST(Dare, PublishedCasesEveryMethod) {
+  const auto cases = load_cases("dare");
+  for (const Case& c : cases) {
+    const Matrix S = cross(c);
+    const Matrix At = c.A - c.B * c.R.partialPivLu().solve(S.transpose());
+    const bool invertible = At.partialPivLu().rcond() >= kDefaultSymplecticMinRcondA;
+    for (RiccatiMethod m :
+         {RiccatiMethod::kAuto, RiccatiMethod::kSymplectic, RiccatiMethod::kExtendedPencil}) {
+      SCOPED_TRACE(c.name + " method " + std::to_string(static_cast<int>(m)));
+      RiccatiOptions o;
+      o.method = m;
+      const RiccatiResult r = solve_dare(c.A, c.B, c.Q, c.R, c.S, o);
+      if (m == RiccatiMethod::kSymplectic && !invertible) {
+        EXPECT_EQ(r.status, Status::kNumericalFailure);
+        EXPECT_NE(r.message.find("ill-conditioned"), std::string::npos) << r.message;
+        continue;
+      }
+      ASSERT_EQ(r.status, Status::kSolved) << r.message;
+      EXPECT_LT(rel(r.X, c.X), kPublishedTol);
+      EXPECT_LT(dare_residual(c, r.X), kResidualTol);
+      if (m == RiccatiMethod::kAuto && !invertible) {
+        EXPECT_EQ(r.method_used, RiccatiMethod::kExtendedPencil);
+      }
+      expect_invariants(c, r, true);
+    }
+  }
+}
+
+// kAuto takes the symplectic matrix on a well-conditioned random DARE and, after its Newton
+// step, lands on the pencil's X with a residual at rounding level (measured 2e-16; the pencil
+// gives ~1e-14 here, so kResidualTol bounds both).
+TEST(Dare, SymplecticPathAgreesWithThePencil) {
+  for (int n : {4, 12, 40}) {
+    SCOPED_TRACE("n " + std::to_string(n));
+    const int m = std::max(1, n / 5);
+    const Matrix A = 1.1 / std::sqrt(double(n)) * random_matrix(n, n, 40 + n);
+    const Matrix B = random_matrix(n, m, 80 + n);
+    const Case c = make_case("random", A, B, Matrix::Identity(n, n), Matrix::Identity(m, m));
+    const RiccatiResult ra = solve_dare(c.A, c.B, c.Q, c.R, c.S);
+    RiccatiOptions op;
+    op.method = RiccatiMethod::kExtendedPencil;
+    const RiccatiResult rp = solve_dare(c.A, c.B, c.Q, c.R, c.S, op);
+    ASSERT_EQ(ra.status, Status::kSolved) << ra.message;
+    ASSERT_EQ(rp.status, Status::kSolved) << rp.message;
+    EXPECT_EQ(ra.method_used, RiccatiMethod::kSymplectic);
+    // Both are accurate to cond·ε: the condition estimate bounds their distance.
+    EXPECT_LT(rel(ra.X, rp.X), 100 * ra.condition_estimate * 2.2e-16);
+    EXPECT_LT(dare_residual(c, ra.X), kResidualTol);
+    EXPECT_LT(ra.relative_residual, kResidualTol);
+    expect_invariants(c, ra, true);
+  }
+}
+
+// A nearly singular A (rcond ~ 1e-10 < kDefaultSymplecticMinRcondA): kAuto must not invert it
+// and solves by the pencil; an explicit kSymplectic refuses by name. A stable, so X exists.
+TEST(Dare, NearlySingularAUsesThePencil) {
+  const Matrix A = Eigen::Vector3d(1e-10, 0.5, -0.8).asDiagonal();
+  const Matrix B = rows(3, 1, {1, 1, 1});
+  const Case c = make_case("singular A", A, B, Matrix::Identity(3, 3), Matrix::Identity(1, 1));
   const RiccatiResult r = solve_dare(c.A, c.B, c.Q, c.R, c.S);
   ASSERT_EQ(r.status, Status::kSolved) << r.message;
-  EXPECT_LT(rel(r.X, c.X), kPublishedTol);
+  EXPECT_EQ(r.method_used, RiccatiMethod::kExtendedPencil);
   EXPECT_LT(dare_residual(c, r.X), kResidualTol);
-  const Matrix Rb = c.R + c.B.transpose() * c.X * c.B;
-  const Matrix K = Rb.inverse() * (c.B.transpose() * c.X * c.A + c.S.transpose());
-  EXPECT_LT(rel(r.K, K), kPublishedTol);
   expect_invariants(c, r, true);
+  RiccatiOptions o;
+  o.method = RiccatiMethod::kSymplectic;
+  const RiccatiResult rs = solve_dare(c.A, c.B, c.Q, c.R, c.S, o);
+  EXPECT_EQ(rs.status, Status::kNumericalFailure);
+  EXPECT_NE(rs.message.find("ill-conditioned"), std::string::npos) << rs.message;
 }
 
 // CAREX (Benner, Laub & Mehrmann 1995; SLICOT BB01AD, the family of tests/data/care/
