@@ -37,7 +37,7 @@ double max_matching_distance(const std::vector<Complex>& a, std::vector<Complex>
 
 TEST(SquaredHamiltonianEigenvalues, MatchSquaresOfGeneralEigenvalues) {
   std::mt19937_64 g(7);
-  for (Eigen::Index n : {1, 2, 3, 5, 12, 25}) {
+  for (Eigen::Index n : {1, 2, 3, 5, 12, 25, 60}) {
     const Matrix F = random_matrix(n, n, g);
     const Matrix Bm = random_matrix(n, 2, g), Cm = random_matrix(2, n, g);
     const Matrix G = Bm * Bm.transpose(), Q = -Cm.transpose() * Cm;

@@ -274,6 +274,26 @@ TEST(HinfNorm, RandomSystemsBoundTheGridAndMatchItsRefinedMaximum) {
   }
 }
 
+TEST(HinfNorm, WorkspaceKeptBetweenCallsLeaksNoState) {
+  // hinf_norm keeps its buffers per thread: a norm computed again after calls on systems of
+  // other orders, input/output counts and time domains must come out bit for bit the same.
+  std::mt19937_64 g(5);
+  const StateSpace a = random_stable(9, 2, 2, g, true);
+  const StateSpace b = random_stable(4, 1, 3, g, false);
+  Matrix Ad = random_matrix(6, 6, g);
+  Ad *= 0.9 / Eigen::EigenSolver<Matrix>(Ad, false).eigenvalues().cwiseAbs().maxCoeff();
+  const StateSpace c(Ad, random_matrix(6, 2, g), random_matrix(2, 6, g), Matrix::Zero(2, 2), 0.1);
+  const auto first = hinf_norm(a);
+  const auto rb = hinf_norm(b), rc = hinf_norm(c);
+  const auto again = hinf_norm(a);
+  ASSERT_EQ(first.status, Status::kSolved) << first.message;
+  EXPECT_EQ(again.norm, first.norm);
+  EXPECT_EQ(again.frequency, first.frequency);
+  EXPECT_EQ(again.iterations, first.iterations);
+  EXPECT_EQ(hinf_norm(b).norm, rb.norm);
+  EXPECT_EQ(hinf_norm(c).norm, rc.norm);
+}
+
 TEST(HinfNorm, DiscreteRandomSystemsBoundTheGrid) {
   // The discrete path (symplectic pencil + QZ) against a dense grid over [0, π/Ts]: the norm
   // bounds σ̄ on the grid and is within tol of the refined grid maximum. Poles inside |z| ≤ 0.95.
