@@ -14,8 +14,9 @@ namespace {
 
 int to_int(Eigen::Index n) { return static_cast<int>(n); }
 
-// LAPACK's workspace query returns the optimal size as a double.
-int query_size(double w) { return std::max(1, static_cast<int>(w)); }
+// Workspace per order for the drivers below, enough for the blocked steps inside them at any
+// block size up to 64 (LAPACK's optimal lwork is n·(1 + nb) for dgehrd/dorghr/dgeqrf/dormqr).
+constexpr int kBlockWork = 66;
 
 }  // namespace
 
@@ -49,12 +50,11 @@ OrderedSchur ordered_schur(const Eigen::Ref<const Matrix>& A, const EigenvalueSe
     return r;
   }
   std::vector<double> wr(n), wi(n);
-  int sdim = 0, info = 0, lwork = -1;
-  double wq = 0;
+  int sdim = 0, info = 0;
   const int ld = n;
-  lapack::dgees_("V", "N", nullptr, &n, r.T.data(), &ld, &sdim, wr.data(), wi.data(), r.U.data(),
-                 &ld, &wq, &lwork, nullptr, &info, 1, 1);
-  lwork = std::max(query_size(wq), 3 * n);
+  // No workspace query: its ilaenv/lsame calls were ~5 % of a 4-state solve. kBlockWork·n covers
+  // the blocked dgehrd/dorghr of every LAPACK block size up to 64 (dgees needs only 3n).
+  int lwork = std::max(3 * n, kBlockWork * n);
   std::vector<double> work(static_cast<std::size_t>(lwork));
   lapack::dgees_("V", "N", nullptr, &n, r.T.data(), &ld, &sdim, wr.data(), wi.data(), r.U.data(),
                  &ld, work.data(), &lwork, nullptr, &info, 1, 1);
@@ -110,16 +110,14 @@ OrderedQZ ordered_qz(const Eigen::Ref<const Matrix>& A, const Eigen::Ref<const M
     r.status = Status::kSolved;
     return r;
   }
-  int sdim = 0, info = 0, lwork = -1;
-  double wq = 0;
+  int sdim = 0, info = 0;
   const int ld = n, ldq = left_vectors ? n : 1;
   const char* jobvsl = left_vectors ? "V" : "N";
   double qdummy = 0;
   double* qdata = left_vectors ? r.Q.data() : &qdummy;
-  lapack::dgges_(jobvsl, "V", "N", nullptr, &n, r.S.data(), &ld, r.T.data(), &ld, &sdim,
-                 r.alphar.data(), r.alphai.data(), r.beta.data(), qdata, &ldq, r.Z.data(), &ld, &wq,
-                 &lwork, nullptr, &info, 1, 1, 1);
-  lwork = std::max({query_size(wq), 8 * n + 16, 4 * n + 16});
+  // No workspace query (see ordered_schur): dgges needs 8n + 16, its blocked dgeqrf/dormqr/dorgqr
+  // at most kBlockWork·n.
+  int lwork = std::max(8 * n + 16, kBlockWork * n);
   std::vector<double> work(static_cast<std::size_t>(lwork));
   lapack::dgges_(jobvsl, "V", "N", nullptr, &n, r.S.data(), &ld, r.T.data(), &ld, &sdim,
                  r.alphar.data(), r.alphai.data(), r.beta.data(), qdata, &ldq, r.Z.data(), &ld,
