@@ -101,21 +101,36 @@ double matrix_norm1(const Matrix& M) {
 
 // The static part of the test matrices that does not depend on γ.
 struct LevelSetData {
-  Matrix A, B, C, D;
+  const Matrix *A, *B, *C, *D;
   Matrix DtD, DDt, DtC;
+};
+
+// Buffers of one hinf_norm call, kept per thread between calls: a 60-state norm touches about
+// 8n² doubles, and glibc gives such blocks back to the kernel at free and page-faults them in
+// again in the next call (measured: a third of a 60-state norm). SLICOT's AB13DD gets the same
+// from its caller's DWORK.
+struct Workspace {
+  detail::BalancedStates bal;
+  detail::FrequencyEvaluator eval;
+  detail::SquaredHamiltonianEigenvalues ham_eig;
+  detail::GeneralizedEigenvalues gen_eig;
+  Matrix F, G12, G21, Lm, Mm, hess_scratch;
+  std::vector<double> hess_work;
+  std::vector<double> axis;
 };
 
 // Fills the blocks of H(γ) (continuous) as in the header, F = A − B R⁻¹DᵀC, G12 = −γ B R⁻¹ Bᵀ,
 // G21 = γ Cᵀ S⁻¹ C, with R = DᵀD − γ²I and S = DDᵀ − γ²I both negative definite because
 // γ > σ̄(D) (so −R and −S have Cholesky factors).
 void hamiltonian_blocks(const LevelSetData& d, double gamma, Matrix& F, Matrix& G12, Matrix& G21) {
-  const auto m = d.D.cols(), p = d.D.rows();
+  const auto m = d.D->cols(), p = d.D->rows();
   const Matrix minusR = gamma * gamma * Matrix::Identity(m, m) - d.DtD;
   const Matrix minusS = gamma * gamma * Matrix::Identity(p, p) - d.DDt;
   Eigen::LLT<Matrix> llt_r(minusR), llt_s(minusS);
-  F = d.A + d.B * llt_r.solve(d.DtC);
-  G12 = gamma * d.B * llt_r.solve(d.B.transpose());
-  G21 = -gamma * d.C.transpose() * llt_s.solve(d.C);
+  F = *d.A;
+  F.noalias() += *d.B * llt_r.solve(d.DtC);
+  G12.noalias() = gamma * *d.B * llt_r.solve(d.B->transpose());
+  G21.noalias() = -gamma * d.C->transpose() * llt_s.solve(*d.C);
 }
 
 }  // namespace
@@ -166,11 +181,15 @@ HinfNormResult hinf_norm(const lti::StateSpace& sys, const HinfNormOptions& opti
   }
 
   // Balance the state coordinates (does not change G), then reduce A to Hessenberg form once.
-  const detail::BalancedStates bal = detail::balance_states(sys.A(), sys.B(), sys.C());
-  detail::FrequencyEvaluator eval(bal.A, bal.B, bal.C, sys.D(), discrete);
+  thread_local Workspace ws;
+  detail::balance_states(sys.A(), sys.B(), sys.C(), ws.bal);
+  const detail::BalancedStates& bal = ws.bal;
+  ws.eval.reset(bal.A, bal.B, bal.C, sys.D(), discrete);
+  detail::FrequencyEvaluator& eval = ws.eval;
 
   // Poles from the Hessenberg form.
-  const ComplexVector poles = detail::hessenberg_eigenvalues(eval.hessenberg());
+  const ComplexVector poles =
+      detail::hessenberg_eigenvalues(eval.hessenberg(), ws.hess_scratch, ws.hess_work);
   if (poles.size() != n) {
     r.status = Status::kNumericalFailure;
     r.message = "the QR iteration for the poles did not converge";
@@ -264,24 +283,24 @@ HinfNormResult hinf_norm(const lti::StateSpace& sys, const HinfNormOptions& opti
     }
   }
 
-  LevelSetData d;
-  d.A = bal.A;
-  d.B = bal.B;
-  d.C = bal.C;
-  d.D = sys.D();
-  d.DtD = d.D.transpose() * d.D;
-  d.DDt = d.D * d.D.transpose();
-  d.DtC = d.D.transpose() * d.C;
+  LevelSetData d{&bal.A, &bal.B, &bal.C, &sys.D(), {}, {}, {}};
+  d.DtD = sys.D().transpose() * sys.D();
+  d.DDt = sys.D() * sys.D().transpose();
+  d.DtC = sys.D().transpose() * bal.C;
 
-  detail::SquaredHamiltonianEigenvalues ham_eig(discrete ? 0 : n);
-  detail::GeneralizedEigenvalues gen_eig(discrete ? 2 * n : 0);
-  Matrix F, G12, G21;
-  Matrix Lm, Mm;
+  detail::SquaredHamiltonianEigenvalues& ham_eig = ws.ham_eig;
+  detail::GeneralizedEigenvalues& gen_eig = ws.gen_eig;
+  Matrix &F = ws.F, &G12 = ws.G12, &G21 = ws.G21;
+  Matrix &Lm = ws.Lm, &Mm = ws.Mm;
+  F.resize(n, n);
+  G12.resize(n, n);
+  G21.resize(n, n);
   if (discrete) {
-    Lm = Matrix::Zero(2 * n, 2 * n);
-    Mm = Matrix::Zero(2 * n, 2 * n);
+    Lm.setZero(2 * n, 2 * n);
+    Mm.setZero(2 * n, 2 * n);
   }
-  std::vector<double> axis;
+  std::vector<double>& axis = ws.axis;
+  axis.clear();
   axis.reserve(static_cast<std::size_t>(2 * n));
 
   // The crossing interval [lo, hi] whose midpoint last raised γ_lb: σ̄ exceeded the level there,
@@ -373,18 +392,26 @@ HinfNormResult hinf_norm(const lti::StateSpace& sys, const HinfNormOptions& opti
     // section search for the local maximum of σ̄ next to the peak found usually closes the gap to
     // rounding level at the price of a few O(n²) evaluations. It can only raise γ_lb (every value
     // is a σ̄ at some frequency), so the bound above still holds.
-    if (!(bracket_hi > bracket_lo)) {
+    const bool crossing_bracket = bracket_hi > bracket_lo;
+    if (!crossing_bracket) {
       const double half = kPolishHalfWidth * std::max(std::abs(w_peak), kPolishMinWidth);
       bracket_lo = w_peak - half;
       bracket_hi = w_peak + half;
     }
     bracket_lo = std::max(bracket_lo, 0.0);
     if (discrete) bracket_hi = std::min(bracket_hi, kPi);
-    const auto [w_max, g_max] = golden_section_max(eval, bracket_lo, bracket_hi);
-    // Gains within rounding of γ_lb are not an improvement (a flat peak at ω = 0 stays at 0).
-    if (g_max > gamma_lb * (1.0 + kPolishGain)) {
-      gamma_lb = g_max;
-      w_peak = w_max;
+    // A peak at ω = 0 without a crossing interval: σ̄ is even in ω (G(−jω) = conj G(jω)), so
+    // ω = 0 is stationary and σ̄(ω) ≈ σ̄(0) + ½σ̄''(0)ω² next to it; one evaluation inside the
+    // polish interval tells a maximum at 0 (nothing to polish) from a peak beside it.
+    const bool flat_at_zero = w_peak == 0.0 && bracket_lo == 0.0 && !crossing_bracket &&
+                              eval.sigma_max(0.5 * bracket_hi) <= gamma_lb * (1.0 + kPolishGain);
+    if (!flat_at_zero) {
+      const auto [w_max, g_max] = golden_section_max(eval, bracket_lo, bracket_hi);
+      // Gains within rounding of γ_lb are not an improvement (a flat peak at ω = 0 stays at 0).
+      if (g_max > gamma_lb * (1.0 + kPolishGain)) {
+        gamma_lb = g_max;
+        w_peak = w_max;
+      }
     }
   }
   r.norm = gamma_lb;
