@@ -156,7 +156,11 @@ ReproduceSummary reproduce(const Configuration& config, const std::string& out_d
     sweep = run_matrix(config, sweep_cases, reuse.factory, control);
   sum.simulation_wall_s = matrix.wall_s + sweep.wall_s;
   sum.steps = matrix.steps + sweep.steps;
-  const double run_s = matrix.run_seconds + sweep.run_seconds;
+  // Per core: the steps over the CPU time the runs' threads got (their wall time also counts
+  // whatever else the machine ran meanwhile).
+  double run_s = 0;
+  for (const MatrixResult* m : {&matrix, static_cast<const MatrixResult*>(&sweep)})
+    for (const RunOutcome& o : m->runs) run_s += o.result.cpu_s;
   sum.steps_per_s_per_core = run_s > 0 ? static_cast<double>(sum.steps) / run_s : 0;
   sum.runs = total;
   if (matrix.stopped || sweep.stopped) {

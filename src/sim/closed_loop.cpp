@@ -1,5 +1,7 @@
 #include "sim/closed_loop.h"
 
+#include <time.h>
+
 #include <chrono>
 #include <cmath>
 
@@ -16,6 +18,13 @@ const char* trace_column_name(int c) {
 }
 
 namespace {
+/// CPU time of the calling thread (POSIX CLOCK_THREAD_CPUTIME_ID), s; 0 if unavailable.
+double thread_cpu_seconds() noexcept {
+  timespec ts{};
+  if (clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts) != 0) return 0.0;
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
 struct Accumulator {
   double sx = 0, sy = 0, mx = 0, my = 0;
   std::int64_t n = 0;
@@ -61,6 +70,7 @@ RunResult run_closed_loop(rt::Controller& controller, SimulatedManipulator& mach
   rt::AxisVector y{}, u{}, qm{};
   rt::Reference ref{};
   const auto t0 = std::chrono::steady_clock::now();
+  const double cpu0 = thread_cpu_seconds();
   std::int64_t k = 0;
   std::int64_t reported = 0;
   int until_record = 1;  // rows at k = 0, record_every, 2·record_every, …
@@ -124,6 +134,7 @@ RunResult run_closed_loop(rt::Controller& controller, SimulatedManipulator& mach
   if (control.progress != nullptr)
     control.progress->fetch_add(k - reported, std::memory_order_relaxed);
   res.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  res.cpu_s = thread_cpu_seconds() - cpu0;
   res.steps = k;
   res.vs_path = acc_path.stats();
   res.vs_model = acc_model.stats();

@@ -73,6 +73,9 @@ struct RunResult {
   bool stopped = false;  ///< the stop flag ended the run early
   std::int64_t steps = 0;
   double wall_s = 0;
+  /// CPU time of the calling thread over the loop (what a core spent on it, whatever else ran
+  /// on the machine), s; equal to wall_s on an otherwise idle core.
+  double cpu_s = 0;
   /// Row-major, kTraceColumns per row, one row every record_every samples.
   std::vector<double> trace;
   std::int64_t rows() const { return static_cast<std::int64_t>(trace.size()) / kTraceColumns; }
