@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace maglev::sim {
@@ -112,6 +113,65 @@ TEST(StringDisturbance, StiffnessVariesWithTheConfiguredSpread) {
   const double mean = s / (4.0 * n), sd = std::sqrt(s2 / (4.0 * n) - mean * mean);
   EXPECT_NEAR(mean, 1.0, 0.05);
   EXPECT_NEAR(sd, c.stiffness_variation, 0.1 * c.stiffness_variation);
+}
+
+}  // namespace
+}  // namespace maglev::sim
+
+namespace maglev::sim {
+namespace {
+
+// generalised_force() evaluates the strings four lanes at a time (padding the last group). For
+// string counts that do and do not fill the groups, its result must be the sum, string by
+// string, of T_s·e_s (force) and arm_s × T_s·e_s (torque), with T_s from tension() and the
+// geometry rebuilt here from the configuration (string s at azimuth 2πs/n, ring point
+// R(α)r ≈ r + α × r, e_s the unit vector to the anchor). Tolerance 1e-12 relative to the largest
+// force: the two evaluations differ only in the order of a few roundings.
+TEST(StringDisturbance, GeneralisedForceIsTheSumOverTheStrings) {
+  for (int n : {1, 3, 4, 5, 9, 16}) {
+    DisturbanceConfig c;
+    c.strings = n;
+    c.damping_ns_per_m = 2.0;
+    StringDisturbance d(c, 1e-4);
+    RandomStream rng(static_cast<std::uint64_t>(100 + n));
+    d.reset(rng);
+    for (int k = 0; k < 500; ++k) {
+      d.advance(rng);
+      double q[6], qd[6];
+      for (int i = 0; i < 3; ++i) {
+        q[i] = 0.5e-3 * rng.uniform_pm1();
+        qd[i] = 0.02 * rng.uniform_pm1();
+        q[i + 3] = 2e-3 * rng.uniform_pm1();
+        qd[i + 3] = 0.2 * rng.uniform_pm1();
+      }
+      double want[6] = {};
+      double scale = 0;
+      for (int s = 0; s < n; ++s) {
+        const double az = 2.0 * 3.141592653589793 * s / n;
+        const double r[3] = {c.ring_radius_m * std::cos(az), c.ring_radius_m * std::sin(az), 0};
+        const double a[3] = {c.anchor_radius_m * std::cos(az), c.anchor_radius_m * std::sin(az),
+                             c.anchor_height_m};
+        const double arm[3] = {r[0] + q[4] * r[2] - q[5] * r[1], r[1] + q[5] * r[0] - q[3] * r[2],
+                               r[2] + q[3] * r[1] - q[4] * r[0]};
+        double e[3] = {a[0] - q[0] - arm[0], a[1] - q[1] - arm[1], a[2] - q[2] - arm[2]};
+        const double len = std::sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]);
+        for (double& v : e) v /= len;
+        const double T = d.tension(s, q, qd);
+        const double F[3] = {T * e[0], T * e[1], T * e[2]};
+        want[0] += F[0];
+        want[1] += F[1];
+        want[2] += F[2];
+        want[3] += arm[1] * F[2] - arm[2] * F[1];
+        want[4] += arm[2] * F[0] - arm[0] * F[2];
+        want[5] += arm[0] * F[1] - arm[1] * F[0];
+        scale = std::max(scale, T);
+      }
+      const rt::AxisVector f = d.generalised_force(q, qd);
+      for (int i = 0; i < 6; ++i)
+        ASSERT_NEAR(f[static_cast<std::size_t>(i)], want[i], 1e-12 * (scale + 1e-300))
+            << "strings " << n << ", sample " << k << ", component " << i;
+    }
+  }
 }
 
 }  // namespace
