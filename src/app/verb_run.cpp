@@ -1,7 +1,8 @@
 // maglev run --config FILE --seconds S: the configured controller against the simulated plant in
 // real time through the fixed-rate loop; prints the loop's timing statistics and the tracking
 // error as JSON (experiments/realtime_run.h). Warnings about refused real-time scheduling or
-// memory locking go to stderr.
+// memory locking go to stderr. Ctrl-C ends the run early: the statistics so far, exit 130.
+#include <atomic>
 #include <memory>
 #include <string>
 
@@ -50,9 +51,17 @@ const bool registered = maglev::app::register_verb(
          opts.cpu = o->cpu;
          opts.lock_memory = !o->no_lock;
          opts.trip_on_overrun = !o->tolerate_overruns;
-         const auto result = maglev::experiments::run_realtime(config, opts);
+         // Ctrl-C (or SIGTERM) ends the loop after its current cycle; the statistics of the
+         // cycles run are still printed, with "interrupted": true, and the exit code is 130
+         // (128 + SIGINT, the shell's convention for a run ended by the user).
+         const auto result = [&] {
+           const maglev::app::StopOnSignal ctrl_c;
+           opts.stop = ctrl_c.stop();
+           return maglev::experiments::run_realtime(config, opts);
+         }();
          out.stdout_text = maglev::app::json_output(maglev::experiments::to_json(result));
-         return 0;
+         out.print_when_interrupted = true;
+         return result.timing.interrupted ? maglev::app::kExitInterrupted : 0;
        };
      }});
 
