@@ -2,16 +2,176 @@
 
 #include <algorithm>
 #include <cmath>
+#include <complex>
+#include <sstream>
+#include <vector>
 
 #include "core/errors.h"
 #include "lti/interconnect.h"
+#include "norms/hamiltonian_eigenvalues.h"
 #include "norms/hinf_norm.h"
+#include "synthesis/bilinear.h"
+#include "synthesis/hinf_normalization.h"
 
 namespace maglev::synthesis {
+namespace {
+
+constexpr double kEps = std::numeric_limits<double>::epsilon();
+// Candidate crossings: ν = μ² of H(γ) with Re ν ≤ kAxisAbs·ε·‖H²‖ and |Im ν| ≤ 2·kAxisRel·|ν| +
+// kAxisAbs·ε·‖H²‖. A simple crossing jω gives a real negative ν, which the real QR iteration of
+// Van Loan's method keeps real; two crossings close together (a peak touching γ) give a nearly
+// double ν that rounding may split into a complex pair of relative size √ε. Ten times looser
+// than norms::hinf_norm's search tolerances: a spurious candidate costs one σ̄ evaluation, a
+// missed crossing would void the certificate.
+constexpr double kAxisRel = 1e-4;
+constexpr double kAxisAbs = 1e4;
+// |ν| below this multiple of ν's absolute error: the crossing (if any) is not located by ν.
+constexpr double kResolveFactor = 1e2;
+// The sampled band (see certify_level): at most 14 decades, 5 points per decade.
+constexpr double kMinGridRatio = 1e-14;
+constexpr double kGridStep = 1.5848931924611136;  // 10^(1/5)
+
+std::string number(double x) {
+  std::ostringstream os;
+  os.precision(10);
+  os << x;
+  return os.str();
+}
+
+// σ̄(T(jω)) by a dense complex LU solve of (jωI − A)X = B with two steps of iterative
+// refinement whose residuals are accumulated in long double (mixed-precision refinement, Higham,
+// "Accuracy and Stability of Numerical Algorithms", 2nd ed., §12.1): closed loops next to an
+// optimum can have poles from −2e-7 to −3e6 (the DC motor), where σ̄ computed in double alone is
+// wrong in the 5th digit at low frequencies. O(n³) for the LU, O(n²) per refinement step.
+double sigma_max_refined(const lti::StateSpace& T, double w) {
+  const auto n = T.nx();
+  if (n == 0) return Eigen::JacobiSVD<Matrix>(T.D()).singularValues()(0);
+  using CL = std::complex<long double>;
+  using MCL = Eigen::Matrix<CL, Eigen::Dynamic, Eigen::Dynamic>;
+  ComplexMatrix M = -T.A().cast<Complex>();
+  M.diagonal().array() += Complex(0.0, w);
+  const Eigen::PartialPivLU<ComplexMatrix> lu(M);
+  if (!(lu.rcond() > 0.0)) return std::numeric_limits<double>::infinity();
+  const ComplexMatrix B = T.B().cast<Complex>();
+  ComplexMatrix X = lu.solve(B);
+  MCL Ml = -T.A().cast<long double>().cast<CL>();
+  Ml.diagonal().array() += CL(0.0L, static_cast<long double>(w));
+  const MCL Bl = T.B().cast<long double>().cast<CL>();
+  MCL Xl = X.cast<CL>();
+  for (int step = 0; step < 2; ++step) {
+    const MCL R = Bl - Ml * Xl;
+    const ComplexMatrix dX = lu.solve(R.cast<Complex>());
+    Xl += dX.cast<CL>();
+  }
+  const MCL G = T.D().cast<long double>().cast<CL>() + T.C().cast<long double>().cast<CL>() * Xl;
+  if (!G.allFinite()) return std::numeric_limits<double>::infinity();
+  return static_cast<double>(Eigen::JacobiSVD<MCL>(G).singularValues()(0));
+}
+
+}  // namespace
+
+LevelCertificate certify_level(const lti::StateSpace& T, double level) {
+  LevelCertificate c;
+  const auto n = T.nx(), m = T.nu(), p = T.ny();
+  if (!(level > 0.0) || !std::isfinite(level)) {
+    c.why = "level not positive and finite";
+    return c;
+  }
+  if (m == 0 || p == 0) {
+    c.below = true;
+    return c;
+  }
+  const Matrix& D = T.D();
+  const double sd = D.size() > 0 ? Eigen::JacobiSVD<Matrix>(D).singularValues()(0) : 0.0;
+  if (!(sd < level)) {
+    c.why = "sigma_max(D) = " + number(sd) + " >= " + number(level);
+    return c;
+  }
+  if (n > 0) {
+    // Balanced states (exact, powers of two) for the eigenvalue problem.
+    const Vector t = balancing_scaling(T.A(), T.B(), T.C());
+    const Matrix A = t.cwiseInverse().asDiagonal() * T.A() * t.asDiagonal();
+    const Matrix B = t.cwiseInverse().asDiagonal() * T.B();
+    const Matrix C = T.C() * t.asDiagonal();
+    const double g2 = level * level;
+    Matrix mR = -D.transpose() * D;
+    mR.diagonal().array() += g2;  // −R = γ²I − DᵀD > 0
+    Matrix mS = -D * D.transpose();
+    mS.diagonal().array() += g2;  // −S = γ²I − DDᵀ > 0
+    const Eigen::LLT<Matrix> lr(mR), ls(mS);
+    if (lr.info() != Eigen::Success || ls.info() != Eigen::Success) {
+      c.why = "gamma^2 I - D'D not positive definite to working accuracy";
+      return c;
+    }
+    const Matrix F = A + B * lr.solve(D.transpose() * C);
+    Matrix G12 = level * B * lr.solve(B.transpose());
+    Matrix G21 = -level * C.transpose() * ls.solve(C);
+    G12 = 0.5 * (G12 + G12.transpose());
+    G21 = 0.5 * (G21 + G21.transpose());
+    norms::detail::SquaredHamiltonianEigenvalues eig(n);
+    if (!F.allFinite() || !G12.allFinite() || !G21.allFinite() || !eig.compute(F, G12, G21)) {
+      c.why = "eigenvalues of the level-set Hamiltonian not computed";
+      return c;
+    }
+    const double abs_tol = kAxisAbs * kEps * eig.w_norm();
+    std::vector<double> w{0.0};
+    bool unresolved = false;
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const Complex nu = eig.nu(i);
+      if (nu.imag() < 0.0) continue;
+      if (std::abs(nu) <= kResolveFactor * abs_tol) unresolved = true;
+      if (nu.real() <= abs_tol && std::abs(nu.imag()) <= 2.0 * kAxisRel * std::abs(nu) + abs_tol)
+        w.push_back(std::sqrt(std::max(0.0, -nu.real())));
+    }
+    if (unresolved) {
+      // ν = μ² carries an absolute error of ε‖H‖², so crossings below √(ε)·‖H‖ (slow modes
+      // beside fast ones) are not located by it: the eigenvalues of H itself (error ε‖H‖) are.
+      Matrix H(2 * n, 2 * n);
+      H << F, G12, G21, -F.transpose();
+      const ComplexVector mu = Eigen::EigenSolver<Matrix>(H, false).eigenvalues();
+      const double h_tol = kAxisAbs * kEps * H.cwiseAbs().colwise().sum().maxCoeff();
+      w.assign(1, 0.0);
+      for (Eigen::Index i = 0; i < mu.size(); ++i)
+        if (mu(i).imag() >= 0.0 && std::abs(mu(i).real()) <= kAxisRel * std::abs(mu(i)) + h_tol)
+          w.push_back(mu(i).imag());
+    }
+    std::sort(w.begin(), w.end());
+    c.candidates = static_cast<int>(w.size()) - 1;
+    // Test points: ω = 0 (the midpoint of (−ω₁, ω₁)) and the midpoints of consecutive candidates.
+    std::vector<double> test{0.0};
+    for (std::size_t k = 0; k + 1 < w.size(); ++k)
+      if (w[k + 1] > w[k]) test.push_back(0.5 * (w[k] + w[k + 1]));
+    if (unresolved) {
+      // Below ω_res = √(kResolveFactor·(error of ν)) even the eigenvalues of H may miss a
+      // crossing when fast and slow poles meet (the DC motor: poles from −2e-7 to −3e6, σ̄
+      // above γ by 4e-7 near 3e-4 rad/s, crossings not found). There σ̄ is also sampled on a
+      // log grid from a decade below the slowest pole: a check, not a proof, in the band the
+      // eigenvalue methods cannot resolve.
+      const double w_res = std::sqrt(kResolveFactor * abs_tol);
+      const ComplexVector poles = Eigen::EigenSolver<Matrix>(A, false).eigenvalues();
+      double slowest = w_res;
+      for (Eigen::Index i = 0; i < poles.size(); ++i)
+        if (std::abs(poles(i)) > 0.0) slowest = std::min(slowest, std::abs(poles(i)));
+      const double w_lo = std::max(0.1 * slowest, w_res * kMinGridRatio);
+      for (double wg = w_lo; wg < w_res; wg *= kGridStep) test.push_back(wg);
+    }
+    for (double wt : test) {
+      const double s = sigma_max_refined(T, wt);
+      if (!(s < level)) {
+        c.why =
+            "sigma_max = " + number(s) + " >= " + number(level) + " at " + number(wt) + " rad/s";
+        return c;
+      }
+    }
+  }
+  c.below = true;
+  return c;
+}
 
 ClosedLoopCertificate certify_closed_loop(const GeneralizedPlant& P, const lti::StateSpace& K,
-                                          double norm_tol) {
+                                          double level, double norm_tol) {
   ClosedLoopCertificate c;
+  c.level = level;
   try {
     c.closed_loop = lti::lft(P.system(), K, P.ny(), P.nu());
   } catch (const InvalidInput&) {
@@ -28,12 +188,31 @@ ClosedLoopCertificate certify_closed_loop(const GeneralizedPlant& P, const lti::
     }
   }
   c.stable = c.max_pole_real < 0.0;
-  norms::HinfNormOptions o;
-  o.tol = norm_tol;
-  const norms::HinfNormResult h = norms::hinf_norm(c.closed_loop, o);
-  if (has_solution(h.status)) {
-    c.hinf_norm = h.norm;
-    c.hinf_norm_upper = h.norm * (1.0 + 2.0 * norm_tol);  // hinf_norm's guaranteed bracket
+  if (!std::isnan(level) && c.stable) {
+    if (P.is_discrete()) {
+      // The bilinear map preserves the H∞ norm (Zhou, Doyle & Glover 1996, §21.1).
+      const std::optional<lti::StateSpace> Tc = bilinear_to_continuous(c.closed_loop);
+      if (!Tc) {
+        c.level_message = "closed loop has a pole at z = -1";
+      } else {
+        const LevelCertificate l = certify_level(*Tc, level);
+        c.below_level = l.below;
+        c.level_message = l.why;
+      }
+    } else {
+      const LevelCertificate l = certify_level(c.closed_loop, level);
+      c.below_level = l.below;
+      c.level_message = l.why;
+    }
+  }
+  if (norm_tol > 0.0) {
+    norms::HinfNormOptions o;
+    o.tol = norm_tol;
+    const norms::HinfNormResult h = norms::hinf_norm(c.closed_loop, o);
+    if (has_solution(h.status)) {
+      c.hinf_norm = h.norm;
+      c.hinf_norm_upper = h.norm * (1.0 + norm_tol);  // hinf_norm's guaranteed bracket
+    }
   }
   return c;
 }

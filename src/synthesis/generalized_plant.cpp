@@ -17,11 +17,10 @@ GeneralizedPlant::GeneralizedPlant(lti::StateSpace sys, Eigen::Index nmeas, Eige
              " (the plant has " + std::to_string(sys_.ny()) + " outputs, z must not be empty)");
 }
 
-GeneralizedPlant GeneralizedPlant::from_blocks(const Matrix& A, const Matrix& B1,
-                                               const Matrix& B2, const Matrix& C1,
-                                               const Matrix& C2, const Matrix& D11,
-                                               const Matrix& D12, const Matrix& D21,
-                                               const Matrix& D22, double Ts) {
+GeneralizedPlant GeneralizedPlant::from_blocks(const Matrix& A, const Matrix& B1, const Matrix& B2,
+                                               const Matrix& C1, const Matrix& C2,
+                                               const Matrix& D11, const Matrix& D12,
+                                               const Matrix& D21, const Matrix& D22, double Ts) {
   constexpr std::string_view where = "GeneralizedPlant::from_blocks";
   const auto n = A.rows(), nw = D11.cols(), nz = D11.rows(), nu = D22.cols(), ny = D22.rows();
   demand_shape(B1, n, nw, where, "B1");

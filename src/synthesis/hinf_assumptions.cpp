@@ -40,13 +40,20 @@ std::string complex_string(Complex z) {
 
 std::string_view to_string(HinfAssumption a) {
   switch (a) {
-    case HinfAssumption::kNone: return "none";
-    case HinfAssumption::kD12Rank: return "rank of D12";
-    case HinfAssumption::kD21Rank: return "rank of D21";
-    case HinfAssumption::kStabilizable: return "stabilisability of (A, B2)";
-    case HinfAssumption::kDetectable: return "detectability of (C2, A)";
-    case HinfAssumption::kP12ImaginaryZero: return "zero of P12 on the imaginary axis";
-    case HinfAssumption::kP21ImaginaryZero: return "zero of P21 on the imaginary axis";
+    case HinfAssumption::kNone:
+      return "none";
+    case HinfAssumption::kD12Rank:
+      return "rank of D12";
+    case HinfAssumption::kD21Rank:
+      return "rank of D21";
+    case HinfAssumption::kStabilizable:
+      return "stabilisability of (A, B2)";
+    case HinfAssumption::kDetectable:
+      return "detectability of (C2, A)";
+    case HinfAssumption::kP12ImaginaryZero:
+      return "zero of P12 on the imaginary axis";
+    case HinfAssumption::kP21ImaginaryZero:
+      return "zero of P21 on the imaginary axis";
   }
   return "unknown";
 }
@@ -130,15 +137,13 @@ AssumptionReport check_rank_assumptions(const GeneralizedPlant& P) {
   };
   const auto nu = P.nu(), ny = P.ny();
   if (const auto k = numerical_rank(P.D12()); k < nu)
-    return fail(HinfAssumption::kD12Rank, "rank " + std::to_string(k) + " < ncon = " +
-                                              std::to_string(nu) + " (D12 is " +
-                                              std::to_string(P.nz()) + "x" + std::to_string(nu) +
-                                              ")");
+    return fail(HinfAssumption::kD12Rank,
+                "rank " + std::to_string(k) + " < ncon = " + std::to_string(nu) + " (D12 is " +
+                    std::to_string(P.nz()) + "x" + std::to_string(nu) + ")");
   if (const auto k = numerical_rank(P.D21()); k < ny)
-    return fail(HinfAssumption::kD21Rank, "rank " + std::to_string(k) + " < nmeas = " +
-                                              std::to_string(ny) + " (D21 is " +
-                                              std::to_string(ny) + "x" + std::to_string(P.nw()) +
-                                              ")");
+    return fail(HinfAssumption::kD21Rank,
+                "rank " + std::to_string(k) + " < nmeas = " + std::to_string(ny) + " (D21 is " +
+                    std::to_string(ny) + "x" + std::to_string(P.nw()) + ")");
   return r;
 }
 

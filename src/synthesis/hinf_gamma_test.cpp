@@ -20,9 +20,7 @@ struct Partition {
   Eigen::Index n, nw, nu, nz, ny;
 };
 
-Partition partition(const GeneralizedPlant& P) {
-  return {P.nx(), P.nw(), P.nu(), P.nz(), P.ny()};
-}
+Partition partition(const GeneralizedPlant& P) { return {P.nx(), P.nw(), P.nu(), P.nz(), P.ny()}; }
 
 std::string number(double x) {
   std::ostringstream os;
@@ -70,32 +68,62 @@ double natural_scale(const Matrix& Q0, const Matrix& A, const Matrix& G) {
   return q / rate;
 }
 
+// D̂11 = −D1121 D1111ᵀ(γ²I − D1111 D1111ᵀ)⁻¹ D1112 − D1122 (Zhou, Doyle & Glover Thm 17.1).
+Matrix central_feedthrough(const GeneralizedPlant& P, double gamma) {
+  const auto [n, nw, nu, nz, ny] = partition(P);
+  (void)n;
+  const auto D11 = P.D11();
+  const Matrix D1111 = D11.topLeftCorner(nz - nu, nw - ny);
+  const Matrix D1112 = D11.topRightCorner(nz - nu, ny);
+  const Matrix D1121 = D11.bottomLeftCorner(nu, nw - ny);
+  const Matrix D1122 = D11.bottomRightCorner(nu, ny);
+  Matrix Dk = -D1122;
+  if (D1111.rows() > 0 && D1121.size() > 0 && D1112.size() > 0) {
+    Matrix M = -D1111 * D1111.transpose();
+    M.diagonal().array() += gamma * gamma;
+    Dk -= D1121 * D1111.transpose() * M.partialPivLu().solve(D1112);
+  }
+  return Dk;
+}
+
 }  // namespace
 
 std::string_view to_string(GammaFailure f) {
   switch (f) {
-    case GammaFailure::kNone: return "feasible";
-    case GammaFailure::kParrott: return "gamma at or below the Parrott bound of D11";
-    case GammaFailure::kXHamiltonian: return "no stabilising X (Hamiltonian H)";
-    case GammaFailure::kXIndefinite: return "X is not positive semidefinite";
-    case GammaFailure::kYHamiltonian: return "no stabilising Y (Hamiltonian J)";
-    case GammaFailure::kYIndefinite: return "Y is not positive semidefinite";
-    case GammaFailure::kCoupling: return "rho(XY) >= gamma^2";
+    case GammaFailure::kNone:
+      return "feasible";
+    case GammaFailure::kParrott:
+      return "gamma at or below the Parrott bound of D11";
+    case GammaFailure::kXHamiltonian:
+      return "no stabilising X (Hamiltonian H)";
+    case GammaFailure::kXIndefinite:
+      return "X is not positive semidefinite";
+    case GammaFailure::kYHamiltonian:
+      return "no stabilising Y (Hamiltonian J)";
+    case GammaFailure::kYIndefinite:
+      return "Y is not positive semidefinite";
+    case GammaFailure::kCoupling:
+      return "rho(XY) >= gamma^2";
   }
   return "unknown";
 }
 
 double indicator(const GammaTest& t, GammaFailure failure) {
   switch (failure) {
-    case GammaFailure::kXHamiltonian: return t.x_axis;
-    case GammaFailure::kXIndefinite: return t.x_psd;
-    case GammaFailure::kYHamiltonian: return t.y_axis;
-    case GammaFailure::kYIndefinite: return t.y_psd;
+    case GammaFailure::kXHamiltonian:
+      return t.x_axis;
+    case GammaFailure::kXIndefinite:
+      return t.x_psd;
+    case GammaFailure::kYHamiltonian:
+      return t.y_axis;
+    case GammaFailure::kYIndefinite:
+      return t.y_psd;
     case GammaFailure::kCoupling:
       return std::isfinite(t.coupling) && t.coupling > 0.0
                  ? -std::log(t.coupling)
                  : std::numeric_limits<double>::quiet_NaN();
-    default: return std::numeric_limits<double>::quiet_NaN();
+    default:
+      return std::numeric_limits<double>::quiet_NaN();
   }
 }
 
@@ -139,13 +167,14 @@ GammaTest test_gamma(const GeneralizedPlant& P, double gamma) {
   const Matrix Ax = A - B * RiDC;
   const Matrix Gx = B * RiBt;
   const Matrix Qx = C1.transpose() * C1 - (C1.transpose() * D1r) * RiDC;
-  HamiltonianSolution xs = stabilizing_riccati(Ax, 0.5 * (Gx + Gx.transpose()),
-                                               0.5 * (Qx + Qx.transpose()));
+  HamiltonianSolution xs =
+      stabilizing_riccati(Ax, 0.5 * (Gx + Gx.transpose()), 0.5 * (Qx + Qx.transpose()));
   t.x_axis = xs.signed_axis_measure;
   if (!xs.ok) return fail(GammaFailure::kXHamiltonian, xs.why);
   const SymmetricFactor fx = symmetric_factor(xs.X);
   const Matrix C1tC1 = C1.transpose() * C1;
-  const bool x_psd = is_psd(fx, std::max(xs.noise_floor, kPsdRelative * natural_scale(C1tC1, Ax, Gx)));
+  const bool x_psd =
+      is_psd(fx, std::max(xs.noise_floor, kPsdRelative * natural_scale(C1tC1, Ax, Gx)));
   t.x_psd = reciprocal_extreme(fx, x_psd);
   if (!x_psd)
     return fail(GammaFailure::kXIndefinite, "lambda_min(X) = " + number(fx.lambda_min) +
@@ -162,13 +191,14 @@ GammaTest test_gamma(const GeneralizedPlant& P, double gamma) {
   const Matrix Ay = A.transpose() - C.transpose() * RtiDB;
   const Matrix Gy = C.transpose() * RtiC;
   const Matrix Qy = B1 * B1.transpose() - (B1 * Dc1.transpose()) * RtiDB;
-  HamiltonianSolution ys = stabilizing_riccati(Ay, 0.5 * (Gy + Gy.transpose()),
-                                               0.5 * (Qy + Qy.transpose()));
+  HamiltonianSolution ys =
+      stabilizing_riccati(Ay, 0.5 * (Gy + Gy.transpose()), 0.5 * (Qy + Qy.transpose()));
   t.y_axis = ys.signed_axis_measure;
   if (!ys.ok) return fail(GammaFailure::kYHamiltonian, ys.why);
   const SymmetricFactor fy = symmetric_factor(ys.X);
   const Matrix B1B1t = B1 * B1.transpose();
-  const bool y_psd = is_psd(fy, std::max(ys.noise_floor, kPsdRelative * natural_scale(B1B1t, Ay, Gy)));
+  const bool y_psd =
+      is_psd(fy, std::max(ys.noise_floor, kPsdRelative * natural_scale(B1B1t, Ay, Gy)));
   t.y_psd = reciprocal_extreme(fy, y_psd);
   if (!y_psd)
     return fail(GammaFailure::kYIndefinite, "lambda_min(Y) = " + number(fy.lambda_min) +
@@ -181,8 +211,7 @@ GammaTest test_gamma(const GeneralizedPlant& P, double gamma) {
   double rho = 0.0;
   if (n > 0) {
     const Matrix M = fx.S * t.Y * fx.S.transpose();
-    rho = Eigen::SelfAdjointEigenSolver<Matrix>(0.5 * (M + M.transpose()),
-                                                Eigen::EigenvaluesOnly)
+    rho = Eigen::SelfAdjointEigenSolver<Matrix>(0.5 * (M + M.transpose()), Eigen::EigenvaluesOnly)
               .eigenvalues()
               .maxCoeff();
     rho = std::max(rho, 0.0);
@@ -203,21 +232,11 @@ GammaTest test_gamma(const GeneralizedPlant& P, double gamma) {
 lti::StateSpace central_controller(const GeneralizedPlant& P, const GammaTest& t) {
   const auto [n, nw, nu, nz, ny] = partition(P);
   const double g2 = t.gamma * t.gamma;
-  const auto D11 = P.D11();
-  const Matrix D1111 = D11.topLeftCorner(nz - nu, nw - ny);
-  const Matrix D1112 = D11.topRightCorner(nz - nu, ny);
-  const Matrix D1121 = D11.bottomLeftCorner(nu, nw - ny);
-  const Matrix D1122 = D11.bottomRightCorner(nu, ny);
-  Matrix Dk = -D1122;
-  if (D1111.rows() > 0 && D1121.size() > 0 && D1112.size() > 0) {
-    Matrix M = -D1111 * D1111.transpose();
-    M.diagonal().array() += g2;
-    Dk -= D1121 * D1111.transpose() * M.partialPivLu().solve(D1112);
-  }
   const Matrix F12 = t.Ft.middleRows(nw - ny, ny);
   const Matrix F2 = t.Ft.bottomRows(nu);
   const Matrix L12 = t.Lt.middleCols(nz - nu, nu);
   const Matrix L2 = t.Lt.rightCols(ny);
+  const Matrix Dk = central_feedthrough(P, t.gamma);
   Matrix E = t.Y1.transpose() * t.X1 - (t.Y2.transpose() * t.X2) / g2;
   Eigen::PartialPivLU<Matrix> Elu(E);
   const Matrix M = -L2 + (t.Y1.transpose() * P.B2() + L12) * Dk;
@@ -226,6 +245,34 @@ lti::StateSpace central_controller(const GeneralizedPlant& P, const GammaTest& t
   const Matrix Ak = t.TX - Bk * Nm;
   const Matrix Ck = F2 - Dk * Nm;
   return lti::StateSpace(Ak, Bk, Ck, Dk, 0.0);
+}
+
+std::optional<lti::StateSpace> central_controller_explicit(const GeneralizedPlant& P,
+                                                           const GammaTest& t) {
+  const auto [n, nw, nu, nz, ny] = partition(P);
+  const Matrix Dk = central_feedthrough(P, t.gamma);
+  if (n == 0) return lti::StateSpace(Matrix(0, 0), Matrix(0, ny), Matrix(nu, 0), Dk, 0.0);
+  // Singular to working precision: the LU's reciprocal condition estimate below n·ε.
+  const double min_rcond = static_cast<double>(n) * std::numeric_limits<double>::epsilon();
+  const Eigen::PartialPivLU<Matrix> x1(t.X1.transpose()), y1(t.Y1.transpose());
+  if (!(x1.rcond() > min_rcond) || !(y1.rcond() > min_rcond)) return std::nullopt;
+  const Matrix F = x1.solve(t.Ft.transpose()).transpose();  // F = F̃ X1⁻¹
+  const Matrix L = y1.solve(t.Lt);                          // L = Y1⁻ᵀ L̃
+  Matrix Zi = -(t.Y * t.X) / (t.gamma * t.gamma);
+  Zi.diagonal().array() += 1.0;
+  const Eigen::PartialPivLU<Matrix> z(Zi);
+  if (!(z.rcond() > min_rcond)) return std::nullopt;
+  const Matrix F12 = F.middleRows(nw - ny, ny);
+  const Matrix F2 = F.bottomRows(nu);
+  const Matrix L12 = L.middleCols(nz - nu, nu);
+  const Matrix L2 = L.rightCols(ny);
+  const Matrix C2F = P.C2() + F12;
+  const Matrix Bk = z.solve(-L2 + (P.B2() + L12) * Dk);
+  const Matrix Ak = P.A() + P.system().B() * F - Bk * C2F;
+  const Matrix Ck = F2 - Dk * C2F;
+  lti::StateSpace K(Ak, Bk, Ck, Dk, 0.0);
+  if (!K.A().allFinite() || !K.B().allFinite() || !K.C().allFinite()) return std::nullopt;
+  return K;
 }
 
 }  // namespace maglev::synthesis

@@ -15,6 +15,7 @@
 ///   (d) ρ(XY) < γ².
 /// Reference: Glover & Doyle, Systems & Control Letters 11 (1988) 167–172, Theorem 3; Zhou,
 /// Doyle & Glover (1996) Theorem 17.1; Doyle, Glover, Khargonekar & Francis, IEEE TAC 34 (1989).
+#include <optional>
 #include <string>
 
 #include "core/types.h"
@@ -26,12 +27,12 @@ namespace maglev::synthesis {
 /// Which of (a)–(d) a γ fails.
 enum class GammaFailure {
   kNone,
-  kParrott,        ///< (a) γ at or below the Parrott bound (R or R̃ has the wrong inertia)
-  kXHamiltonian,   ///< (b) H∞ has imaginary-axis eigenvalues or no stabilising X
-  kXIndefinite,    ///< (b) X is not positive semidefinite
-  kYHamiltonian,   ///< (c) J∞ has imaginary-axis eigenvalues or no stabilising Y
-  kYIndefinite,    ///< (c) Y is not positive semidefinite
-  kCoupling,       ///< (d) ρ(XY) ≥ γ²
+  kParrott,       ///< (a) γ at or below the Parrott bound (R or R̃ has the wrong inertia)
+  kXHamiltonian,  ///< (b) H∞ has imaginary-axis eigenvalues or no stabilising X
+  kXIndefinite,   ///< (b) X is not positive semidefinite
+  kYHamiltonian,  ///< (c) J∞ has imaginary-axis eigenvalues or no stabilising Y
+  kYIndefinite,   ///< (c) Y is not positive semidefinite
+  kCoupling,      ///< (d) ρ(XY) ≥ γ²
 };
 
 std::string_view to_string(GammaFailure f);
@@ -85,5 +86,15 @@ GammaTest test_gamma(const GeneralizedPlant& normalized, double gamma);
 /// X1 becomes singular as γ approaches a γ where X blows up; E stays regular until
 /// ρ(XY) = γ², so the controller keeps its accuracy next to the optimum.
 lti::StateSpace central_controller(const GeneralizedPlant& normalized, const GammaTest& test);
+
+/// The same central controller in the plant's own coordinates, from F = F̃X1⁻¹, L = Y1⁻ᵀL̃ and
+/// Z = (I − γ⁻²YX)⁻¹ as the formulas above read (Zhou, Doyle & Glover 1996, Theorem 17.1).
+/// The descriptor evaluation of central_controller loses accuracy when X1 and Y1 are both badly
+/// conditioned while Z is not (X and Y large far above the optimum, strongly unstable plants:
+/// E = Y1ᵀX1 − γ⁻²Y2ᵀX2 then carries cond(X1)·cond(Y1)); this one loses it when Z does (ρ(XY)
+/// → γ²) or X1 is singular (X blowing up). nullopt when X1, Y1 or I − γ⁻²YX is singular to
+/// working precision. The synthesis tries this one when the other fails its certificate.
+std::optional<lti::StateSpace> central_controller_explicit(const GeneralizedPlant& normalized,
+                                                           const GammaTest& test);
 
 }  // namespace maglev::synthesis

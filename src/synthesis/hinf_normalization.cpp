@@ -62,8 +62,7 @@ NormalizedPlant normalize_plant(const GeneralizedPlant& P, bool balance) {
   Eigen::JacobiSVD<Matrix> s21(P.D21(), Eigen::ComputeFullU | Eigen::ComputeFullV);
   Matrix V21(nw, nw);
   V21 << s21.matrixV().rightCols(nw - ny), s21.matrixV().leftCols(ny);
-  const Matrix y_to =
-      s21.singularValues().cwiseInverse().asDiagonal() * s21.matrixU().transpose();
+  const Matrix y_to = s21.singularValues().cwiseInverse().asDiagonal() * s21.matrixU().transpose();
 
   Vector t = Vector::Ones(n);
   if (balance) t = balancing_scaling(P.A(), P.system().B(), P.system().C());

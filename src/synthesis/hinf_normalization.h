@@ -21,8 +21,8 @@
 namespace maglev::synthesis {
 
 struct NormalizedPlant {
-  GeneralizedPlant plant;  ///< continuous, D12 = [0; I], D21 = [0 I], D22 = 0, balanced states
-  Matrix D22;              ///< the removed feedthrough in normalised coordinates (ny×nu)
+  GeneralizedPlant plant;    ///< continuous, D12 = [0; I], D21 = [0 I], D22 = 0, balanced states
+  Matrix D22;                ///< the removed feedthrough in normalised coordinates (ny×nu)
   Matrix u_from_normalized;  ///< u = u_from_normalized · ũ  (= V12 Σ12⁻¹)
   Matrix y_to_normalized;    ///< ỹ = y_to_normalized · y   (= Σ21⁻¹ U21ᵀ)
   Vector state_scaling;      ///< x = diag(t) x̃

@@ -66,8 +66,8 @@ HamiltonianSolution stabilizing_riccati(const Matrix& A, const Matrix& G, const 
     r.why = s.message;
     return r;
   }
-  const double hnorm = std::max(H.cwiseAbs().colwise().sum().maxCoeff(),
-                                std::numeric_limits<double>::min());
+  const double hnorm =
+      std::max(H.cwiseAbs().colwise().sum().maxCoeff(), std::numeric_limits<double>::min());
   double margin = std::numeric_limits<double>::infinity();
   for (Eigen::Index j = 0; j < s.eigenvalues.size(); ++j)
     margin = std::min(margin, std::abs(s.eigenvalues(j).real()) / hnorm);
@@ -86,8 +86,8 @@ HamiltonianSolution stabilizing_riccati(const Matrix& A, const Matrix& G, const 
     // A single axis eigenvalue in the upper half (a pair ±jω split at the origin) counts with
     // its distance to its mirror image.
     if (!on_axis.empty()) gap = std::min(gap, 2.0 * on_axis.front());
-    r.signed_axis_measure = std::isfinite(gap) ? -0.25 * gap * gap
-                                               : std::numeric_limits<double>::quiet_NaN();
+    r.signed_axis_measure =
+        std::isfinite(gap) ? -0.25 * gap * gap : std::numeric_limits<double>::quiet_NaN();
     r.why = "eigenvalue on the imaginary axis (relative distance " + format(margin) + ")";
     return r;
   }

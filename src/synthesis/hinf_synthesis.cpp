@@ -28,6 +28,11 @@ constexpr double kZeroClosedLoopRelative = 1e3 * kEps;
 // How many times a γ that passed (a)–(d) may fail the closed-loop certificate before the search
 // gives up with a numerical failure.
 constexpr int kMaxCertificateFailures = 8;
+// Accuracy of the closed-loop norm reported (norms::hinf_norm's relative tolerance).
+constexpr double kReportedNormTol = 1e-9;
+// A controller's own norm as a bound: proved by the level test this far above the computed
+// upper end (σ̄ evaluations differ by rounding amplified by the closed loop's conditioning).
+constexpr double kOwnNormMargin = 1e-7;
 
 std::string number(double x) {
   std::ostringstream os;
@@ -137,8 +142,9 @@ HinfResult hinf_synthesis(const GeneralizedPlant& P, const HinfOptions& opt) {
   // 2–3. Rank assumptions, normalisation (u, y scaled to unit D12/D21, states balanced), then the
   // other assumptions on the normalised plant, where the PBH rank tests are scale-free.
   auto refuse = [&P](const AssumptionReport& a) {
-    HinfResult r = fail(Status::kAssumptionViolated,
-                        P.is_discrete() ? a.message + " (of the bilinear-mapped plant)" : a.message);
+    HinfResult r =
+        fail(Status::kAssumptionViolated,
+             P.is_discrete() ? a.message + " (of the bilinear-mapped plant)" : a.message);
     r.assumption = a.failed;
     return r;
   };
@@ -215,64 +221,87 @@ HinfResult hinf_synthesis(const GeneralizedPlant& P, const HinfOptions& opt) {
       GammaSearch::record(b, search.test(search.next(b, slow_step)));
       slow_step = std::log(b.hi->gamma) - std::log(b.lo) > 0.5 * before;
     }
-    // 5. Controller at hi.
+    // 5. Controller at hi: the descriptor evaluation first, the explicit one if that fails.
     const GammaTest& best = *b.hi;
-    const lti::StateSpace K0 = central_controller(N.plant, best);
-    std::optional<lti::StateSpace> K = recover_controller(N, K0);
     std::string why;
-    if (K && P.is_discrete()) K = bilinear_to_discrete(*K, P.Ts());
-    if (!K) why = "controller not realisable (loop shift ill-posed or pole at s = 1)";
-    // 6. Certificate on the original plant.
+    std::optional<lti::StateSpace> K;
     std::optional<ClosedLoopCertificate> cert;
-    if (K) {
-      cert = certify_closed_loop(P, *K);
-      if (!cert->well_posed)
-        why = "closed loop not well-posed";
-      else if (!cert->stable)
-        why = "closed loop unstable (max pole real part " + number(cert->max_pole_real) + ")";
-      else if (!(cert->hinf_norm_upper <= best.gamma))
-        why = "closed-loop norm " + number(cert->hinf_norm) + " above gamma " +
-              number(best.gamma);
+    for (int form = 0; form < 2 && !(cert && cert->certified()); ++form) {
+      std::optional<lti::StateSpace> K0;
+      if (form == 0)
+        K0 = central_controller(N.plant, best);
+      else
+        K0 = central_controller_explicit(N.plant, best);
+      if (!K0) continue;
+      std::optional<lti::StateSpace> Kf = recover_controller(N, *K0);
+      if (Kf && P.is_discrete()) Kf = bilinear_to_discrete(*Kf, P.Ts());
+      if (!Kf) {
+        if (form == 0) why = "controller not realisable (loop shift ill-posed or pole at s = 1)";
+        continue;
+      }
+      // 6. Certificate on the original plant: stable and ‖F_l(P, K)‖∞ < γ by the level test.
+      ClosedLoopCertificate c = certify_closed_loop(P, *Kf, best.gamma);
+      std::string w;
+      if (!c.well_posed)
+        w = "closed loop not well-posed";
+      else if (!c.stable)
+        w = "closed loop unstable (max pole real part " + number(c.max_pole_real) + ")";
+      else if (!c.below_level)
+        w = "closed-loop norm not certified below gamma " + number(best.gamma) + ": " +
+            c.level_message;
+      if (form == 0 || w.empty() || !cert || !cert->stable) {
+        why = w;
+        K = std::move(Kf);
+        cert = std::move(c);
+      }
     }
     // A stable closed loop whose norm slightly exceeds the γ of its controller (rounding in the
-    // controller next to the optimum) still certifies its own norm as an achievable bound.
-    if (!why.empty() && cert && cert->well_posed && cert->stable &&
-        std::isfinite(cert->hinf_norm_upper) &&
-        (!alternative || cert->hinf_norm_upper < alternative->gamma)) {
-      HinfResult r;
-      r.status = Status::kSolved;
-      r.K = *K;
-      r.gamma = cert->hinf_norm_upper;
-      r.X = unscale_x(N, best.X);
-      r.Y = unscale_y(N, best.Y);
-      r.closed_loop_norm = cert->hinf_norm;
-      r.closed_loop_max_pole_real = cert->max_pole_real;
-      r.closed_loop_stable = true;
-      r.message = "solved: gamma = " + number(r.gamma) +
-                  " (the certified closed-loop norm of the controller designed at gamma = " +
-                  number(best.gamma) + ")";
-      alternative = std::move(r);
+    // controller next to the optimum) still certifies its own norm as an achievable bound: the
+    // norm computed, then proved by the level test just above it.
+    if (!why.empty() && cert && cert->well_posed && cert->stable) {
+      ClosedLoopCertificate c =
+          certify_closed_loop(P, *K, std::numeric_limits<double>::quiet_NaN(), kReportedNormTol);
+      const double bound = c.hinf_norm_upper * (1.0 + kOwnNormMargin);
+      if (std::isfinite(bound) && (!alternative || bound < alternative->gamma) &&
+          certify_closed_loop(P, *K, bound).certified()) {
+        HinfResult r;
+        r.status = Status::kSolved;
+        r.K = *K;
+        r.gamma = bound;
+        r.X = unscale_x(N, best.X);
+        r.Y = unscale_y(N, best.Y);
+        r.closed_loop_norm = c.hinf_norm;
+        r.closed_loop_max_pole_real = c.max_pole_real;
+        r.closed_loop_stable = true;
+        r.message = "solved: gamma = " + number(r.gamma) +
+                    " (the certified closed-loop norm of the controller designed at gamma = " +
+                    number(best.gamma) + ")";
+        alternative = std::move(r);
+      }
     }
     if (why.empty() && alternative && alternative->gamma < best.gamma) {
       alternative->iterations = search.iterations();
       return *alternative;
     }
     if (why.empty()) {
+      // The norm reported, computed once for the controller returned.
+      const ClosedLoopCertificate c =
+          certify_closed_loop(P, *K, std::numeric_limits<double>::quiet_NaN(), kReportedNormTol);
       HinfResult r;
       r.status = Status::kSolved;
       r.K = std::move(*K);
       r.gamma = best.gamma;
       r.X = unscale_x(N, best.X);
       r.Y = unscale_y(N, best.Y);
-      r.closed_loop_norm = cert->hinf_norm;
+      r.closed_loop_norm = c.hinf_norm;
       r.closed_loop_max_pole_real = cert->max_pole_real;
       r.closed_loop_stable = true;
       r.iterations = search.iterations();
-      r.message = "solved: gamma = " + number(r.gamma) + ", closed-loop norm " +
-                  number(r.closed_loop_norm);
+      r.message =
+          "solved: gamma = " + number(r.gamma) + ", closed-loop norm " + number(r.closed_loop_norm);
       if (degenerate_candidate) {
-        const double scale = P.system().D().norm() + P.system().C().norm() +
-                             P.system().B().norm() + P.A().norm();
+        const double scale =
+            P.system().D().norm() + P.system().C().norm() + P.system().B().norm() + P.A().norm();
         if (r.closed_loop_norm <= kZeroClosedLoopRelative * scale) {
           r.degenerate = true;
           r.gamma = 0.0;

@@ -52,17 +52,22 @@ TEST_P(HinfCase, OptimumAndIndependentCertificate) {
     EXPECT_LE(r.gamma, kZeroGamma);
     EXPECT_TRUE(r.degenerate);
   } else {
-    // Known weakness (docs/hinfsyn.md): on the DC motor the central controller's closed loop
-    // exceeds γ by rounding next to the optimum, and the γ certified is 1.02e-4 above it.
-    const double tol = GetParam() == "hinf_julia_numdiff2_dcmotor" ? 2e-4 : kGammaRelTol;
-    EXPECT_NEAR(r.gamma, g0, tol * g0) << r.message;
+    // g0: meta.json's gamma_opt with its source (the DC motor: 4.463187663 from
+    // RobustAndOptimalControl.jl test/test_high_precision_hinf.jl, computed in extended
+    // precision there).
+    EXPECT_NEAR(r.gamma, g0, kGammaRelTol * g0) << r.message;
     EXPECT_GE(r.gamma, g0 * (1.0 - 1e-8)) << "below the published optimum";
   }
   EXPECT_EQ(r.K.Ts(), P.Ts());
   const IndependentCertificate c = independent_certificate(P, r.K);
   EXPECT_TRUE(c.stable) << "max pole " << c.max_pole;
   const double bound = std::max(r.gamma, kZeroGamma);
-  EXPECT_LE(c.norm, bound * (1.0 + kNormSlack)) << "closed-loop norm above gamma";
+  // norms::hinf_norm's value, or, where it is above γ, the same peak re-evaluated in extended
+  // precision (hinf_certificate_support.h): the DC motor's closed loop (poles −2e-7 … −3e6) makes
+  // σ̄ in double wrong in the 5th digit at 1e-6 rad/s.
+  EXPECT_LE(std::min(c.norm, c.norm_extended), bound * (1.0 + kNormSlack))
+      << "closed-loop norm above gamma: " << c.norm << " at " << c.norm_frequency
+      << " rad/s (extended precision there: " << c.norm_extended << ")";
   EXPECT_LE(c.grid_peak, bound * (1.0 + kGridSlack));
   // The result's own certificate agrees with the independent one.
   EXPECT_TRUE(r.closed_loop_stable);

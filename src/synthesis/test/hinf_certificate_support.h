@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <complex>
 #include <filesystem>
 #include <string>
 
@@ -18,10 +19,33 @@
 
 namespace maglev::synthesis::test {
 
+// σ̄(T(jω)) by a dense complex LU solve in long double (ω = ∞: σ̄(D)).
+inline double sigma_max_extended(const lti::StateSpace& T, double w) {
+  using CL = std::complex<long double>;
+  using MCL = Eigen::Matrix<CL, Eigen::Dynamic, Eigen::Dynamic>;
+  MCL G = T.D().cast<long double>().cast<CL>();
+  if (T.nx() > 0 && std::isfinite(w)) {
+    const CL z = T.is_discrete() ? std::polar(1.0L, static_cast<long double>(w * T.Ts()))
+                                 : CL(0.0L, static_cast<long double>(w));
+    MCL M = -T.A().cast<long double>().cast<CL>();
+    M.diagonal().array() += z;
+    G += T.C().cast<long double>().cast<CL>() *
+         M.partialPivLu().solve(T.B().cast<long double>().cast<CL>());
+  }
+  if (G.size() == 0) return 0.0;
+  return static_cast<double>(Eigen::JacobiSVD<MCL>(G).singularValues()(0));
+}
+
 struct IndependentCertificate {
   bool stable = false;
-  double max_pole = 0.0;   // max Re λ (continuous) or max |λ| − 1 (discrete)
-  double norm = 0.0;       // norms::hinf_norm
+  double max_pole = 0.0;  // max Re λ (continuous) or max |λ| − 1 (discrete)
+  double norm = 0.0;      // norms::hinf_norm
+  double norm_frequency = 0.0;
+  // σ̄ at norm_frequency re-evaluated by a dense solve in extended precision (long double): the
+  // closed loops next to an optimum can be so ill-conditioned (the DC motor: poles from −2e-7 to
+  // −3e6) that σ̄ computed in double is off in the 5th digit; this value tells whether a norm
+  // above γ is the controller's or the evaluation's.
+  double norm_extended = 0.0;
   double grid_peak = 0.0;  // max σ̄ over a log grid and the poles' frequencies
 };
 
@@ -38,7 +62,10 @@ inline IndependentCertificate independent_certificate(const GeneralizedPlant& P,
   c.stable = c.max_pole < 0.0;
   norms::HinfNormOptions o;
   o.tol = 1e-8;
-  c.norm = norms::hinf_norm(T, o).norm;
+  const norms::HinfNormResult h = norms::hinf_norm(T, o);
+  c.norm = h.norm;
+  c.norm_frequency = h.frequency;
+  c.norm_extended = sigma_max_extended(T, h.frequency);
   const double wmax = T.is_discrete() ? M_PI / T.Ts() : 1e5;
   for (int i = 0; i <= 400; ++i) {
     const double w = T.is_discrete() ? wmax * i / 400.0 : 1e-4 * std::pow(wmax / 1e-4, i / 400.0);
