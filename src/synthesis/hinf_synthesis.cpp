@@ -54,6 +54,7 @@ struct Bracket {
   double lo_weight = 1.0, hi_weight = 1.0;
   int lo_kept = 0, hi_kept = 0;  // consecutive steps in which that end did not move
   std::vector<GammaTest> displaced;
+  double infeasible = 0.0;  // largest γ that failed (a)–(d), never raised by a certificate failure
 };
 
 class GammaSearch {
@@ -80,6 +81,7 @@ class GammaSearch {
       // step lands on its other side.
       if (++b.lo_kept >= 2) b.lo_weight *= 0.5;
     } else if (t.gamma >= b.lo) {
+      b.infeasible = std::max(b.infeasible, t.gamma);
       b.lo = t.gamma;
       b.lo_kind = t.failure;
       b.lo_f = indicator(t, t.failure);
@@ -176,7 +178,8 @@ HinfResult hinf_synthesis(const GeneralizedPlant& P, const HinfOptions& opt) {
       GammaSearch::record(b, search.test(g));
     }
   }
-  if (!lo_tested) {  // gmin above the Parrott bound: it may itself be feasible
+  b.infeasible = b.lo;  // the Parrott bound (or gmin) is a lower bound
+  if (!lo_tested) {     // gmin above the Parrott bound: it may itself be feasible
     GammaTest t = search.test(b.lo);
     if (t.feasible()) {
       GammaSearch::record(b, std::move(t));
@@ -279,9 +282,18 @@ HinfResult hinf_synthesis(const GeneralizedPlant& P, const HinfOptions& opt) {
         alternative = std::move(r);
       }
     }
+    // The lower end of the answer; named in the message when certificate failures left a gap
+    // wider than the tolerance between it and the γ returned.
+    auto finish = [&b, &opt](HinfResult r) {
+      r.gamma_infeasible = r.degenerate ? 0.0 : b.infeasible;
+      if (!r.degenerate && b.infeasible > 0.0 && r.gamma > b.infeasible * (1.0 + opt.tol))
+        r.message += "; the Riccati conditions fail at gamma = " + number(b.infeasible) +
+                     " (controllers in between failed the certificate)";
+      return r;
+    };
     if (why.empty() && alternative && alternative->gamma < best.gamma) {
       alternative->iterations = search.iterations();
-      return *alternative;
+      return finish(*alternative);
     }
     if (why.empty()) {
       // The norm reported, computed once for the controller returned.
@@ -311,12 +323,12 @@ HinfResult hinf_synthesis(const GeneralizedPlant& P, const HinfOptions& opt) {
           r.message += " (optimum below " + number(best.gamma) + ", not resolved further)";
         }
       }
-      return r;
+      return finish(std::move(r));
     }
     if (opt.on_certificate_failure) opt.on_certificate_failure(best.gamma, why);
     if ((++certificate_failures > kMaxCertificateFailures || b.displaced.empty()) && alternative) {
       alternative->iterations = search.iterations();
-      return *alternative;
+      return finish(*alternative);
     }
     if (certificate_failures > kMaxCertificateFailures || b.displaced.empty())
       return fail(Status::kNumericalFailure,

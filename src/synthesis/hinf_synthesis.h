@@ -63,6 +63,11 @@ struct HinfResult {
   double closed_loop_max_pole_real = std::numeric_limits<double>::quiet_NaN();
   bool closed_loop_stable = false;
   int iterations = 0;  ///< feasibility tests performed
+  /// The largest γ found infeasible by (a)–(d) (the Parrott bound or gmin if none was tested
+  /// above it; 0 for a degenerate optimum): γ_opt lies in [gamma_infeasible, gamma]. Equal to
+  /// within tol/2 unless controllers between them failed the certificate (then the message says
+  /// so).
+  double gamma_infeasible = std::numeric_limits<double>::quiet_NaN();
   /// True when the optimum is degenerate: γ_opt = 0, the closed loop numerically zero.
   bool degenerate = false;
 };
