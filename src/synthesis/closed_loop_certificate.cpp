@@ -27,9 +27,10 @@ constexpr double kAxisRel = 1e-4;
 constexpr double kAxisAbs = 1e4;
 // |ν| below this multiple of ν's absolute error: the crossing (if any) is not located by ν.
 constexpr double kResolveFactor = 1e2;
-// The sampled band (see certify_level): at most 14 decades, 5 points per decade.
-constexpr double kMinGridRatio = 1e-14;
-constexpr double kGridStep = 1.5848931924611136;  // 10^(1/5)
+// The sampled band (see certify_level): at most 10 decades, 3 points per decade (a check, priced
+// at one dense solve per point).
+constexpr double kMinGridRatio = 1e-10;
+constexpr double kGridStep = 2.1544346900318838;  // 10^(1/3)
 
 std::string number(double x) {
   std::ostringstream os;
@@ -119,21 +120,14 @@ LevelCertificate certify_level(const lti::StateSpace& T, double level) {
     for (Eigen::Index i = 0; i < n; ++i) {
       const Complex nu = eig.nu(i);
       if (nu.imag() < 0.0) continue;
-      if (std::abs(nu) <= kResolveFactor * abs_tol) unresolved = true;
+      if (std::abs(nu) <= kResolveFactor * abs_tol) {
+        // ν = μ² carries an absolute error of ε‖H‖²: a crossing this close to ω = 0 is not
+        // located by it; the band below ω_res is sampled instead (below).
+        unresolved = true;
+        continue;
+      }
       if (nu.real() <= abs_tol && std::abs(nu.imag()) <= 2.0 * kAxisRel * std::abs(nu) + abs_tol)
         w.push_back(std::sqrt(std::max(0.0, -nu.real())));
-    }
-    if (unresolved) {
-      // ν = μ² carries an absolute error of ε‖H‖², so crossings below √(ε)·‖H‖ (slow modes
-      // beside fast ones) are not located by it: the eigenvalues of H itself (error ε‖H‖) are.
-      Matrix H(2 * n, 2 * n);
-      H << F, G12, G21, -F.transpose();
-      const ComplexVector mu = Eigen::EigenSolver<Matrix>(H, false).eigenvalues();
-      const double h_tol = kAxisAbs * kEps * H.cwiseAbs().colwise().sum().maxCoeff();
-      w.assign(1, 0.0);
-      for (Eigen::Index i = 0; i < mu.size(); ++i)
-        if (mu(i).imag() >= 0.0 && std::abs(mu(i).real()) <= kAxisRel * std::abs(mu(i)) + h_tol)
-          w.push_back(mu(i).imag());
     }
     std::sort(w.begin(), w.end());
     c.candidates = static_cast<int>(w.size()) - 1;
@@ -142,11 +136,11 @@ LevelCertificate certify_level(const lti::StateSpace& T, double level) {
     for (std::size_t k = 0; k + 1 < w.size(); ++k)
       if (w[k + 1] > w[k]) test.push_back(0.5 * (w[k] + w[k + 1]));
     if (unresolved) {
-      // Below ω_res = √(kResolveFactor·(error of ν)) even the eigenvalues of H may miss a
-      // crossing when fast and slow poles meet (the DC motor: poles from −2e-7 to −3e6, σ̄
-      // above γ by 4e-7 near 3e-4 rad/s, crossings not found). There σ̄ is also sampled on a
-      // log grid from a decade below the slowest pole: a check, not a proof, in the band the
-      // eigenvalue methods cannot resolve.
+      // Below ω_res = √(kResolveFactor·(error of ν)) the squared eigenvalues cannot locate a
+      // crossing, and the eigenvalues of H itself miss them too when fast and slow poles meet
+      // (tried on the DC motor: poles from −2e-7 to −3e6, σ̄ above γ by 4e-7 near 3e-4 rad/s,
+      // no crossing found). There σ̄ is sampled on a log grid from a decade below the slowest
+      // pole instead: a check, not a proof, in the band the eigenvalue methods cannot resolve.
       const double w_res = std::sqrt(kResolveFactor * abs_tol);
       const ComplexVector poles = Eigen::EigenSolver<Matrix>(A, false).eigenvalues();
       double slowest = w_res;
