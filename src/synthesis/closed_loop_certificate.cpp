@@ -27,6 +27,15 @@ constexpr double kAxisRel = 1e-4;
 constexpr double kAxisAbs = 1e4;
 // |ν| below this multiple of ν's absolute error: the crossing (if any) is not located by ν.
 constexpr double kResolveFactor = 1e2;
+// The full eigenproblem of H (see certify_level): |Re μ| ≤ kFullAxisRel·|μ| + kFullAxisAbs·ε·‖H‖₁
+// counts as a crossing candidate (a simple imaginary eigenvalue moves by about ε‖H‖·κ).
+constexpr double kFullAxisRel = 1e-6;
+constexpr double kFullAxisAbs = 1e3;
+// Closed loops up to this order also get σ̄ checked at their poles' frequencies and on a log
+// grid of 30 points per decade over at most 8 decades of the poles' range.
+constexpr Eigen::Index kPoleSampleMaxStates = 60;
+constexpr double kDenseGridStep = 1.0797751623277096;  // 10^(1/30)
+constexpr double kDenseGridDecades = 8.0;
 // The sampled band (see certify_level): at most 10 decades, 3 points per decade (a check, priced
 // at one dense solve per point).
 constexpr double kMinGridRatio = 1e-10;
@@ -129,6 +138,25 @@ LevelCertificate certify_level(const lti::StateSpace& T, double level) {
       if (nu.real() <= abs_tol && std::abs(nu.imag()) <= 2.0 * kAxisRel * std::abs(nu) + abs_tol)
         w.push_back(std::sqrt(std::max(0.0, -nu.real())));
     }
+    double w_res = 0.0;  // below it σ̄ is sampled (a check, not a proof)
+    if (unresolved) {
+      // ν = μ² cannot locate crossings below √(kResolveFactor·(error of ν)); the eigenvalues of
+      // H itself (error ε‖H‖·κ instead of ε‖H‖²) can, down to a much lower frequency.
+      Matrix Hm(2 * n, 2 * n);
+      Hm << F, G12, G21, -F.transpose();
+      const ComplexVector mu = Eigen::EigenSolver<Matrix>(Hm, false).eigenvalues();
+      const double h_tol = kFullAxisAbs * kEps * Hm.cwiseAbs().colwise().sum().maxCoeff();
+      w.assign(1, 0.0);
+      for (Eigen::Index i = 0; i < mu.size(); ++i) {
+        if (mu(i).imag() < 0.0) continue;
+        if (std::abs(mu(i)) <= kResolveFactor * h_tol) continue;  // sampled below
+        if (std::abs(mu(i).real()) <= kFullAxisRel * std::abs(mu(i)) + h_tol)
+          w.push_back(mu(i).imag());
+      }
+      // The sampled band: up to where ν resolves crossings (the eigenvalues of H are used
+      // above the lower of the two limits as well; sampling the band costs one solve a point).
+      w_res = std::sqrt(kResolveFactor * abs_tol);
+    }
     std::sort(w.begin(), w.end());
     c.candidates = static_cast<int>(w.size()) - 1;
     // Test points: ω = 0 (the midpoint of (−ω₁, ω₁)) and the midpoints of consecutive candidates.
@@ -136,18 +164,35 @@ LevelCertificate certify_level(const lti::StateSpace& T, double level) {
     for (std::size_t k = 0; k + 1 < w.size(); ++k)
       if (w[k + 1] > w[k]) test.push_back(0.5 * (w[k] + w[k + 1]));
     if (unresolved) {
-      // Below ω_res = √(kResolveFactor·(error of ν)) the squared eigenvalues cannot locate a
-      // crossing, and the eigenvalues of H itself miss them too when fast and slow poles meet
-      // (tried on the DC motor: poles from −2e-7 to −3e6, σ̄ above γ by 4e-7 near 3e-4 rad/s,
-      // no crossing found). There σ̄ is sampled on a log grid from a decade below the slowest
-      // pole instead: a check, not a proof, in the band the eigenvalue methods cannot resolve.
-      const double w_res = std::sqrt(kResolveFactor * abs_tol);
+      // Below w_res even the eigenvalues of H miss crossings when fast and slow poles meet
+      // (the DC motor: poles from −2e-7 to −3e6, σ̄ above γ by 4e-7 near 3e-4 rad/s, no crossing
+      // found). There σ̄ is sampled on a log grid from a decade below the slowest pole: a
+      // check, not a proof, in the band the eigenvalue methods cannot resolve.
       const ComplexVector poles = Eigen::EigenSolver<Matrix>(A, false).eigenvalues();
       double slowest = w_res;
       for (Eigen::Index i = 0; i < poles.size(); ++i)
         if (std::abs(poles(i)) > 0.0) slowest = std::min(slowest, std::abs(poles(i)));
       const double w_lo = std::max(0.1 * slowest, w_res * kMinGridRatio);
       for (double wg = w_lo; wg < w_res; wg *= kGridStep) test.push_back(wg);
+    }
+    if (n <= kPoleSampleMaxStates) {
+      // Also σ̄ at every pole's frequency |Im λ| (Bruinsma & Steinbuch's candidates): on
+      // ill-conditioned closed loops (γ ~ 3e5, random20u of the cross-check) the eigenvalues of
+      // H(γ) were seen to miss a crossing next to a lightly damped pole; a check, affordable
+      // up to kPoleSampleMaxStates states.
+      // Likewise on a log grid (kDenseGridStep) over the poles' range, at most kDenseGridDecades.
+      const ComplexVector poles = Eigen::EigenSolver<Matrix>(A, false).eigenvalues();
+      double wmin = std::numeric_limits<double>::infinity(), wmax = 0.0;
+      for (Eigen::Index i = 0; i < poles.size(); ++i) {
+        if (poles(i).imag() > 0.0) test.push_back(poles(i).imag());
+        const double a = std::abs(poles(i));
+        if (a > 0.0) wmin = std::min(wmin, a), wmax = std::max(wmax, a);
+      }
+      if (wmax > 0.0) {
+        wmax *= 10.0;
+        wmin = std::max(0.1 * wmin, wmax * std::pow(10.0, -kDenseGridDecades));
+        for (double wg = wmin; wg <= wmax; wg *= kDenseGridStep) test.push_back(wg);
+      }
     }
     for (double wt : test) {
       const double s = sigma_max_refined(T, wt);
