@@ -175,6 +175,9 @@ LevelCertificate certify_level(const lti::StateSpace& T, double level) {
       const double w_lo = std::max(0.1 * slowest, w_res * kMinGridRatio);
       for (double wg = w_lo; wg < w_res; wg *= kGridStep) test.push_back(wg);
     }
+    // Up to here: refined evaluations (the proof, and the band where double σ̄ was seen wrong
+    // in the 5th digit); the samples below are a check in plain double (one LU each).
+    const std::size_t proved = test.size();
     if (n <= kPoleSampleMaxStates) {
       // Also σ̄ at every pole's frequency |Im λ| (Bruinsma & Steinbuch's candidates): on
       // ill-conditioned closed loops (γ ~ 3e5, random20u of the cross-check) the eigenvalues of
@@ -194,8 +197,9 @@ LevelCertificate certify_level(const lti::StateSpace& T, double level) {
         for (double wg = wmin; wg <= wmax; wg *= kDenseGridStep) test.push_back(wg);
       }
     }
-    for (double wt : test) {
-      const double s = sigma_max_refined(T, wt);
+    for (std::size_t k = 0; k < test.size(); ++k) {
+      const double wt = test[k];
+      const double s = k < proved ? sigma_max_refined(T, wt) : norms::sigma_max_at(T, wt);
       if (!(s < level)) {
         c.why =
             "sigma_max = " + number(s) + " >= " + number(level) + " at " + number(wt) + " rad/s";
