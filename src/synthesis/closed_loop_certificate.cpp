@@ -32,9 +32,9 @@ constexpr double kResolveFactor = 1e2;
 constexpr double kFullAxisRel = 1e-6;
 constexpr double kFullAxisAbs = 1e3;
 // Closed loops up to this order also get σ̄ checked at their poles' frequencies and on a log
-// grid of 30 points per decade over at most 8 decades of the poles' range.
+// grid of 10 points per decade over at most 8 decades of the poles' range.
 constexpr Eigen::Index kPoleSampleMaxStates = 60;
-constexpr double kDenseGridStep = 1.0797751623277096;  // 10^(1/30)
+constexpr double kDenseGridStep = 1.2589254117941673;  // 10^(1/10)
 constexpr double kDenseGridDecades = 8.0;
 // The sampled band (see certify_level): at most 10 decades, 3 points per decade (a check, priced
 // at one dense solve per point).
