@@ -261,7 +261,10 @@ HinfResult hinf_synthesis(const GeneralizedPlant& P, const HinfOptions& opt) {
     // A stable closed loop whose norm slightly exceeds the γ of its controller (rounding in the
     // controller next to the optimum) still certifies its own norm as an achievable bound: the
     // norm computed, then proved by the level test just above it.
-    if (!why.empty() && cert && cert->well_posed && cert->stable) {
+    // (Skipped when an earlier controller already certified a bound at or below this γ: its own
+    // norm bound would not be smaller, up to rounding.)
+    if (!why.empty() && cert && cert->well_posed && cert->stable &&
+        !(alternative && alternative->gamma <= best.gamma)) {
       ClosedLoopCertificate c =
           certify_closed_loop(P, *K, std::numeric_limits<double>::quiet_NaN(), kReportedNormTol);
       const double bound = c.hinf_norm_upper * (1.0 + kOwnNormMargin);
