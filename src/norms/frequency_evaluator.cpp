@@ -1,7 +1,10 @@
 #include "norms/frequency_evaluator.h"
 
 #include <cmath>
+#include <complex>
 #include <limits>
+
+#include <Eigen/LU>
 
 namespace maglev::norms::detail {
 
@@ -42,6 +45,10 @@ FrequencyEvaluator::FrequencyEvaluator(const Matrix& A, const Matrix& B, const M
 void FrequencyEvaluator::reset(const Matrix& A, const Matrix& B, const Matrix& C, const Matrix& D,
                                bool discrete) {
   discrete_ = discrete;
+  refined_ = false;
+  A_ = A;
+  B_ = B;
+  C_ = C;
   const auto n = A.rows();
   if (n > 0) {
     hd_.compute(A);
@@ -63,7 +70,33 @@ void FrequencyEvaluator::reset(const Matrix& A, const Matrix& B, const Matrix& C
   G_.resize(D.rows(), D.cols());
 }
 
+double FrequencyEvaluator::sigma_max_refined(double w) const {
+  const auto n = A_.rows();
+  if ((!discrete_ && std::isinf(w)) || n == 0) return detail::sigma_max(Dc_);
+  const Complex z = discrete_ ? std::polar(1.0, w) : Complex(0.0, w);
+  using CL = std::complex<long double>;
+  using MCL = Eigen::Matrix<CL, Eigen::Dynamic, Eigen::Dynamic>;
+  ComplexMatrix M = -A_.cast<Complex>();
+  M.diagonal().array() += z;
+  const Eigen::PartialPivLU<ComplexMatrix> lu(M);
+  if (!(lu.rcond() > 0.0)) return std::numeric_limits<double>::infinity();
+  const ComplexMatrix X = lu.solve(B_.cast<Complex>());
+  MCL Ml = -A_.cast<long double>().cast<CL>();
+  Ml.diagonal().array() +=
+      CL(static_cast<long double>(z.real()), static_cast<long double>(z.imag()));
+  const MCL Bl = B_.cast<long double>().cast<CL>();
+  MCL Xl = X.cast<CL>();
+  for (int step = 0; step < 2; ++step) {
+    const MCL R = Bl - Ml * Xl;
+    Xl += lu.solve(R.cast<Complex>()).cast<CL>();
+  }
+  const ComplexMatrix G = (C_.cast<long double>().cast<CL>() * Xl).cast<Complex>() + Dc_;
+  if (!G.allFinite()) return std::numeric_limits<double>::infinity();
+  return detail::sigma_max(G);
+}
+
 double FrequencyEvaluator::sigma_max(double w) {
+  if (refined_) return sigma_max_refined(w);
   const auto n = H_.rows();
   if ((!discrete_ && std::isinf(w)) || n == 0) return detail::sigma_max(Dc_);
   const Complex z = discrete_ ? std::polar(1.0, w) : Complex(0.0, w);

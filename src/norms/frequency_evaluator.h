@@ -29,7 +29,21 @@ class FrequencyEvaluator {
   /// argument is θ = ωTs). +inf when zI − H is exactly singular (z a pole).
   double sigma_max(double w);
 
+  /// From now on (until the next reset) every sigma_max() is evaluated the slow, accurate way,
+  /// as sigma_max_refined().
+  void set_refined(bool refined) { refined_ = refined; }
+  bool refined() const { return refined_; }
+  /// σ̄ at the same argument by a dense complex LU of zI − A on the matrices given to reset()
+  /// (not the Hessenberg form), with two steps of iterative refinement whose residuals are
+  /// accumulated in long double (mixed-precision refinement: Higham, "Accuracy and Stability of
+  /// Numerical Algorithms", 2nd ed., §12.1). O(n³). Needed where the Hessenberg reduction's
+  /// rounding (of the order of eps·‖A‖) moves poles that are small against ‖A‖ (a closed loop
+  /// with poles from −2e-7 to −3e6 reads 1e-4 high at low frequency).
+  double sigma_max_refined(double w) const;
+
  private:
+  bool refined_ = false;
+  Matrix A_, B_, C_;  // as given to reset(), for sigma_max_refined()
   bool discrete_ = false;
   Eigen::HessenbergDecomposition<Matrix> hd_;
   Matrix H_, Bq_, Cq_;

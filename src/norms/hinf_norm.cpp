@@ -152,7 +152,13 @@ double sigma_max_at(const lti::StateSpace& sys, double omega) {
   return detail::sigma_max(G);
 }
 
-HinfNormResult hinf_norm(const lti::StateSpace& sys, const HinfNormOptions& options) {
+namespace {
+
+// One pass of the level-set iteration; `refined`: every σ̄ by the accurate dense evaluation.
+// `disagrees` (when not null) is set when the fast evaluation at the peak found differs from the
+// accurate one by more than tol/2: the caller then repeats the pass refined.
+HinfNormResult hinf_norm_pass(const lti::StateSpace& sys, const HinfNormOptions& options,
+                              bool refined, bool* disagrees) {
   constexpr std::string_view where = "hinf_norm";
   demand(options.tol > 0.0 && options.tol <= 0.1, where,
          "tol must lie in (0, 0.1], got " + std::to_string(options.tol));
@@ -185,6 +191,7 @@ HinfNormResult hinf_norm(const lti::StateSpace& sys, const HinfNormOptions& opti
   detail::balance_states(sys.A(), sys.B(), sys.C(), ws.bal);
   const detail::BalancedStates& bal = ws.bal;
   ws.eval.reset(bal.A, bal.B, bal.C, sys.D(), discrete);
+  ws.eval.set_refined(refined);
   detail::FrequencyEvaluator& eval = ws.eval;
 
   // Poles from the Hessenberg form.
@@ -197,6 +204,19 @@ HinfNormResult hinf_norm(const lti::StateSpace& sys, const HinfNormOptions& opti
   }
   const double a_norm = std::max(matrix_norm1(bal.A), std::numeric_limits<double>::min());
   const double pole_tol = kPoleOnAxisFactor * kEps * a_norm;
+  if (!refined && !discrete) {
+    // The Hessenberg form carries rounding of order eps·‖A‖, which moves a pole λ by up to that
+    // much: relative eps·‖A‖/|λ|. Where that reaches a hundredth of the tolerance (poles from
+    // 1e-4 to 1e3 in a mixed-sensitivity loop, the DC motor's −2e-7 … −3e6) σ̄ near such a pole
+    // can be off by more than the tolerance (seen: 4e-6 at ω = 0), so every σ̄ is evaluated the
+    // accurate way.
+    double smallest = kInf;
+    for (Eigen::Index i = 0; i < n; ++i) smallest = std::min(smallest, std::abs(poles(i)));
+    if (kEps * a_norm > 1e-2 * options.tol * smallest) eval.set_refined(true);
+    // Short of that, the peak found is checked the accurate way at the end (disagrees) only when
+    // the poles' spread is within a factor 1e3 of it; a well-spread system skips the O(n³) check.
+    if (kEps * a_norm <= 1e-5 * options.tol * smallest) disagrees = nullptr;
+  }
   r.stable = true;
   for (Eigen::Index i = 0; i < n; ++i) {
     const Complex lam = poles(i);
@@ -417,6 +437,25 @@ HinfNormResult hinf_norm(const lti::StateSpace& sys, const HinfNormOptions& opti
   r.norm = gamma_lb;
   r.frequency = discrete ? w_peak / Ts : w_peak;
   if (!r.stable) r.message += " (unstable: the peak gain on the axis, not an H∞ norm)";
+  if (disagrees != nullptr && !eval.refined() && has_solution(r.status) &&
+      std::isfinite(gamma_lb) && gamma_lb > 0.0) {
+    // The lower bound γ_lb is a σ̄ the fast evaluator computed: check it once the accurate way.
+    const double check = eval.sigma_max_refined(w_peak);
+    *disagrees = !(std::abs(check - gamma_lb) <= 0.5 * options.tol * gamma_lb);
+  }
+  return r;
+}
+
+}  // namespace
+
+HinfNormResult hinf_norm(const lti::StateSpace& sys, const HinfNormOptions& options) {
+  bool disagrees = false;
+  HinfNormResult r = hinf_norm_pass(sys, options, false, &disagrees);
+  if (!disagrees) return r;
+  // The Hessenberg evaluation was off by more than the tolerance at the peak (poles that are
+  // small against ‖A‖): the whole iteration again with the accurate evaluation.
+  r = hinf_norm_pass(sys, options, true, nullptr);
+  if (has_solution(r.status)) r.message += " (gains re-evaluated by refined dense solves)";
   return r;
 }
 

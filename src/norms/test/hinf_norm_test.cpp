@@ -471,3 +471,60 @@ INSTANTIATE_TEST_SUITE_P(HinfNorm, PublishedCase,
 
 }  // namespace
 }  // namespace maglev::norms
+
+namespace maglev::norms {
+namespace {
+
+// σ̄(G(jω)) of the stored matrices by a dense solve in long double: the reference for a system
+// whose poles span many decades, where the double Hessenberg evaluation is not good enough.
+double sigma_max_long_double(const StateSpace& sys, double w) {
+  using CL = std::complex<long double>;
+  using MCL = Eigen::Matrix<CL, Eigen::Dynamic, Eigen::Dynamic>;
+  MCL M = -sys.A().cast<long double>().cast<CL>();
+  M.diagonal().array() += CL(0.0L, static_cast<long double>(w));
+  const MCL X = M.partialPivLu().solve(sys.B().cast<long double>().cast<CL>());
+  const MCL G = sys.C().cast<long double>().cast<CL>() * X + sys.D().cast<long double>().cast<CL>();
+  return static_cast<double>(Eigen::JacobiSVD<MCL>(G).singularValues()(0));
+}
+
+// Poles from 1e-6 to 1e6 rad/s in coordinates mixed by an orthogonal similarity (as a
+// mixed-sensitivity closed loop: a slow weight, a plant, a fast actuator; the DC motor's loop
+// spans 2e-7 … 3e6), 2 inputs, 2 outputs. The Hessenberg form's rounding (eps·‖A‖ ≈ 2e-10) moves
+// the slow poles by 2e-4 relative. The norm's lower bound must still be a σ̄ of the stored system
+// to the tolerance: the found peak against a long-double evaluation there, and no higher value
+// on a grid of long-double evaluations. Seen with the Hessenberg evaluation alone: 6.00042 against
+// 6.00038 (5.8e-6 high).
+TEST(HinfNorm, PolesOverTwelveDecadesGiveAnAccuratePeak) {
+  std::mt19937 gen(7);
+  std::normal_distribution<double> nd;
+  const double poles[] = {-1e-6, -3e-6, -0.5, -2.0, -40.0, -1e3, -1e6, -5e5};
+  const Eigen::Index n = 8;
+  Matrix A = Matrix::Zero(n, n);
+  for (Eigen::Index i = 0; i < n; ++i) A(i, i) = poles[i];
+  A(2, 3) = 3.0;  // a lightly coupled block, not normal
+  A(4, 5) = 50.0;
+  Matrix Bm(n, 2), Cm(2, n), Dm(2, 2);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    Bm(i, 0) = nd(gen), Bm(i, 1) = nd(gen);
+    Cm(0, i) = nd(gen) * std::abs(poles[i]), Cm(1, i) = nd(gen) * std::abs(poles[i]);
+  }
+  Dm << 0.1, 0.0, 0.0, 0.1;
+  Matrix R(n, n);
+  for (Eigen::Index i = 0; i < n; ++i)
+    for (Eigen::Index j = 0; j < n; ++j) R(i, j) = nd(gen);
+  const Matrix Q = Eigen::HouseholderQR<Matrix>(R).householderQ();
+  const StateSpace sys(Q * A * Q.transpose(), Q * Bm, Cm * Q.transpose(), Dm);
+  HinfNormOptions o;
+  o.tol = 1e-8;
+  const HinfNormResult h = hinf_norm(sys, o);
+  ASSERT_EQ(h.status, Status::kSolved) << h.message;
+  double grid = 0.0;
+  for (int k = 0; k <= 240; ++k)
+    grid = std::max(grid, sigma_max_long_double(sys, 1e-6 * std::pow(10.0, k / 20.0)));
+  grid = std::max(grid, sigma_max_long_double(sys, 0.0));
+  EXPECT_NEAR(h.norm, sigma_max_long_double(sys, h.frequency), 2e-8 * h.norm);
+  EXPECT_GE(h.norm, grid * (1.0 - 2e-8)) << "a higher σ̄ on the grid";
+}
+
+}  // namespace
+}  // namespace maglev::norms
