@@ -154,6 +154,11 @@ double sigma_max_at(const lti::StateSpace& sys, double omega) {
 
 namespace {
 
+// eps·‖A‖/min|λ| above which every σ̄ is evaluated accurately from the start (the DC motor's
+// closed loop: 3e-3): there the fast evaluation is off in the 4th digit, and the check at the end
+// would only send the pass round again.
+constexpr double kRefineAlways = 1e-4;
+
 // One pass of the level-set iteration; `refined`: every σ̄ by the accurate dense evaluation.
 // `disagrees` (when not null) is set when the fast evaluation at the peak found differs from the
 // accurate one by more than tol/2: the caller then repeats the pass refined.
@@ -212,10 +217,12 @@ HinfNormResult hinf_norm_pass(const lti::StateSpace& sys, const HinfNormOptions&
     // accurate way.
     double smallest = kInf;
     for (Eigen::Index i = 0; i < n; ++i) smallest = std::min(smallest, std::abs(poles(i)));
-    if (kEps * a_norm > 1e-2 * options.tol * smallest) eval.set_refined(true);
-    // Short of that, the peak found is checked the accurate way at the end (disagrees) only when
-    // the poles' spread is within a factor 1e3 of it; a well-spread system skips the O(n³) check.
-    if (kEps * a_norm <= 1e-5 * options.tol * smallest) disagrees = nullptr;
+    if (kEps * a_norm > kRefineAlways * smallest) eval.set_refined(true);
+    // Short of that, the peak found and ω = 0 (where slow poles weigh most) are checked the
+    // accurate way at the end (disagrees), and the pass repeated accurately if they differ, when
+    // eps·‖A‖/min|λ| > tol/10 (the Skogestad mixed-sensitivity loop: 2e4·tol); a well-spread
+    // system (chain60's closed loop: 0.02·tol) skips the two O(n³) evaluations.
+    if (kEps * a_norm <= 0.1 * options.tol * smallest) disagrees = nullptr;
   }
   r.stable = true;
   for (Eigen::Index i = 0; i < n; ++i) {
@@ -442,6 +449,10 @@ HinfNormResult hinf_norm_pass(const lti::StateSpace& sys, const HinfNormOptions&
     // The lower bound γ_lb is a σ̄ the fast evaluator computed: check it once the accurate way.
     const double check = eval.sigma_max_refined(w_peak);
     *disagrees = !(std::abs(check - gamma_lb) <= 0.5 * options.tol * gamma_lb);
+    if (!*disagrees && w_peak != 0.0) {
+      const double at_zero = eval.sigma_max_refined(0.0);
+      *disagrees = !(at_zero <= gamma_lb * (1.0 + 0.5 * options.tol));
+    }
   }
   return r;
 }
