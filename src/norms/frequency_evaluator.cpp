@@ -8,6 +8,22 @@
 
 namespace maglev::norms::detail {
 
+namespace {
+// a / b by Smith's algorithm (Smith, CACM 5(8), 1962): scaled by the larger part of b, so no
+// overflow or underflow for any finite b ≠ 0, without libgcc's __divdc3 (which also sorts out
+// infinite and NaN operands, which a finite elimination never has; its cost was 3 % of a
+// 4-state norm).
+inline Complex divide(Complex a, Complex b) {
+  const double br = b.real(), bi = b.imag();
+  if (std::abs(br) >= std::abs(bi)) {
+    const double r = bi / br, d = br + bi * r;
+    return {(a.real() + a.imag() * r) / d, (a.imag() - a.real() * r) / d};
+  }
+  const double r = br / bi, d = bi + br * r;
+  return {(a.real() * r + a.imag()) / d, (a.imag() * r - a.real()) / d};
+}
+}  // namespace
+
 double sigma_max(const ComplexMatrix& G) {
   if (G.size() == 0) return 0.0;
   if (G.rows() == 1 || G.cols() == 1) return G.norm();
@@ -111,7 +127,7 @@ double FrequencyEvaluator::sigma_max(double w) {
       X_.row(k).swap(X_.row(k + 1));
     }
     if (M_(k + 1, k) == Complex(0.0)) continue;
-    const Complex l = M_(k + 1, k) / M_(k, k);
+    const Complex l = divide(M_(k + 1, k), M_(k, k));
     M_.row(k + 1).tail(n - k - 1) -= l * M_.row(k).tail(n - k - 1);
     X_.row(k + 1) -= l * X_.row(k);
   }
@@ -119,7 +135,8 @@ double FrequencyEvaluator::sigma_max(double w) {
     const Complex piv = M_(k, k);
     if (piv == Complex(0.0)) return std::numeric_limits<double>::infinity();
     if (k + 1 < n) X_.row(k) -= M_.row(k).tail(n - k - 1) * X_.bottomRows(n - k - 1);
-    X_.row(k) /= piv;
+    const Complex inv = divide(Complex(1.0), piv);
+    X_.row(k) *= inv;
   }
   G_.noalias() = Cqc_ * X_;
   G_ += Dc_;
