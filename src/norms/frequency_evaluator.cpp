@@ -86,29 +86,34 @@ void FrequencyEvaluator::reset(const Matrix& A, const Matrix& B, const Matrix& C
   G_.resize(D.rows(), D.cols());
 }
 
-double FrequencyEvaluator::sigma_max_refined(double w) const {
-  const auto n = A_.rows();
-  if ((!discrete_ && std::isinf(w)) || n == 0) return detail::sigma_max(Dc_);
-  const Complex z = discrete_ ? std::polar(1.0, w) : Complex(0.0, w);
+double sigma_max_refined(const Matrix& A, const Matrix& B, const Matrix& C, const ComplexMatrix& D,
+                         Complex z) {
+  if (A.rows() == 0) return sigma_max(D);
   using CL = std::complex<long double>;
   using MCL = Eigen::Matrix<CL, Eigen::Dynamic, Eigen::Dynamic>;
-  ComplexMatrix M = -A_.cast<Complex>();
+  ComplexMatrix M = -A.cast<Complex>();
   M.diagonal().array() += z;
   const Eigen::PartialPivLU<ComplexMatrix> lu(M);
   if (!(lu.rcond() > 0.0)) return std::numeric_limits<double>::infinity();
-  const ComplexMatrix X = lu.solve(B_.cast<Complex>());
-  MCL Ml = -A_.cast<long double>().cast<CL>();
+  const ComplexMatrix X = lu.solve(B.cast<Complex>());
+  MCL Ml = -A.cast<long double>().cast<CL>();
   Ml.diagonal().array() +=
       CL(static_cast<long double>(z.real()), static_cast<long double>(z.imag()));
-  const MCL Bl = B_.cast<long double>().cast<CL>();
+  const MCL Bl = B.cast<long double>().cast<CL>();
   MCL Xl = X.cast<CL>();
   for (int step = 0; step < 2; ++step) {
     const MCL R = Bl - Ml * Xl;
     Xl += lu.solve(R.cast<Complex>()).cast<CL>();
   }
-  const ComplexMatrix G = (C_.cast<long double>().cast<CL>() * Xl).cast<Complex>() + Dc_;
+  const ComplexMatrix G = (C.cast<long double>().cast<CL>() * Xl).cast<Complex>() + D;
   if (!G.allFinite()) return std::numeric_limits<double>::infinity();
-  return detail::sigma_max(G);
+  return sigma_max(G);
+}
+
+double FrequencyEvaluator::sigma_max_refined(double w) const {
+  if ((!discrete_ && std::isinf(w)) || A_.rows() == 0) return detail::sigma_max(Dc_);
+  const Complex z = discrete_ ? std::polar(1.0, w) : Complex(0.0, w);
+  return detail::sigma_max_refined(A_, B_, C_, Dc_, z);
 }
 
 double FrequencyEvaluator::sigma_max(double w) {

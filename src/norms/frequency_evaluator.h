@@ -8,6 +8,12 @@ namespace maglev::norms::detail {
 /// Largest singular value of a complex matrix (0 for an empty one).
 double sigma_max(const ComplexMatrix& G);
 
+/// σ̄(D + C(zI − A)⁻¹B) by a dense complex LU of zI − A with two steps of iterative refinement
+/// whose residuals are accumulated in long double (Higham, "Accuracy and Stability of Numerical
+/// Algorithms", 2nd ed., §12.1). O(n³). +inf when zI − A is exactly singular.
+double sigma_max_refined(const Matrix& A, const Matrix& B, const Matrix& C, const ComplexMatrix& D,
+                         Complex z);
+
 /// Evaluates σ̄(D + C(zI − A)⁻¹B) with z = jω (continuous) or z = e^{jθ} (discrete).
 /// A = Q H Qᵀ (H upper Hessenberg, Q orthogonal) is computed once (Golub & Van Loan, §7.4.3;
 /// Laub, IEEE TAC 26 (1981) 407–408, for frequency responses from a Hessenberg form), then

@@ -135,6 +135,14 @@ void hamiltonian_blocks(const LevelSetData& d, double gamma, Matrix& F, Matrix& 
 
 }  // namespace
 
+double sigma_max_refined_at(const lti::StateSpace& sys, double omega) {
+  demand(!std::isnan(omega), "sigma_max_refined_at", "the frequency is NaN");
+  if (sys.nu() == 0 || sys.ny() == 0) return 0.0;
+  if (!sys.is_discrete() && std::isinf(omega)) return detail::sigma_max(sys.D().cast<Complex>());
+  const Complex z = sys.is_discrete() ? std::polar(1.0, omega * sys.Ts()) : Complex(0.0, omega);
+  return detail::sigma_max_refined(sys.A(), sys.B(), sys.C(), sys.D().cast<Complex>(), z);
+}
+
 double sigma_max_at(const lti::StateSpace& sys, double omega) {
   demand(!std::isnan(omega), "sigma_max_at", "the frequency is NaN");
   const auto n = sys.nx();

@@ -71,4 +71,10 @@ HinfNormResult hinf_norm(const lti::StateSpace& sys, const HinfNormOptions& opti
 /// A convenience for callers who need a single value; hinf_norm() uses a Hessenberg form.
 double sigma_max_at(const lti::StateSpace& sys, double omega);
 
+/// The same value computed to (nearly) full accuracy where the dense solve in double is not:
+/// two steps of iterative refinement with residuals accumulated in long double (O(n³)). For
+/// systems whose poles span many decades (a closed loop with poles from −2e-7 to −3e6 reads
+/// 1e-4 off in double at low frequency). +inf at a pole.
+double sigma_max_refined_at(const lti::StateSpace& sys, double omega);
+
 }  // namespace maglev::norms

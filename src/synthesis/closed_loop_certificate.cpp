@@ -48,34 +48,12 @@ std::string number(double x) {
   return os.str();
 }
 
-// σ̄(T(jω)) by a dense complex LU solve of (jωI − A)X = B with two steps of iterative
-// refinement whose residuals are accumulated in long double (mixed-precision refinement, Higham,
-// "Accuracy and Stability of Numerical Algorithms", 2nd ed., §12.1): closed loops next to an
-// optimum can have poles from −2e-7 to −3e6 (the DC motor), where σ̄ computed in double alone is
-// wrong in the 5th digit at low frequencies. O(n³) for the LU, O(n²) per refinement step.
+// σ̄(T(jω)) to nearly full accuracy (norms::sigma_max_refined_at: dense LU, two refinement
+// steps with long-double residuals): closed loops next to an optimum can have poles from −2e-7 to
+// −3e6 (the DC motor), where σ̄ computed in double alone is wrong in the 5th digit at low
+// frequencies.
 double sigma_max_refined(const lti::StateSpace& T, double w) {
-  const auto n = T.nx();
-  if (n == 0) return Eigen::JacobiSVD<Matrix>(T.D()).singularValues()(0);
-  using CL = std::complex<long double>;
-  using MCL = Eigen::Matrix<CL, Eigen::Dynamic, Eigen::Dynamic>;
-  ComplexMatrix M = -T.A().cast<Complex>();
-  M.diagonal().array() += Complex(0.0, w);
-  const Eigen::PartialPivLU<ComplexMatrix> lu(M);
-  if (!(lu.rcond() > 0.0)) return std::numeric_limits<double>::infinity();
-  const ComplexMatrix B = T.B().cast<Complex>();
-  ComplexMatrix X = lu.solve(B);
-  MCL Ml = -T.A().cast<long double>().cast<CL>();
-  Ml.diagonal().array() += CL(0.0L, static_cast<long double>(w));
-  const MCL Bl = T.B().cast<long double>().cast<CL>();
-  MCL Xl = X.cast<CL>();
-  for (int step = 0; step < 2; ++step) {
-    const MCL R = Bl - Ml * Xl;
-    const ComplexMatrix dX = lu.solve(R.cast<Complex>());
-    Xl += dX.cast<CL>();
-  }
-  const MCL G = T.D().cast<long double>().cast<CL>() + T.C().cast<long double>().cast<CL>() * Xl;
-  if (!G.allFinite()) return std::numeric_limits<double>::infinity();
-  return static_cast<double>(Eigen::JacobiSVD<MCL>(G).singularValues()(0));
+  return norms::sigma_max_refined_at(T, w);
 }
 
 }  // namespace
