@@ -312,18 +312,29 @@ void certify_margin(bool discrete, const RiccatiOptions& options, RiccatiResult&
   }
 }
 
+// The equivalent equation without cross term, shared by the Hamiltonian (CARE) and symplectic
+// (DARE) routes: Ã = A − B R⁻¹Sᵀ, G = B R⁻¹Bᵀ, Q̃ = Q − S R⁻¹Sᵀ (G, Q̃ symmetrised).
+struct WithoutCrossTerm {
+  Matrix At, G, Qt;
+};
+WithoutCrossTerm without_cross_term(const Problem& p, const Eigen::PartialPivLU<Matrix>& rlu) {
+  const Matrix RiBt = rlu.solve(p.B.transpose());  // R⁻¹Bᵀ
+  const Matrix RiSt = rlu.solve(p.S.transpose());  // R⁻¹Sᵀ
+  WithoutCrossTerm w;
+  w.G = p.B * RiBt;
+  w.G = 0.5 * (w.G + w.G.transpose());
+  w.Qt = p.Q - p.S * RiSt;
+  w.Qt = 0.5 * (w.Qt + w.Qt.transpose());
+  w.At = p.A - p.B * RiSt;
+  return w;
+}
+
 // CARE by the Hamiltonian of the equivalent equation without cross term:
 // Ã = A − B R⁻¹Sᵀ, G = B R⁻¹Bᵀ, Q̃ = Q − S R⁻¹Sᵀ; H = [Ã, −σG; −Q̃/σ, −Ãᵀ], X = σ·X̃.
 void care_hamiltonian(const Problem& p, const RiccatiOptions& options, RiccatiResult& r) {
   const Eigen::Index n = p.A.rows();
   const Eigen::PartialPivLU<Matrix> rlu(p.R);
-  const Matrix RiBt = rlu.solve(p.B.transpose());  // R⁻¹Bᵀ
-  const Matrix RiSt = rlu.solve(p.S.transpose());  // R⁻¹Sᵀ
-  Matrix G = p.B * RiBt;
-  G = 0.5 * (G + G.transpose());
-  Matrix Qt = p.Q - p.S * RiSt;
-  Qt = 0.5 * (Qt + Qt.transpose());
-  const Matrix At = p.A - p.B * RiSt;
+  const auto [At, G, Qt] = without_cross_term(p, rlu);
   const double sigma = options.scale ? cost_scaling(norm1(Qt), norm1(G)) : 1.0;
   Matrix H(2 * n, 2 * n);
   H << At, -sigma * G, -Qt / sigma, -At.transpose();
@@ -343,13 +354,7 @@ void care_hamiltonian(const Problem& p, const RiccatiOptions& options, RiccatiRe
 bool dare_symplectic(const Problem& p, const Eigen::PartialPivLU<Matrix>& rlu,
                      const RiccatiOptions& options, RiccatiResult& r) {
   const Eigen::Index n = p.A.rows();
-  const Matrix RiBt = rlu.solve(p.B.transpose());  // R⁻¹Bᵀ
-  const Matrix RiSt = rlu.solve(p.S.transpose());  // R⁻¹Sᵀ
-  Matrix G = p.B * RiBt;
-  G = 0.5 * (G + G.transpose());
-  Matrix Qt = p.Q - p.S * RiSt;
-  Qt = 0.5 * (Qt + Qt.transpose());
-  const Matrix At = p.A - p.B * RiSt;
+  const auto [At, G, Qt] = without_cross_term(p, rlu);
   const Eigen::PartialPivLU<Matrix> alu(At);
   if (!(detail::rcond_1(alu, norm1(At)) >= options.symplectic_min_rcond_a)) return false;
   const double sigma = options.scale ? cost_scaling(norm1(Qt), norm1(G)) : 1.0;
