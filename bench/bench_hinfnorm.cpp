@@ -17,13 +17,7 @@
 #include "lti/state_space.h"
 #include "norms/hinf_norm.h"
 #include "paired_timing.h"
-
-extern "C" void ab13dd_(const char* dico, const char* jobe, const char* equil, const char* jobd,
-                        const int* n, const int* m, const int* p, double* fpeak, double* a,
-                        const int* lda, double* e, const int* lde, double* b, const int* ldb,
-                        double* c, const int* ldc, double* d, const int* ldd, double* gpeak,
-                        const double* tol, int* iwork, double* dwork, const int* ldwork,
-                        std::complex<double>* cwork, const int* lcwork, int* info);
+#include "slicot_ab13dd.h"
 
 namespace {
 
@@ -68,37 +62,7 @@ StateSpace mass_spring_chain(int n) {
   return StateSpace(A, B, C, Matrix::Zero(1, 1));
 }
 
-struct SlicotResult {
-  double norm, frequency;
-  int info;
-};
-
-SlicotResult ab13dd(const StateSpace& s, double tol) {
-  const int n = static_cast<int>(s.nx()), m = static_cast<int>(s.nu()),
-            p = static_cast<int>(s.ny());
-  Matrix A = s.A(), B = s.B(), C = s.C(), D = s.D();
-  double E = 0.0;
-  double fpeak[2] = {0.0, 1.0}, gpeak[2] = {0.0, 0.0};
-  const int one = 1;
-  const int minpm = std::min(p, m);
-  const int ldwork = 2 * std::max(1, 15 * n * n + p * p + m * m + (6 * n + 3) * (p + m) +
-                                         4 * p * m + n * m + 22 * n + 7 * minpm);
-  const int lcwork = 2 * std::max(1, (n + m) * (n + p) + 2 * minpm + std::max(p, m));
-  static thread_local std::vector<double> dwork;
-  static thread_local std::vector<std::complex<double>> cwork;
-  static thread_local std::vector<int> iwork;
-  dwork.resize(static_cast<std::size_t>(ldwork));
-  cwork.resize(static_cast<std::size_t>(lcwork));
-  iwork.resize(static_cast<std::size_t>(std::max(1, n)));
-  const char* jobd = D.isZero(0.0) ? "Z" : "D";
-  int info = 0;
-  ab13dd_("C", "I", "S", jobd, &n, &m, &p, fpeak, A.data(), &n, &E, &one, B.data(), &n, C.data(),
-          &p, D.data(), &p, gpeak, &tol, iwork.data(), dwork.data(), &ldwork, cwork.data(), &lcwork,
-          &info);
-  const double norm = gpeak[1] == 0.0 ? INFINITY : gpeak[0] / gpeak[1];
-  const double freq = fpeak[1] == 0.0 ? INFINITY : fpeak[0] / fpeak[1];
-  return {norm, freq, info};
-}
+using maglev::bench::slicot_ab13dd;
 
 struct Plant {
   std::string name;
@@ -125,7 +89,7 @@ int main(int argc, char** argv) {
   const auto ps = plants();
   for (const auto& pl : ps) {
     const auto mine = maglev::norms::hinf_norm(pl.sys, {kTol, 60});
-    const auto ref = ab13dd(pl.sys, kTol);
+    const auto ref = slicot_ab13dd(pl.sys, kTol);
     std::printf(
         "%-12s maglev %.12g at %.8g (%d it, %s) | AB13DD %.12g at %.8g (info %d) | rel diff %.2e\n",
         pl.name.c_str(), mine.norm, mine.frequency, mine.iterations, mine.message.c_str(), ref.norm,
@@ -134,7 +98,7 @@ int main(int argc, char** argv) {
       for (auto _ : st) benchmark::DoNotOptimize(maglev::norms::hinf_norm(pl.sys, {kTol, 60}));
     });
     benchmark::RegisterBenchmark(("ab13dd/" + pl.name).c_str(), [&pl](benchmark::State& st) {
-      for (auto _ : st) benchmark::DoNotOptimize(ab13dd(pl.sys, kTol));
+      for (auto _ : st) benchmark::DoNotOptimize(slicot_ab13dd(pl.sys, kTol));
     });
   }
   benchmark::Initialize(&argc, argv);
@@ -174,7 +138,7 @@ int main(int argc, char** argv) {
         [&pl] {
           benchmark::DoNotOptimize(maglev::norms::hinf_norm(pl.sys, {kTol, 60}));
         },
-        [&pl] { benchmark::DoNotOptimize(ab13dd(pl.sys, kTol)); });
+        [&pl] { benchmark::DoNotOptimize(slicot_ab13dd(pl.sys, kTol)); });
     std::printf("paired maglev/AB13DD %-12s %10.1f us %10.1f us %.3f\n", pl.name.c_str(), pr.a_us,
                 pr.b_us, pr.ratio);
     plog += std::log(pr.ratio);

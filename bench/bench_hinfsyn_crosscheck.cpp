@@ -22,15 +22,9 @@
 #include "core/errors.h"
 #include "hinf_bench_plants.h"
 #include "lti/interconnect.h"
+#include "slicot_ab13dd.h"
 #include "slicot_hinf.h"
 #include "synthesis/hinf_synthesis.h"
-
-extern "C" void ab13dd_(const char* dico, const char* jobe, const char* equil, const char* jobd,
-                        const int* n, const int* m, const int* p, double* fpeak, double* a,
-                        const int* lda, double* e, const int* lde, double* b, const int* ldb,
-                        double* c, const int* ldc, double* d, const int* ldd, double* gpeak,
-                        const double* tol, int* iwork, double* dwork, const int* ldwork,
-                        std::complex<double>* cwork, const int* lcwork, int* info);
 
 namespace {
 
@@ -44,32 +38,17 @@ struct Peak {
   double norm = INFINITY, frequency = 0.0;
 };
 
-// ‖T‖∞ by SLICOT AB13DD (continuous, E = I, equilibration on) and its peak frequency; +inf
-// when it fails.
+// ‖T‖∞ by SLICOT AB13DD (tol kNormTol) and its peak frequency; +inf when it fails.
 Peak ab13dd_norm(const lti::StateSpace& s) {
-  const int n = static_cast<int>(s.nx()), m = static_cast<int>(s.nu()),
-            p = static_cast<int>(s.ny());
-  Matrix A = s.A(), B = s.B(), C = s.C(), D = s.D();
-  double E = 0.0, fpeak[2] = {0.0, 1.0}, gpeak[2] = {0.0, 0.0};
-  const int one = 1, minpm = std::min(p, m), lda = std::max(1, n), ldc = std::max(1, p);
-  const int ldwork = 2 * std::max(1, 15 * n * n + p * p + m * m + (6 * n + 3) * (p + m) +
-                                         4 * p * m + n * m + 22 * n + 7 * minpm);
-  const int lcwork = 2 * std::max(1, (n + m) * (n + p) + 2 * minpm + std::max(p, m));
-  std::vector<double> dwork(static_cast<std::size_t>(ldwork));
-  std::vector<std::complex<double>> cwork(static_cast<std::size_t>(lcwork));
-  std::vector<int> iwork(static_cast<std::size_t>(std::max(1, n)));
-  const char* jobd = D.isZero(0.0) ? "Z" : "D";
-  int info = 0;
-  ab13dd_("C", "I", "S", jobd, &n, &m, &p, fpeak, A.data(), &lda, &E, &one, B.data(), &lda,
-          C.data(), &ldc, D.data(), &ldc, gpeak, &kNormTol, iwork.data(), dwork.data(), &ldwork,
-          cwork.data(), &lcwork, &info);
-  if (info != 0 || gpeak[1] == 0.0) return {};
-  return {gpeak[0] / gpeak[1], fpeak[1] == 0.0 ? INFINITY : fpeak[0] / fpeak[1]};
+  const bench::SlicotNorm r = bench::slicot_ab13dd(s, kNormTol);
+  if (r.info != 0 || !std::isfinite(r.norm)) return {};
+  return {r.norm, r.frequency};
 }
 
 // σ̄(T(jω)) by a dense complex LU solve in long double: the judge of a norm routine's peak value
 // on the ill-conditioned closed loops of the strongly unstable plants (there AB13DD's and
 // maglev's double-precision values are off in the 4th digit).
+// Kept separate from norms::sigma_max_refined_at on purpose: it judges maglev.
 double sigma_extended(const lti::StateSpace& T, double w) {
   using CL = std::complex<long double>;
   using MCL = Eigen::Matrix<CL, Eigen::Dynamic, Eigen::Dynamic>;

@@ -65,10 +65,10 @@ inline NamedPlant random_plant(int n, double shift, unsigned seed) {
   D12.bottomRows(nu) += Matrix::Identity(nu, nu);
   Matrix D21 = 0.3 * rnd(ny, nw);
   D21.rightCols(ny) += Matrix::Identity(ny, ny);
-  return {"random" + std::to_string(n) + (shift > 0 ? "u" : "s"),
-          synthesis::GeneralizedPlant::from_blocks(A, rnd(n, nw), rnd(n, nu), rnd(nz, n),
-                                                   rnd(ny, n), 0.1 * rnd(nz, nw), D12, D21,
-                                                   0.1 * rnd(ny, nu))};
+  return {
+      "random" + std::to_string(n) + (shift > 0 ? "u" : "s"),
+      synthesis::GeneralizedPlant::from_blocks(A, rnd(n, nw), rnd(n, nu), rnd(nz, n), rnd(ny, n),
+                                               0.1 * rnd(nz, nw), D12, D21, 0.1 * rnd(ny, nu))};
 }
 
 // Mixed sensitivity for G = a chain of k masses (force in, first position out, n_G = 2k):
@@ -106,17 +106,17 @@ inline NamedPlant mixed_sensitivity_chain(int k) {
 // The benchmark set, 4 to 60 states.
 inline std::vector<NamedPlant> benchmark_plants() {
   std::vector<NamedPlant> v;
-  v.push_back(mass_spring_chain(2));   // 4
+  v.push_back(mass_spring_chain(2));  // 4
   v.push_back(random_plant(4, -0.5, 11));
-  v.push_back(random_plant(8, 0.3, 12));  // unstable
+  v.push_back(random_plant(8, 0.3, 12));    // unstable
   v.push_back(mixed_sensitivity_chain(4));  // 9
-  v.push_back(mass_spring_chain(8));   // 16
+  v.push_back(mass_spring_chain(8));        // 16
   v.push_back(random_plant(16, -0.2, 13));
-  v.push_back(random_plant(30, 0.5, 14));  // unstable
+  v.push_back(random_plant(30, 0.5, 14));    // unstable
   v.push_back(mixed_sensitivity_chain(15));  // 31
-  v.push_back(mass_spring_chain(20));  // 40
+  v.push_back(mass_spring_chain(20));        // 40
   v.push_back(random_plant(45, -0.1, 15));
-  v.push_back(mass_spring_chain(30));  // 60
+  v.push_back(mass_spring_chain(30));      // 60
   v.push_back(random_plant(60, 0.2, 16));  // unstable
   return v;
 }

@@ -11,18 +11,17 @@ extern "C" {
 void sb10ad_(const int* job, const int* n, const int* m, const int* np, const int* ncon,
              const int* nmeas, double* gamma, const double* a, const int* lda, const double* b,
              const int* ldb, const double* c, const int* ldc, const double* d, const int* ldd,
-             double* ak, const int* ldak, double* bk, const int* ldbk, double* ck,
-             const int* ldck, double* dk, const int* lddk, double* ac, const int* ldac,
-             double* bc, const int* ldbc, double* cc, const int* ldcc, double* dc,
-             const int* lddc, double* rcond, const double* gtol, const double* actol,
-             int* iwork, const int* liwork, double* dwork, const int* ldwork, int* bwork,
-             const int* lbwork, int* info);
+             double* ak, const int* ldak, double* bk, const int* ldbk, double* ck, const int* ldck,
+             double* dk, const int* lddk, double* ac, const int* ldac, double* bc, const int* ldbc,
+             double* cc, const int* ldcc, double* dc, const int* lddc, double* rcond,
+             const double* gtol, const double* actol, int* iwork, const int* liwork, double* dwork,
+             const int* ldwork, int* bwork, const int* lbwork, int* info);
 void sb10fd_(const int* n, const int* m, const int* np, const int* ncon, const int* nmeas,
-             const double* gamma, const double* a, const int* lda, const double* b,
-             const int* ldb, const double* c, const int* ldc, const double* d, const int* ldd,
-             double* ak, const int* ldak, double* bk, const int* ldbk, double* ck,
-             const int* ldck, double* dk, const int* lddk, double* rcond, const double* tol,
-             int* iwork, double* dwork, const int* ldwork, int* bwork, int* info);
+             const double* gamma, const double* a, const int* lda, const double* b, const int* ldb,
+             const double* c, const int* ldc, const double* d, const int* ldd, double* ak,
+             const int* ldak, double* bk, const int* ldbk, double* ck, const int* ldck, double* dk,
+             const int* lddk, double* rcond, const double* tol, int* iwork, double* dwork,
+             const int* ldwork, int* bwork, int* info);
 }
 
 namespace maglev::bench {
@@ -36,10 +35,10 @@ struct SlicotController {
 // Workspace generous enough for both routines (their documented minima are below it).
 inline int slicot_ldwork(int n, int m, int np) {
   const int q = std::max(m, np);
-  return 2 * q * (3 * q + 2 * n) + (n + q) * (n + q + 6) + 2 * n * (n + 2 * q) +
-         4 * q * q + 3 * n * n + 2 * n * q + 10 * n * n + 12 * n + 5 + q * (3 * n + 3 * q + 4 * q + n) +
-         2 * m * m + np * np + 2 * m * n + m * np + 2 * n * np + 4 * n * n + 10 * n + 1000 +
-         n * m + np * (n + m) + 2 * n * n + n * (m + np);
+  return 2 * q * (3 * q + 2 * n) + (n + q) * (n + q + 6) + 2 * n * (n + 2 * q) + 4 * q * q +
+         3 * n * n + 2 * n * q + 10 * n * n + 12 * n + 5 + q * (3 * n + 3 * q + 4 * q + n) +
+         2 * m * m + np * np + 2 * m * n + m * np + 2 * n * np + 4 * n * n + 10 * n + 1000 + n * m +
+         np * (n + m) + 2 * n * n + n * (m + np);
 }
 
 struct SlicotWork {
@@ -98,9 +97,9 @@ inline SlicotController sb10fd(const synthesis::GeneralizedPlant& P, double gamm
   double rcond[4];
   const double tol = 0.0;
   sb10fd_(&n, &m, &np, &ncon, &nmeas, &gamma, P.A().data(), &lda, P.system().B().data(), &lda,
-          P.system().C().data(), &ldc, P.system().D().data(), &ldc, r.Ak.data(), &lda,
-          r.Bk.data(), &lda, r.Ck.data(), &ldk, r.Dk.data(), &ldk, rcond, &tol, w.iwork.data(),
-          w.dwork.data(), &ldwork, w.bwork.data(), &r.info);
+          P.system().C().data(), &ldc, P.system().D().data(), &ldc, r.Ak.data(), &lda, r.Bk.data(),
+          &lda, r.Ck.data(), &ldk, r.Dk.data(), &ldk, rcond, &tol, w.iwork.data(), w.dwork.data(),
+          &ldwork, w.bwork.data(), &r.info);
   return r;
 }
 
