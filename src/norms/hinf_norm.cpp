@@ -163,8 +163,8 @@ double sigma_max_at(const lti::StateSpace& sys, double omega) {
 namespace {
 
 // eps·‖A‖/min|λ| above which every σ̄ is evaluated accurately from the start (the DC motor's
-// closed loop: 3e-3): there the fast evaluation is off in the 4th digit, and the check at the end
-// would only send the pass round again.
+// closed loop: about eps·3e6/2e-7 ≈ 3e-3): there the fast evaluation is off in the 4th digit, and
+// the check at the end would only send the pass round again.
 constexpr double kRefineAlways = 1e-4;
 
 // One pass of the level-set iteration; `refined`: every σ̄ by the accurate dense evaluation.
@@ -219,10 +219,9 @@ HinfNormResult hinf_norm_pass(const lti::StateSpace& sys, const HinfNormOptions&
   const double pole_tol = kPoleOnAxisFactor * kEps * a_norm;
   if (!refined && !discrete) {
     // The Hessenberg form carries rounding of order eps·‖A‖, which moves a pole λ by up to that
-    // much: relative eps·‖A‖/|λ|. Where that reaches a hundredth of the tolerance (poles from
-    // 1e-4 to 1e3 in a mixed-sensitivity loop, the DC motor's −2e-7 … −3e6) σ̄ near such a pole
-    // can be off by more than the tolerance (seen: 4e-6 at ω = 0), so every σ̄ is evaluated the
-    // accurate way.
+    // much: relative eps·‖A‖/|λ|. Where that is large (kRefineAlways; the DC motor's −2e-7 …
+    // −3e6) σ̄ near such a pole is off beyond any tolerance, so every σ̄ is evaluated the
+    // accurate way. Continuous time only: the discrete norm keeps the fast evaluation.
     double smallest = kInf;
     for (Eigen::Index i = 0; i < n; ++i) smallest = std::min(smallest, std::abs(poles(i)));
     if (kEps * a_norm > kRefineAlways * smallest) eval.set_refined(true);

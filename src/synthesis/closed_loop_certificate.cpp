@@ -48,14 +48,6 @@ std::string number(double x) {
   return os.str();
 }
 
-// σ̄(T(jω)) to nearly full accuracy (norms::sigma_max_refined_at: dense LU, two refinement
-// steps with long-double residuals): closed loops next to an optimum can have poles from −2e-7 to
-// −3e6 (the DC motor), where σ̄ computed in double alone is wrong in the 5th digit at low
-// frequencies.
-double sigma_max_refined(const lti::StateSpace& T, double w) {
-  return norms::sigma_max_refined_at(T, w);
-}
-
 }  // namespace
 
 LevelCertificate certify_level(const lti::StateSpace& T, double level) {
@@ -177,7 +169,10 @@ LevelCertificate certify_level(const lti::StateSpace& T, double level) {
     }
     for (std::size_t k = 0; k < test.size(); ++k) {
       const double wt = test[k];
-      const double s = k < proved ? sigma_max_refined(T, wt) : norms::sigma_max_at(T, wt);
+      // Refined (norms::sigma_max_refined_at) where the proof rests on the value: closed loops
+      // next to an optimum can have poles from −2e-7 to −3e6 (the DC motor), where σ̄ in double
+      // alone is wrong in the 5th digit at low frequencies.
+      const double s = k < proved ? norms::sigma_max_refined_at(T, wt) : norms::sigma_max_at(T, wt);
       if (!(s < level)) {
         c.why =
             "sigma_max = " + number(s) + " >= " + number(level) + " at " + number(wt) + " rad/s";
