@@ -31,15 +31,19 @@ std::string fmt(double v, int prec = 3) {
 }  // namespace
 
 PidOnTruePlant pid_on_true_plant(const Configuration& cfg, double ka_ks_xy, double deviation) {
-  // The true axis model of the sweep point (configuration_for's deviations) and PID's stable
-  // set on it.
-  manipulator::ManipulatorModel truth = cfg.model;
+  // The sweep point's configuration (configuration_for), and its true x, y axes as the
+  // simulator's true plant has them (sim/true_plant.h: K_true = (1 + ε_K) K_M, C_true =
+  // (1 + ε_C) C_M, B_true = (1 + ε_B) K_F).
+  RunCase point;
+  point.ka_ks_xy = ka_ks_xy;
+  point.model_error = deviation;
+  const Configuration c = configuration_for(cfg, point);
+  manipulator::ManipulatorModel truth = c.model;
   for (int axis : {rt::kX, rt::kY}) {
     auto& a = truth.axes[static_cast<std::size_t>(axis)];
-    a.k_a = ka_ks_xy / a.k_s;
-    a.k_m *= 1.0 + deviation;
-    a.c_m *= 1.0 + deviation;
-    a.k_f *= 1.0 - deviation;
+    a.k_m *= 1.0 + c.sim.stiffness_error;
+    a.c_m *= 1.0 + c.sim.damping_error;
+    a.k_f *= 1.0 + c.sim.force_gain_error;
   }
   const manipulator::AdmissibleRanges ranges =
       manipulator::admissible_ranges(truth, cfg.controller);
