@@ -187,28 +187,6 @@ void DiscreteFilter::configure(const lti::StateSpace& sys, const DiscreteFilterO
   y_scratch_.assign(p_, 0.0);
 }
 
-double DiscreteFilter::step_generic(double u) noexcept {
-  // SISO: y = c·x + d·u, x ← A x + b·u
-  const double* a = a_.data();
-  const double* b = b_.data();
-  const double* c = c_.data();
-  const double* x = x_cur();
-  double* xn = x_next();
-  // same order of summation as the MIMO path, so both give bitwise the same result
-  double y = 0.0;
-  for (std::size_t j = 0; j < n_; ++j) y += c[j] * x[j];
-  y += d_[0] * u;
-  for (std::size_t i = 0; i < n_; ++i) {
-    double s = 0.0;
-    const double* ai = a + i * n_;
-    for (std::size_t j = 0; j < n_; ++j) s += ai[j] * x[j];
-    xn[i] = s + b[i * m_] * u;
-  }
-  cur_ = n_ - cur_;
-  if (delay_) std::swap(y, y_delayed_[0]);
-  return y;
-}
-
 void DiscreteFilter::step(std::span<const double> u, std::span<double> y) noexcept {
   const double* x = x_cur();
   double* yo = delay_ ? y_scratch_.data() : y.data();

@@ -74,7 +74,7 @@ class DiscreteFilter {
       case 8:
         return step_fixed<8>(u);
       default:
-        return step_generic(u);
+        return step_sized(u, n_);
     }
   }
   /// State dimensions with a compile-time-unrolled SISO step.
@@ -125,31 +125,35 @@ class DiscreteFilter {
   const double* x_cur() const noexcept { return xs_.data() + cur_; }
   double* x_next() noexcept { return xs_.data() + (n_ - cur_); }
 
-  double step_generic(double u) noexcept;
   /// The one-sample delay of the output (SISO), when configured.
   double finish(double y) noexcept {
     if (delay_) std::swap(y, y_delayed_[0]);
     return y;
   }
-  /// y = c·x + d·u, x ← A x + b·u with n = N: the generic loop's operations in its order.
-  template <std::size_t N>
-  double step_fixed(double u) noexcept {
+  /// y = c·x + d·u, x ← A x + b·u with n states, the summation in the order of the MIMO path (so
+  /// that both give bitwise the same result). Inlined: with n a constant (step_fixed) the
+  /// compiler unrolls it.
+  [[gnu::always_inline]] inline double step_sized(double u, std::size_t n) noexcept {
     const double* a = a_.data();
     const double* b = b_.data();
     const double* c = c_.data();
     const double* x = x_cur();
     double* xn = x_next();
     double y = 0.0;
-    for (std::size_t j = 0; j < N; ++j) y += c[j] * x[j];
+    for (std::size_t j = 0; j < n; ++j) y += c[j] * x[j];
     y += d_[0] * u;
     const std::size_t m = m_;
-    for (std::size_t i = 0; i < N; ++i) {
+    for (std::size_t i = 0; i < n; ++i) {
       double s = 0.0;
-      for (std::size_t j = 0; j < N; ++j) s += a[i * N + j] * x[j];
+      for (std::size_t j = 0; j < n; ++j) s += a[i * n + j] * x[j];
       xn[i] = s + b[i * m] * u;
     }
-    cur_ = N - cur_;
+    cur_ = n - cur_;
     return finish(y);
+  }
+  template <std::size_t N>
+  double step_fixed(double u) noexcept {
+    return step_sized(u, N);
   }
 };
 
