@@ -160,6 +160,18 @@ double sigma_max_at(const lti::StateSpace& sys, double omega) {
   return detail::sigma_max(G);
 }
 
+std::vector<double> sigma_max_at(const lti::StateSpace& sys, const std::vector<double>& omegas) {
+  for (const double w : omegas) demand(!std::isnan(w), "sigma_max_at", "a frequency is NaN");
+  if (sys.nu() == 0 || sys.ny() == 0) return std::vector<double>(omegas.size(), 0.0);
+  if (sys.nx() == 0)
+    return std::vector<double>(omegas.size(), detail::sigma_max(sys.D().cast<Complex>()));
+  detail::FrequencyEvaluator fe(sys.A(), sys.B(), sys.C(), sys.D(), sys.is_discrete());
+  std::vector<double> s;
+  s.reserve(omegas.size());
+  for (const double w : omegas) s.push_back(fe.sigma_max(sys.is_discrete() ? w * sys.Ts() : w));
+  return s;
+}
+
 namespace {
 
 // eps·‖A‖/min|λ| above which every σ̄ is evaluated accurately from the start (the DC motor's

@@ -3,6 +3,8 @@
 /// level-set method of Boyd–Balakrishnan and Bruinsma–Steinbuch.
 #include <string>
 
+#include <vector>
+
 #include "core/status.h"
 #include "core/types.h"
 #include "lti/state_space.h"
@@ -70,6 +72,12 @@ HinfNormResult hinf_norm(const lti::StateSpace& sys, const HinfNormOptions& opti
 /// dense complex solve; ω = +inf gives σ̄(D) for a continuous system. +inf when ω is a pole.
 /// A convenience for callers who need a single value; hinf_norm() uses a Hessenberg form.
 double sigma_max_at(const lti::StateSpace& sys, double omega);
+
+/// σ̄ at each of `omegas` (rad/s, as sigma_max_at) from one Hessenberg form of A: O(n³) once,
+/// then O(n²·m) a frequency instead of a dense O(n³) solve each. The values agree with
+/// sigma_max_at's to the rounding of the reduction (of the order of ε·‖A‖ against the distance to
+/// the nearest pole). +inf at a pole.
+std::vector<double> sigma_max_at(const lti::StateSpace& sys, const std::vector<double>& omegas);
 
 /// The same value computed to (nearly) full accuracy where the dense solve in double is not:
 /// two steps of iterative refinement with residuals accumulated in long double (O(n³)). For

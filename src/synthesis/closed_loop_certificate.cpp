@@ -8,6 +8,7 @@
 
 #include "core/errors.h"
 #include "lti/interconnect.h"
+#include "norms/eigenvalues.h"
 #include "norms/hamiltonian_eigenvalues.h"
 #include "norms/hinf_norm.h"
 #include "synthesis/bilinear.h"
@@ -40,6 +41,12 @@ constexpr double kDenseGridDecades = 8.0;
 // at one dense solve per point).
 constexpr double kMinGridRatio = 1e-10;
 constexpr double kGridStep = 2.1544346900318838;  // 10^(1/3)
+// The checks at the poles' frequencies and on the dense grid read σ̄ from one Hessenberg form
+// (O(n²) a point); one that comes within this fraction of the level is re-read by a dense
+// solve (O(n³), as norms::sigma_max_at) before it counts. The Hessenberg reading was seen 2e-5 high next to a lightly
+// damped pole of the closed loop (chain16 of bench/hinf_bench_plants.h at γ 1e-5 above its
+// optimum): the screen's margin is fifty times that.
+constexpr double kScreenMargin = 1e-3;
 
 std::string number(double x) {
   std::ostringstream os;
@@ -114,7 +121,12 @@ LevelCertificate certify_level(const lti::StateSpace& T, double level) {
       // H itself (error ε‖H‖·κ instead of ε‖H‖²) can, down to a much lower frequency.
       Matrix Hm(2 * n, 2 * n);
       Hm << F, G12, G21, -F.transpose();
-      const ComplexVector mu = Eigen::EigenSolver<Matrix>(Hm, false).eigenvalues();
+      const std::optional<ComplexVector> mu_eig = norms::eigenvalues(Hm);
+      if (!mu_eig) {
+        c.why = "eigenvalues of the level-set Hamiltonian not computed";
+        return c;
+      }
+      const ComplexVector& mu = *mu_eig;
       const double h_tol = kFullAxisAbs * kEps * Hm.cwiseAbs().colwise().sum().maxCoeff();
       w.assign(1, 0.0);
       for (Eigen::Index i = 0; i < mu.size(); ++i) {
@@ -133,12 +145,21 @@ LevelCertificate certify_level(const lti::StateSpace& T, double level) {
     std::vector<double> test{0.0};
     for (std::size_t k = 0; k + 1 < w.size(); ++k)
       if (w[k + 1] > w[k]) test.push_back(0.5 * (w[k] + w[k + 1]));
+    // The poles, for the samples below (when any are taken).
+    ComplexVector poles;
+    if (unresolved || n <= kPoleSampleMaxStates) {
+      std::optional<ComplexVector> computed = norms::eigenvalues(A);
+      if (!computed) {
+        c.why = "poles of the closed loop not computed";
+        return c;
+      }
+      poles = std::move(*computed);
+    }
     if (unresolved) {
       // Below w_res even the eigenvalues of H miss crossings when fast and slow poles meet
       // (the DC motor: poles from −2e-7 to −3e6, σ̄ above γ by 4e-7 near 3e-4 rad/s, no crossing
       // found). There σ̄ is sampled on a log grid from a decade below the slowest pole: a
       // check, not a proof, in the band the eigenvalue methods cannot resolve.
-      const ComplexVector poles = Eigen::EigenSolver<Matrix>(A, false).eigenvalues();
       double slowest = w_res;
       for (Eigen::Index i = 0; i < poles.size(); ++i)
         if (std::abs(poles(i)) > 0.0) slowest = std::min(slowest, std::abs(poles(i)));
@@ -146,38 +167,44 @@ LevelCertificate certify_level(const lti::StateSpace& T, double level) {
       for (double wg = w_lo; wg < w_res; wg *= kGridStep) test.push_back(wg);
     }
     // Up to here: refined evaluations (the proof, and the band where double σ̄ was seen wrong
-    // in the 5th digit); the samples below are a check in plain double (one LU each).
-    const std::size_t proved = test.size();
+    // in the 5th digit); the samples below are a check, screened from one Hessenberg form
+    // (kScreenMargin).
+    std::vector<double> samples;
     if (n <= kPoleSampleMaxStates) {
       // Also σ̄ at every pole's frequency |Im λ| (Bruinsma & Steinbuch's candidates): on
       // ill-conditioned closed loops (γ ~ 3e5, random20u of the cross-check) the eigenvalues of
       // H(γ) were seen to miss a crossing next to a lightly damped pole; a check, affordable
       // up to kPoleSampleMaxStates states.
       // Likewise on a log grid (kDenseGridStep) over the poles' range, at most kDenseGridDecades.
-      const ComplexVector poles = Eigen::EigenSolver<Matrix>(A, false).eigenvalues();
       double wmin = std::numeric_limits<double>::infinity(), wmax = 0.0;
       for (Eigen::Index i = 0; i < poles.size(); ++i) {
-        if (poles(i).imag() > 0.0) test.push_back(poles(i).imag());
+        if (poles(i).imag() > 0.0) samples.push_back(poles(i).imag());
         const double a = std::abs(poles(i));
         if (a > 0.0) wmin = std::min(wmin, a), wmax = std::max(wmax, a);
       }
       if (wmax > 0.0) {
         wmax *= 10.0;
         wmin = std::max(0.1 * wmin, wmax * std::pow(10.0, -kDenseGridDecades));
-        for (double wg = wmin; wg <= wmax; wg *= kDenseGridStep) test.push_back(wg);
+        for (double wg = wmin; wg <= wmax; wg *= kDenseGridStep) samples.push_back(wg);
       }
     }
-    for (std::size_t k = 0; k < test.size(); ++k) {
-      const double wt = test[k];
-      // Refined (norms::sigma_max_refined_at) where the proof rests on the value: closed loops
-      // next to an optimum can have poles from −2e-7 to −3e6 (the DC motor), where σ̄ in double
-      // alone is wrong in the 5th digit at low frequencies.
-      const double s = k < proved ? norms::sigma_max_refined_at(T, wt) : norms::sigma_max_at(T, wt);
-      if (!(s < level)) {
-        c.why =
-            "sigma_max = " + number(s) + " >= " + number(level) + " at " + number(wt) + " rad/s";
-        return c;
-      }
+    auto above = [&c, level](double s, double wt) {
+      if (s < level) return false;
+      c.why = "sigma_max = " + number(s) + " >= " + number(level) + " at " + number(wt) + " rad/s";
+      return true;
+    };
+    // Refined (norms::sigma_max_refined_at) where the proof rests on the value: closed loops
+    // next to an optimum can have poles from −2e-7 to −3e6 (the DC motor), where σ̄ in double
+    // alone is wrong in the 5th digit at low frequencies.
+    for (const double wt : test)
+      if (above(norms::sigma_max_refined_at(T, wt), wt)) return c;
+    if (!samples.empty()) {
+      const std::vector<double> s =
+          norms::sigma_max_at(lti::StateSpace(A, B, C, D, T.Ts()), samples);
+      for (std::size_t k = 0; k < samples.size(); ++k)
+        if (s[k] >= level * (1.0 - kScreenMargin) &&
+            above(norms::sigma_max_at(T, samples[k]), samples[k]))
+          return c;
     }
   }
   c.below = true;
@@ -197,7 +224,9 @@ ClosedLoopCertificate certify_closed_loop(const GeneralizedPlant& P, const lti::
   const Matrix& A = c.closed_loop.A();
   c.max_pole_real = -std::numeric_limits<double>::infinity();
   if (A.rows() > 0) {
-    const ComplexVector p = Eigen::EigenSolver<Matrix>(A, false).eigenvalues();
+    const std::optional<ComplexVector> pe = norms::eigenvalues(A);
+    if (!pe) return c;  // stable stays false: poles not computed
+    const ComplexVector& p = *pe;
     for (Eigen::Index i = 0; i < p.size(); ++i) {
       const double re = P.is_discrete() ? std::log(std::abs(p(i))) / P.Ts() : p(i).real();
       c.max_pole_real = std::max(c.max_pole_real, re);

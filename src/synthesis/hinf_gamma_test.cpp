@@ -120,7 +120,7 @@ double indicator(const GammaTest& t, GammaFailure failure) {
       return t.y_psd;
     case GammaFailure::kCoupling:
       return std::isfinite(t.coupling) && t.coupling > 0.0
-                 ? -std::log(t.coupling)
+                 ? 1.0 / t.coupling - 1.0
                  : std::numeric_limits<double>::quiet_NaN();
     default:
       return std::numeric_limits<double>::quiet_NaN();

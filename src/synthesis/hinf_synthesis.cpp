@@ -42,20 +42,29 @@ std::string number(double x) {
 }
 
 // The search state: the largest γ known infeasible (lo), with the condition it failed, and the
-// smallest known feasible (hi). The secant step uses the smooth indicator of lo's failing
-// condition (hinf_gamma_test.h `indicator`) at both ends, with Illinois weights that keep regula
-// falsi superlinear; the feasible tests displaced from hi (ascending from the top of the stack)
-// are kept to resume from when a certificate fails.
+// smallest known feasible (hi); the scalar indicators of every test so far (matrices dropped)
+// for the secant steps; the feasible tests displaced from hi (ascending from the top of the
+// stack), kept to resume from when a certificate fails.
 struct Bracket {
   double lo = 0.0;  // 0: none yet
   GammaFailure lo_kind = GammaFailure::kParrott;
-  double lo_f = std::numeric_limits<double>::quiet_NaN();
   std::optional<GammaTest> hi;
-  double lo_weight = 1.0, hi_weight = 1.0;
-  int lo_kept = 0, hi_kept = 0;  // consecutive steps in which that end did not move
+  std::vector<GammaTest> history;
   std::vector<GammaTest> displaced;
   double infeasible = 0.0;  // largest γ that failed (a)–(d), never raised by a certificate failure
 };
+
+GammaTest scalars_of(const GammaTest& t) {
+  GammaTest s;
+  s.gamma = t.gamma;
+  s.failure = t.failure;
+  s.coupling = t.coupling;
+  s.x_axis = t.x_axis;
+  s.x_psd = t.x_psd;
+  s.y_axis = t.y_axis;
+  s.y_psd = t.y_psd;
+  return s;
+}
 
 class GammaSearch {
  public:
@@ -71,39 +80,53 @@ class GammaSearch {
   bool budget_left() const { return iterations_ < opt_.max_iterations; }
 
   static void record(Bracket& b, GammaTest t) {
+    b.history.push_back(scalars_of(t));
     if (t.feasible()) {
       if (b.hi && t.gamma >= b.hi->gamma) return;
       if (b.hi) b.displaced.push_back(std::move(*b.hi));
       b.hi = std::move(t);
-      b.hi_kept = 0;
-      b.hi_weight = 1.0;
-      // Illinois: an end kept twice in a row has its indicator halved, so that the next secant
-      // step lands on its other side.
-      if (++b.lo_kept >= 2) b.lo_weight *= 0.5;
     } else if (t.gamma >= b.lo) {
       b.infeasible = std::max(b.infeasible, t.gamma);
       b.lo = t.gamma;
       b.lo_kind = t.failure;
-      b.lo_f = indicator(t, t.failure);
-      b.lo_kept = 0;
-      b.lo_weight = 1.0;
-      if (++b.hi_kept >= 2) b.hi_weight *= 0.5;
     }
   }
 
-  // Next γ inside (lo, hi): a secant step in log γ on lo's indicator when both ends carry it
-  // with the right signs, else the geometric midpoint; kept at least `margin` inside either end
-  // so that the bracket closes once the estimate is accurate. `bisect` forces the midpoint
-  // (Brent's safeguard: after a step that did not halve the bracket).
+  // Next γ inside (lo, hi): a secant step in t = log γ on the indicator of lo's failing
+  // condition (hinf_gamma_test.h `indicator`; nearly linear in t near the optimum, so the step
+  // converges superlinearly from either side), the
+  // geometric midpoint when that root falls outside the bracket or `bisect` is set (Brent's
+  // safeguard: after three steps that together did not halve the bracket). Kept at least
+  // `margin` inside either end: once the estimate is accurate the next test lands just across the root and the
+  // bracket closes.
   double next(const Bracket& b, bool bisect) const {
     const double tl = std::log(b.lo), th = std::log(b.hi->gamma);
     const double width = th - tl;
     double tc = 0.5 * (tl + th);
     const double margin = std::min(0.45 * std::log1p(opt_.tol), 0.5 * width);
-    const double fl = b.lo_weight * b.lo_f;
-    const double fh = b.hi_weight * indicator(*b.hi, b.lo_kind);
-    if (!bisect && std::isfinite(fl) && std::isfinite(fh) && fl < 0.0 && fh > 0.0)
-      tc = tl + width * (-fl) / (fh - fl);
+    if (!bisect) {
+      // p1: the end with the smaller |indicator| (the best estimate so far); p2: the test
+      // nearest to it in t (Dekker's previous iterate when the search converges from one side,
+      // the other end when it alternates).
+      const GammaTest *p1 = nullptr, *p2 = nullptr;
+      double a1 = std::numeric_limits<double>::infinity();
+      for (const GammaTest& h : b.history) {
+        const double a = std::abs(indicator(h, b.lo_kind));
+        if ((h.gamma == b.lo || h.gamma == b.hi->gamma) && a < a1) p1 = &h, a1 = a;
+      }
+      double d2 = std::numeric_limits<double>::infinity();
+      for (const GammaTest& h : b.history) {
+        if (!p1 || h.gamma == p1->gamma || !std::isfinite(indicator(h, b.lo_kind))) continue;
+        const double d = std::abs(std::log(h.gamma / p1->gamma));
+        if (d < d2) p2 = &h, d2 = d;
+      }
+      if (p2) {
+        const double t1 = std::log(p1->gamma), t2 = std::log(p2->gamma);
+        const double f1 = indicator(*p1, b.lo_kind), f2 = indicator(*p2, b.lo_kind);
+        const double r = f1 != f2 ? t1 - f1 * (t1 - t2) / (f1 - f2) : tc;
+        if (r > tl && r < th) tc = r;
+      }
+    }
     return std::exp(std::clamp(tc, tl + margin, th - margin));
   }
 
@@ -211,7 +234,11 @@ HinfResult hinf_synthesis(const GeneralizedPlant& P, const HinfOptions& opt) {
   // certified closed-loop norm, rather than the γ it was computed at, is the bound returned.
   const double tol_log = std::log1p(0.5 * opt.tol);
   std::optional<HinfResult> alternative;  // best bound certified by a controller's own norm
-  bool slow_step = false;
+  // Brent's safeguard: a bisection when three steps together did not halve the bracket (never
+  // two in a row on that account: a bisection halves it up to rounding).
+  bool bisect = false;
+  double width_back[2] = {std::numeric_limits<double>::infinity(),
+                         std::numeric_limits<double>::infinity()};
   for (;;) {
     while (!degenerate_candidate && b.lo < b.hi->gamma &&
            std::log(b.hi->gamma) - std::log(b.lo) > tol_log) {
@@ -221,8 +248,10 @@ HinfResult hinf_synthesis(const GeneralizedPlant& P, const HinfOptions& opt) {
                         number(b.hi->gamma) + "]",
                     search.iterations());
       const double before = std::log(b.hi->gamma) - std::log(b.lo);
-      GammaSearch::record(b, search.test(search.next(b, slow_step)));
-      slow_step = std::log(b.hi->gamma) - std::log(b.lo) > 0.5 * before;
+      GammaSearch::record(b, search.test(search.next(b, bisect)));
+      bisect = !bisect && std::log(b.hi->gamma) - std::log(b.lo) > 0.5 * width_back[1];
+      width_back[1] = width_back[0];
+      width_back[0] = before;
     }
     // 5. Controller at hi: the descriptor evaluation first, the explicit one if that fails.
     const GammaTest& best = *b.hi;
@@ -329,6 +358,13 @@ HinfResult hinf_synthesis(const GeneralizedPlant& P, const HinfOptions& opt) {
       return finish(std::move(r));
     }
     if (opt.on_certificate_failure) opt.on_certificate_failure(best.gamma, why);
+    // A certified bound within the tolerance of the largest infeasible γ answers the problem:
+    // no γ below that one is feasible (typically a controller at γ within 1e-5 of the optimum
+    // whose closed-loop norm reads above γ in the 9th digit).
+    if (alternative && b.infeasible > 0.0 && alternative->gamma <= b.infeasible * (1.0 + opt.tol)) {
+      alternative->iterations = search.iterations();
+      return finish(*alternative);
+    }
     if ((++certificate_failures > kMaxCertificateFailures || b.displaced.empty()) && alternative) {
       alternative->iterations = search.iterations();
       return finish(*alternative);
@@ -341,7 +377,7 @@ HinfResult hinf_synthesis(const GeneralizedPlant& P, const HinfOptions& opt) {
     degenerate_candidate = false;
     b.lo = best.gamma;
     b.lo_kind = GammaFailure::kParrott;  // no indicator: bisect
-    b.lo_f = std::numeric_limits<double>::quiet_NaN();
+    width_back[0] = width_back[1] = std::numeric_limits<double>::infinity();
     b.hi = std::move(b.displaced.back());
     b.displaced.pop_back();
   }

@@ -47,6 +47,9 @@ struct IndependentCertificate {
   // above γ is the controller's or the evaluation's.
   double norm_extended = 0.0;
   double grid_peak = 0.0;  // max σ̄ over a log grid and the poles' frequencies
+  double grid_peak_frequency = 0.0;
+  // σ̄ at grid_peak_frequency in extended precision (as norm_extended).
+  double grid_peak_extended = 0.0;
 };
 
 inline IndependentCertificate independent_certificate(const GeneralizedPlant& P,
@@ -69,8 +72,10 @@ inline IndependentCertificate independent_certificate(const GeneralizedPlant& P,
   const double wmax = T.is_discrete() ? M_PI / T.Ts() : 1e5;
   for (int i = 0; i <= 400; ++i) {
     const double w = T.is_discrete() ? wmax * i / 400.0 : 1e-4 * std::pow(wmax / 1e-4, i / 400.0);
-    c.grid_peak = std::max(c.grid_peak, norms::sigma_max_at(T, w));
+    const double g = norms::sigma_max_at(T, w);
+    if (g > c.grid_peak) c.grid_peak = g, c.grid_peak_frequency = w;
   }
+  c.grid_peak_extended = sigma_max_extended(T, c.grid_peak_frequency);
   return c;
 }
 

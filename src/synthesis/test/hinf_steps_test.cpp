@@ -54,7 +54,8 @@ void expect_certified(const GeneralizedPlant& P, const HinfResult& r) {
   // The norm's peak value re-evaluated in extended precision (hinf_certificate_support.h): a
   // norm above γ must be the evaluation's error, not the closed loop's.
   EXPECT_LE(std::min(c.norm, c.norm_extended), r.gamma * (1.0 + 1e-7)) << c.norm;
-  EXPECT_LE(c.grid_peak, r.gamma * (1.0 + 1e-7));
+  EXPECT_LE(std::min(c.grid_peak, c.grid_peak_extended), r.gamma * (1.0 + 1e-7))
+      << c.grid_peak << " at " << c.grid_peak_frequency << " rad/s";
 }
 
 TEST(GeneralizedPlant, PartitionsTheBlocks) {
