@@ -73,6 +73,7 @@ void FrequencyEvaluator::reset(const Matrix& A, const Matrix& B, const Matrix& C
     Bq_.applyOnTheLeft(hd_.matrixQ().adjoint());
     Cq_ = C;
     Cq_.applyOnTheRight(hd_.matrixQ());
+    Q_ = hd_.matrixQ();
   } else {
     H_.resize(0, 0);
     Bq_.resize(0, D.cols());
@@ -84,6 +85,9 @@ void FrequencyEvaluator::reset(const Matrix& A, const Matrix& B, const Matrix& C
   M_.resize(n, n);
   X_.resize(n, D.cols());
   G_.resize(D.rows(), D.cols());
+  Al_ = A.cast<long double>();
+  swapped_.assign(static_cast<std::size_t>(n), 0);
+  mult_.resize(n);
 }
 
 double sigma_max_refined(const Matrix& A, const Matrix& B, const Matrix& C, const ComplexMatrix& D,
@@ -110,10 +114,54 @@ double sigma_max_refined(const Matrix& A, const Matrix& B, const Matrix& C, cons
   return sigma_max(G);
 }
 
-double FrequencyEvaluator::sigma_max_refined(double w) const {
-  if ((!discrete_ && std::isinf(w)) || A_.rows() == 0) return detail::sigma_max(Dc_);
+double FrequencyEvaluator::sigma_max_refined(double w) {
+  const auto n = H_.rows();
+  if ((!discrete_ && std::isinf(w)) || n == 0) return detail::sigma_max(Dc_);
   const Complex z = discrete_ ? std::polar(1.0, w) : Complex(0.0, w);
-  return detail::sigma_max_refined(A_, B_, C_, Dc_, z);
+  // LU of zI − H by the elimination of sigma_max(), swaps and multipliers kept.
+  M_ = (-H_).cast<Complex>();
+  M_.diagonal().array() += z;
+  for (Eigen::Index k = 0; k + 1 < n; ++k) {
+    const auto sk = static_cast<std::size_t>(k);
+    swapped_[sk] = std::norm(M_(k + 1, k)) > std::norm(M_(k, k));
+    if (swapped_[sk]) M_.row(k).tail(n - k).swap(M_.row(k + 1).tail(n - k));
+    mult_(k) = M_(k + 1, k) == Complex(0.0) ? Complex(0.0) : divide(M_(k + 1, k), M_(k, k));
+    if (mult_(k) != Complex(0.0)) M_.row(k + 1).tail(n - k - 1) -= mult_(k) * M_.row(k).tail(n - k - 1);
+  }
+  for (Eigen::Index k = 0; k < n; ++k)
+    if (M_(k, k) == Complex(0.0)) return std::numeric_limits<double>::infinity();
+  // Y ← (zI − A)⁻¹ Y for Y in the original coordinates: Q (zI − H)⁻¹ Qᵀ Y.
+  auto solve = [&](ComplexMatrix& Y) {
+    RowMajor T = Q_.transpose().cast<Complex>() * Y;
+    for (Eigen::Index k = 0; k + 1 < n; ++k) {
+      if (swapped_[static_cast<std::size_t>(k)]) T.row(k).swap(T.row(k + 1));
+      if (mult_(k) != Complex(0.0)) T.row(k + 1) -= mult_(k) * T.row(k);
+    }
+    for (Eigen::Index k = n - 1; k >= 0; --k) {
+      if (k + 1 < n) T.row(k) -= M_.row(k).tail(n - k - 1) * T.bottomRows(n - k - 1);
+      T.row(k) *= divide(Complex(1.0), M_(k, k));
+    }
+    Y.noalias() = Q_.cast<Complex>() * T;
+  };
+  using CL = std::complex<long double>;
+  using MCL = Eigen::Matrix<CL, Eigen::Dynamic, Eigen::Dynamic>;
+  ComplexMatrix Xd = B_.cast<Complex>();
+  solve(Xd);
+  MCL X = Xd.cast<CL>();
+  const CL zl(static_cast<long double>(z.real()), static_cast<long double>(z.imag()));
+  for (int step = 0; step < 2; ++step) {
+    // R = B − (zI − A)X = B − zX + AX, in long double (A real: its products with Re X, Im X).
+    const Eigen::Matrix<long double, Eigen::Dynamic, Eigen::Dynamic> Xr = X.real(), Xi = X.imag();
+    MCL R = B_.cast<long double>().cast<CL>() - zl * X;
+    R.real() += Al_ * Xr;
+    R.imag() += Al_ * Xi;
+    ComplexMatrix Rd = R.cast<Complex>();
+    solve(Rd);
+    X += Rd.cast<CL>();
+  }
+  const ComplexMatrix G = (C_.cast<long double>().cast<CL>() * X).cast<Complex>() + Dc_;
+  if (!G.allFinite()) return std::numeric_limits<double>::infinity();
+  return detail::sigma_max(G);
 }
 
 double FrequencyEvaluator::sigma_max(double w) {

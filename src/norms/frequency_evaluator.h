@@ -1,6 +1,8 @@
 #pragma once
 /// @file σ̄(G) on the imaginary axis or the unit circle from a Hessenberg form of A, computed
 /// once, so that each frequency costs O(n²·m) (internal to the norms layer).
+#include <vector>
+
 #include "core/types.h"
 
 namespace maglev::norms::detail {
@@ -39,20 +41,26 @@ class FrequencyEvaluator {
   /// as sigma_max_refined().
   void set_refined(bool refined) { refined_ = refined; }
   bool refined() const { return refined_; }
-  /// σ̄ at the same argument by a dense complex LU of zI − A on the matrices given to reset()
-  /// (not the Hessenberg form), with two steps of iterative refinement whose residuals are
-  /// accumulated in long double (mixed-precision refinement: Higham, "Accuracy and Stability of
-  /// Numerical Algorithms", 2nd ed., §12.1). O(n³). Needed where the Hessenberg reduction's
-  /// rounding (of the order of eps·‖A‖) moves poles that are small against ‖A‖ (a closed loop
-  /// with poles from −2e-7 to −3e6 reads 1e-4 high at low frequency).
-  double sigma_max_refined(double w) const;
+  /// σ̄ at the same argument to (nearly) full accuracy, in O(n²·m): X = (zI − A)⁻¹B from the
+  /// Hessenberg factors, then two steps of iterative refinement whose residuals B − (zI − A)X are
+  /// accumulated in long double against the A given to reset() (mixed-precision refinement:
+  /// Higham, "Accuracy and Stability of Numerical Algorithms", 2nd ed., §12.1; the reduction's
+  /// rounding acts as a backward error of the solver, which refinement removes as it removes
+  /// an LU's). Needed where that rounding (of the order of eps·‖A‖) moves poles that are small
+  /// against ‖A‖ (a closed loop with poles from −2e-7 to −3e6 reads 1e-4 high at low frequency
+  /// in plain double).
+  double sigma_max_refined(double w);
 
  private:
   bool refined_ = false;
   Matrix A_, B_, C_;  // as given to reset(), for sigma_max_refined()
   bool discrete_ = false;
   Eigen::HessenbergDecomposition<Matrix> hd_;
-  Matrix H_, Bq_, Cq_;
+  Matrix H_, Bq_, Cq_, Q_;
+  // For sigma_max_refined: A in long double, the elimination's row swaps and multipliers.
+  Eigen::Matrix<long double, Eigen::Dynamic, Eigen::Dynamic> Al_;
+  std::vector<char> swapped_;
+  ComplexVector mult_;
   ComplexMatrix Cqc_, Dc_, G_;
   // Row-major: the elimination and the back substitution run along rows.
   using RowMajor = Eigen::Matrix<Complex, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;

@@ -34,6 +34,16 @@ constexpr double kPoleOnAxisFactor = 100.0;
 // γ_lb), so the test is deliberately loose.
 constexpr double kAxisRelTol = 1e-5;
 constexpr double kAxisAbsFactor = 1e3;
+// Before the iteration stops, σ̄ is also read next to every eigenvalue μ = a + jω of H(γ) near
+// the axis whose distance from it is not negligible (|a| between kAxisRelTol·|μ|, or the
+// absolute tolerance, and kNearAxisRel·|μ|; on ν = μ² and for discrete log z likewise): at ω and
+// ω ± |a|, ω ± 2|a|, where the crossing that μ stands for lies if rounding moved it off the axis.
+// On an ill-conditioned level set (a 40-state closed loop at γ ≈ 3.4e5, random20u of the
+// synthesis benchmark: ‖H²‖ ≈ 8e14) the two crossings of a peak at 1.053 rad/s, 2.7e-5 above
+// γ, came out as μ ≈ ±0.055 + 1.116j, accepted as one crossing whose midpoints miss the peak;
+// a σ̄ above γ at such a point restarts the iteration from it (Bruinsma & Steinbuch's
+// candidates from the imaginary parts).
+constexpr double kNearAxisRel = 0.1;
 
 // Without a crossing interval, the polish searches ±1 % around the peak (at least ±1e-3 rad/s
 // near ω = 0): the initial candidate was already within tol of the norm, so the maximum is near.
@@ -116,7 +126,7 @@ struct Workspace {
   detail::GeneralizedEigenvalues gen_eig;
   Matrix F, G12, G21, Lm, Mm, hess_scratch;
   std::vector<double> hess_work;
-  std::vector<double> axis;
+  std::vector<double> axis, near;
 };
 
 // Fills the blocks of H(γ) (continuous) as in the header, F = A − B R⁻¹DᵀC, G12 = −γ B R⁻¹ Bᵀ,
@@ -169,6 +179,21 @@ std::vector<double> sigma_max_at(const lti::StateSpace& sys, const std::vector<d
   std::vector<double> s;
   s.reserve(omegas.size());
   for (const double w : omegas) s.push_back(fe.sigma_max(sys.is_discrete() ? w * sys.Ts() : w));
+  return s;
+}
+
+std::vector<double> sigma_max_refined_at(const lti::StateSpace& sys,
+                                         const std::vector<double>& omegas) {
+  for (const double w : omegas)
+    demand(!std::isnan(w), "sigma_max_refined_at", "a frequency is NaN");
+  if (sys.nu() == 0 || sys.ny() == 0) return std::vector<double>(omegas.size(), 0.0);
+  if (sys.nx() == 0)
+    return std::vector<double>(omegas.size(), detail::sigma_max(sys.D().cast<Complex>()));
+  detail::FrequencyEvaluator fe(sys.A(), sys.B(), sys.C(), sys.D(), sys.is_discrete());
+  std::vector<double> s;
+  s.reserve(omegas.size());
+  for (const double w : omegas)
+    s.push_back(fe.sigma_max_refined(sys.is_discrete() ? w * sys.Ts() : w));
   return s;
 }
 
@@ -348,6 +373,9 @@ HinfNormResult hinf_norm_pass(const lti::StateSpace& sys, const HinfNormOptions&
   std::vector<double>& axis = ws.axis;
   axis.clear();
   axis.reserve(static_cast<std::size_t>(2 * n));
+  std::vector<double>& near = ws.near;
+  near.clear();
+  near.reserve(static_cast<std::size_t>(2 * n));
 
   // The crossing interval [lo, hi] whose midpoint last raised γ_lb: σ̄ exceeded the level there,
   // so it holds a local maximum, polished at the end.
@@ -359,6 +387,7 @@ HinfNormResult hinf_norm_pass(const lti::StateSpace& sys, const HinfNormOptions&
     const double gamma = (1.0 + options.tol) * gamma_lb;
     hamiltonian_blocks(d, gamma, F, G12, G21);
     axis.clear();
+    near.clear();
     bool ok = true;
     if (!discrete) {
       // Van Loan's method: jω is an eigenvalue of H(γ) iff ν = −ω² is one of H1 (a real negative
@@ -369,9 +398,18 @@ HinfNormResult hinf_norm_pass(const lti::StateSpace& sys, const HinfNormOptions&
         for (Eigen::Index i = 0; i < n; ++i) {
           const Complex nu = ham_eig.nu(i);
           if (nu.imag() < 0.0) continue;  // its conjugate gives the same frequency
-          if (nu.real() <= abs_tol &&
-              std::abs(nu.imag()) <= 2.0 * kAxisRelTol * std::abs(nu) + abs_tol)
-            axis.push_back(std::sqrt(std::max(0.0, -nu.real())));
+          const bool on_axis = nu.real() <= abs_tol &&
+                               std::abs(nu.imag()) <= 2.0 * kAxisRelTol * std::abs(nu) + abs_tol;
+          if (on_axis) axis.push_back(std::sqrt(std::max(0.0, -nu.real())));
+          if (nu.real() < 0.0 && std::abs(nu.imag()) <= 2.0 * kNearAxisRel * std::abs(nu) &&
+              (!on_axis || std::abs(nu.imag()) > 2.0 * kAxisRelTol * std::abs(nu))) {
+            // μ = a + jω off the axis by rounding: the crossing it stands for lies within a
+            // few |a| of ω (kNearAxisRel).
+            const Complex mu = std::sqrt(nu);
+            const double w = std::abs(mu.imag()), a = std::abs(mu.real());
+            for (const double k : {-2.0, -1.0, 0.0, 1.0, 2.0})
+              if (w + k * a >= 0.0) near.push_back(w + k * a);
+          }
         }
       }
     } else {
@@ -390,7 +428,14 @@ HinfNormResult hinf_norm_pass(const lti::StateSpace& sys, const HinfNormOptions&
           if (!std::isfinite(z.real()) || !std::isfinite(z.imag()) || std::abs(z) == 0.0) continue;
           if (z.imag() < 0.0) continue;
           const Complex s = std::log(z);  // Re s = log|z|, Im s = θ ∈ [0, π]
-          if (std::abs(s.real()) <= kAxisRelTol * std::abs(s) + abs_tol) axis.push_back(s.imag());
+          const bool on_axis = std::abs(s.real()) <= kAxisRelTol * std::abs(s) + abs_tol;
+          if (on_axis) axis.push_back(s.imag());
+          if (std::abs(s.real()) <= kNearAxisRel * std::abs(s) &&
+              (!on_axis || std::abs(s.real()) > kAxisRelTol * std::abs(s))) {
+            const double a = std::abs(s.real());
+            for (const double k : {-2.0, -1.0, 0.0, 1.0, 2.0})
+              if (s.imag() + k * a >= 0.0 && s.imag() + k * a <= kPi) near.push_back(s.imag() + k * a);
+          }
         }
       }
     }
@@ -400,7 +445,21 @@ HinfNormResult hinf_norm_pass(const lti::StateSpace& sys, const HinfNormOptions&
       r.message = "the QR/QZ iteration for the level-set eigenvalues did not converge";
       break;
     }
+    // The near-axis frequencies (kNearAxisRel): a σ̄ above γ at one of them restarts the
+    // iteration from it.
+    auto restart_from_near = [&]() {
+      double g_near = gamma, w_near = 0.0;
+      for (const double w : near) {
+        const double g = eval.sigma_max(w);
+        if (g > g_near) g_near = g, w_near = w;
+      }
+      if (!(g_near > gamma)) return false;
+      gamma_lb = g_near;
+      w_peak = bracket_lo = bracket_hi = w_near;
+      return true;
+    };
     if (axis.empty()) {
+      if (restart_from_near()) continue;
       r.status = Status::kSolved;
       r.message = "converged";
       break;
@@ -426,6 +485,7 @@ HinfNormResult hinf_norm_pass(const lti::StateSpace& sys, const HinfNormOptions&
       bracket_hi = hi_best;
     }
     if (!(best > gamma)) {
+      if (restart_from_near()) continue;
       // No interval above γ: the axis eigenvalues were spurious or a tangency, so the norm lies
       // in [γ_lb, γ].
       r.status = Status::kSolved;

@@ -85,4 +85,11 @@ std::vector<double> sigma_max_at(const lti::StateSpace& sys, const std::vector<d
 /// 1e-4 off in double at low frequency). +inf at a pole.
 double sigma_max_refined_at(const lti::StateSpace& sys, double omega);
 
+/// sigma_max_refined_at at each of `omegas`, from one Hessenberg form of A: the solve, and
+/// the refinement's corrections, through its factors (O(n²·m) a frequency after the O(n³)
+/// reduction; the long-double residuals are taken against A itself, so the reduction's rounding
+/// is refined away like an LU's).
+std::vector<double> sigma_max_refined_at(const lti::StateSpace& sys,
+                                         const std::vector<double>& omegas);
+
 }  // namespace maglev::norms

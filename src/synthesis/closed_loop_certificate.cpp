@@ -32,6 +32,11 @@ constexpr double kResolveFactor = 1e2;
 // counts as a crossing candidate (a simple imaginary eigenvalue moves by about ε‖H‖·κ).
 constexpr double kFullAxisRel = 1e-6;
 constexpr double kFullAxisAbs = 1e3;
+// Eigenvalues with |Re μ| ≤ kNearAxisRel·|μ| that are not taken as crossings get test points at
+// ω, ω ± |Re μ|, ω ± 2|Re μ| (a check: an ill-conditioned level set, random20u of the synthesis
+// benchmark at γ ≈ 3.4e5, showed the crossings of a peak 2.7e-5 above γ at 1.053 rad/s as
+// μ ≈ ±0.055 + 1.116j).
+constexpr double kNearAxisRel = 0.1;
 // Closed loops up to this order also get σ̄ checked at their poles' frequencies and on a log
 // grid of 10 points per decade over at most 8 decades of the poles' range.
 constexpr Eigen::Index kPoleSampleMaxStates = 60;
@@ -102,6 +107,15 @@ LevelCertificate certify_level(const lti::StateSpace& T, double level) {
     }
     const double abs_tol = kAxisAbs * kEps * eig.w_norm();
     std::vector<double> w{0.0};
+    // Test points next to eigenvalues μ = a + jω near the axis but visibly off it (the crossing
+    // μ stands for, moved by rounding, lies within a few |a| of ω): checks, as in
+    // norms::hinf_norm (kNearAxisRel there).
+    std::vector<double> near;
+    auto add_near = [&near](Complex mu) {
+      const double wn = std::abs(mu.imag()), a = std::abs(mu.real());
+      for (const double k : {-2.0, -1.0, 0.0, 1.0, 2.0})
+        if (wn + k * a > 0.0) near.push_back(wn + k * a);
+    };
     bool unresolved = false;
     for (Eigen::Index i = 0; i < n; ++i) {
       const Complex nu = eig.nu(i);
@@ -112,8 +126,12 @@ LevelCertificate certify_level(const lti::StateSpace& T, double level) {
         unresolved = true;
         continue;
       }
-      if (nu.real() <= abs_tol && std::abs(nu.imag()) <= 2.0 * kAxisRel * std::abs(nu) + abs_tol)
-        w.push_back(std::sqrt(std::max(0.0, -nu.real())));
+      const bool on_axis =
+          nu.real() <= abs_tol && std::abs(nu.imag()) <= 2.0 * kAxisRel * std::abs(nu) + abs_tol;
+      if (on_axis) w.push_back(std::sqrt(std::max(0.0, -nu.real())));
+      if (nu.real() < 0.0 && std::abs(nu.imag()) <= 2.0 * kNearAxisRel * std::abs(nu) &&
+          (!on_axis || std::abs(nu.imag()) > 2.0 * kAxisRel * std::abs(nu)))
+        add_near(std::sqrt(nu));
     }
     double w_res = 0.0;  // below it σ̄ is sampled (a check, not a proof)
     if (unresolved) {
@@ -132,8 +150,11 @@ LevelCertificate certify_level(const lti::StateSpace& T, double level) {
       for (Eigen::Index i = 0; i < mu.size(); ++i) {
         if (mu(i).imag() < 0.0) continue;
         if (std::abs(mu(i)) <= kResolveFactor * h_tol) continue;  // sampled below
-        if (std::abs(mu(i).real()) <= kFullAxisRel * std::abs(mu(i)) + h_tol)
-          w.push_back(mu(i).imag());
+        const bool on_axis = std::abs(mu(i).real()) <= kFullAxisRel * std::abs(mu(i)) + h_tol;
+        if (on_axis) w.push_back(mu(i).imag());
+        if (std::abs(mu(i).real()) <= kNearAxisRel * std::abs(mu(i)) &&
+            (!on_axis || std::abs(mu(i).real()) > kFullAxisRel * std::abs(mu(i))))
+          add_near(mu(i));
       }
       // The sampled band: up to where ν resolves crossings (the eigenvalues of H are used
       // above the lower of the two limits as well; sampling the band costs one solve a point).
@@ -145,6 +166,7 @@ LevelCertificate certify_level(const lti::StateSpace& T, double level) {
     std::vector<double> test{0.0};
     for (std::size_t k = 0; k + 1 < w.size(); ++k)
       if (w[k + 1] > w[k]) test.push_back(0.5 * (w[k] + w[k + 1]));
+    test.insert(test.end(), near.begin(), near.end());
     // The poles, for the samples below (when any are taken).
     ComplexVector poles;
     if (unresolved || n <= kPoleSampleMaxStates) {
@@ -196,8 +218,9 @@ LevelCertificate certify_level(const lti::StateSpace& T, double level) {
     // Refined (norms::sigma_max_refined_at) where the proof rests on the value: closed loops
     // next to an optimum can have poles from −2e-7 to −3e6 (the DC motor), where σ̄ in double
     // alone is wrong in the 5th digit at low frequencies.
-    for (const double wt : test)
-      if (above(norms::sigma_max_refined_at(T, wt), wt)) return c;
+    const std::vector<double> proved = norms::sigma_max_refined_at(T, test);
+    for (std::size_t k = 0; k < test.size(); ++k)
+      if (above(proved[k], test[k])) return c;
     if (!samples.empty()) {
       const std::vector<double> s =
           norms::sigma_max_at(lti::StateSpace(A, B, C, D, T.Ts()), samples);
