@@ -86,6 +86,7 @@ void FrequencyEvaluator::reset(const Matrix& A, const Matrix& B, const Matrix& C
   X_.resize(n, D.cols());
   G_.resize(D.rows(), D.cols());
   Al_ = A.cast<long double>();
+  Qc_.resize(0, 0);  // Q in complex form, made by the first sigma_max_refined()
   swapped_.assign(static_cast<std::size_t>(n), 0);
   mult_.resize(n);
 }
@@ -131,8 +132,13 @@ double FrequencyEvaluator::sigma_max_refined(double w) {
   for (Eigen::Index k = 0; k < n; ++k)
     if (M_(k, k) == Complex(0.0)) return std::numeric_limits<double>::infinity();
   // Y ← (zI − A)⁻¹ Y for Y in the original coordinates: Q (zI − H)⁻¹ Qᵀ Y.
+  if (Qc_.rows() != n) {
+    Qc_ = Q_.cast<Complex>();
+    QcT_ = Qc_.transpose();
+  }
   auto solve = [&](ComplexMatrix& Y) {
-    RowMajor T = Q_.transpose().cast<Complex>() * Y;
+    RowMajor& T = Y_;
+    T.noalias() = QcT_ * Y;
     for (Eigen::Index k = 0; k + 1 < n; ++k) {
       if (swapped_[static_cast<std::size_t>(k)]) T.row(k).swap(T.row(k + 1));
       if (mult_(k) != Complex(0.0)) T.row(k + 1) -= mult_(k) * T.row(k);
@@ -141,7 +147,7 @@ double FrequencyEvaluator::sigma_max_refined(double w) {
       if (k + 1 < n) T.row(k) -= M_.row(k).tail(n - k - 1) * T.bottomRows(n - k - 1);
       T.row(k) *= divide(Complex(1.0), M_(k, k));
     }
-    Y.noalias() = Q_.cast<Complex>() * T;
+    Y.noalias() = Qc_ * T;
   };
   using CL = std::complex<long double>;
   using MCL = Eigen::Matrix<CL, Eigen::Dynamic, Eigen::Dynamic>;

@@ -61,10 +61,11 @@ class FrequencyEvaluator {
   Eigen::Matrix<long double, Eigen::Dynamic, Eigen::Dynamic> Al_;
   std::vector<char> swapped_;
   ComplexVector mult_;
+  ComplexMatrix Qc_, QcT_;
   ComplexMatrix Cqc_, Dc_, G_;
   // Row-major: the elimination and the back substitution run along rows.
   using RowMajor = Eigen::Matrix<Complex, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-  RowMajor Bqc_, M_, X_;
+  RowMajor Bqc_, M_, X_, Y_;
 };
 
 }  // namespace maglev::norms::detail

@@ -36,7 +36,8 @@ constexpr double kAxisRelTol = 1e-5;
 constexpr double kAxisAbsFactor = 1e3;
 // Before the iteration stops, σ̄ is also read next to every eigenvalue μ = a + jω of H(γ) near
 // the axis whose distance from it is not negligible (|a| between kAxisRelTol·|μ|, or the
-// absolute tolerance, and kNearAxisRel·|μ|; on ν = μ² and for discrete log z likewise): at ω and
+// absolute tolerance, and kNearAxisRel·|μ|; on ν = μ² and for discrete log z likewise; see
+// also kNearAxisSplit): at ω and
 // ω ± |a|, ω ± 2|a|, where the crossing that μ stands for lies if rounding moved it off the axis.
 // On an ill-conditioned level set (a 40-state closed loop at γ ≈ 3.4e5, random20u of the
 // synthesis benchmark: ‖H²‖ ≈ 8e14) the two crossings of a peak at 1.053 rad/s, 2.7e-5 above
@@ -44,6 +45,12 @@ constexpr double kAxisAbsFactor = 1e3;
 // a σ̄ above γ at such a point restarts the iteration from it (Bruinsma & Steinbuch's
 // candidates from the imaginary parts).
 constexpr double kNearAxisRel = 0.1;
+// ... and only those no farther from the axis than a double eigenvalue split by rounding can
+// move them: |Im ν| ≤ kNearAxisSplit·√(tol·|ν|) with tol the absolute axis tolerance above (the
+// square root of a perturbation splits a double eigenvalue, as two crossings merging at a peak;
+// random20u's pair: 0.3·√(tol·|ν|)), so that the lightly damped modes of a well-conditioned
+// system (|Im ν| ≈ 2ζ|ν|) are not read five times each.
+constexpr double kNearAxisSplit = 10.0;
 
 // Without a crossing interval, the polish searches ±1 % around the peak (at least ±1e-3 rad/s
 // near ω = 0): the initial candidate was already within tol of the norm, so the maximum is near.
@@ -402,6 +409,7 @@ HinfNormResult hinf_norm_pass(const lti::StateSpace& sys, const HinfNormOptions&
                                std::abs(nu.imag()) <= 2.0 * kAxisRelTol * std::abs(nu) + abs_tol;
           if (on_axis) axis.push_back(std::sqrt(std::max(0.0, -nu.real())));
           if (nu.real() < 0.0 && std::abs(nu.imag()) <= 2.0 * kNearAxisRel * std::abs(nu) &&
+              std::abs(nu.imag()) <= kNearAxisSplit * std::sqrt(abs_tol * std::abs(nu)) &&
               (!on_axis || std::abs(nu.imag()) > 2.0 * kAxisRelTol * std::abs(nu))) {
             // μ = a + jω off the axis by rounding: the crossing it stands for lies within a
             // few |a| of ω (kNearAxisRel).
@@ -431,6 +439,7 @@ HinfNormResult hinf_norm_pass(const lti::StateSpace& sys, const HinfNormOptions&
           const bool on_axis = std::abs(s.real()) <= kAxisRelTol * std::abs(s) + abs_tol;
           if (on_axis) axis.push_back(s.imag());
           if (std::abs(s.real()) <= kNearAxisRel * std::abs(s) &&
+              std::abs(s.real()) <= kNearAxisSplit * std::sqrt(abs_tol * std::abs(s)) &&
               (!on_axis || std::abs(s.real()) > kAxisRelTol * std::abs(s))) {
             const double a = std::abs(s.real());
             for (const double k : {-2.0, -1.0, 0.0, 1.0, 2.0})

@@ -37,6 +37,11 @@ constexpr double kFullAxisAbs = 1e3;
 // benchmark at γ ≈ 3.4e5, showed the crossings of a peak 2.7e-5 above γ at 1.053 rad/s as
 // μ ≈ ±0.055 + 1.116j).
 constexpr double kNearAxisRel = 0.1;
+// ... no farther off than a double eigenvalue split by rounding (|Im ν| ≤ kNearAxisSplit·
+// √(tol·|ν|), for H itself |Re μ| ≤ kNearAxisSplit·√(tol·|μ|), tol the absolute axis
+// tolerance of each; 3 = 10/√10: the same bound as norms::hinf_norm's, whose axis tolerance is
+// ten times tighter).
+constexpr double kNearAxisSplit = 3.0;
 // Closed loops up to this order also get σ̄ checked at their poles' frequencies and on a log
 // grid of 10 points per decade over at most 8 decades of the poles' range.
 constexpr Eigen::Index kPoleSampleMaxStates = 60;
@@ -47,8 +52,8 @@ constexpr double kDenseGridDecades = 8.0;
 constexpr double kMinGridRatio = 1e-10;
 constexpr double kGridStep = 2.1544346900318838;  // 10^(1/3)
 // The checks at the poles' frequencies and on the dense grid read σ̄ from one Hessenberg form
-// (O(n²) a point); one that comes within this fraction of the level is re-read by a dense
-// solve (O(n³), as norms::sigma_max_at) before it counts. The Hessenberg reading was seen 2e-5 high next to a lightly
+// (O(n²) a point); one that comes within this fraction of the level is re-read the refined way
+// (norms::sigma_max_refined_at, also O(n²)) before it counts. The Hessenberg reading was seen 2e-5 high next to a lightly
 // damped pole of the closed loop (chain16 of bench/hinf_bench_plants.h at γ 1e-5 above its
 // optimum): the screen's margin is fifty times that.
 constexpr double kScreenMargin = 1e-3;
@@ -130,6 +135,7 @@ LevelCertificate certify_level(const lti::StateSpace& T, double level) {
           nu.real() <= abs_tol && std::abs(nu.imag()) <= 2.0 * kAxisRel * std::abs(nu) + abs_tol;
       if (on_axis) w.push_back(std::sqrt(std::max(0.0, -nu.real())));
       if (nu.real() < 0.0 && std::abs(nu.imag()) <= 2.0 * kNearAxisRel * std::abs(nu) &&
+          std::abs(nu.imag()) <= kNearAxisSplit * std::sqrt(abs_tol * std::abs(nu)) &&
           (!on_axis || std::abs(nu.imag()) > 2.0 * kAxisRel * std::abs(nu)))
         add_near(std::sqrt(nu));
     }
@@ -153,6 +159,8 @@ LevelCertificate certify_level(const lti::StateSpace& T, double level) {
         const bool on_axis = std::abs(mu(i).real()) <= kFullAxisRel * std::abs(mu(i)) + h_tol;
         if (on_axis) w.push_back(mu(i).imag());
         if (std::abs(mu(i).real()) <= kNearAxisRel * std::abs(mu(i)) &&
+            std::abs(mu(i).real()) <=
+                kNearAxisSplit * std::sqrt(h_tol * std::abs(mu(i))) &&
             (!on_axis || std::abs(mu(i).real()) > kFullAxisRel * std::abs(mu(i))))
           add_near(mu(i));
       }
@@ -166,7 +174,7 @@ LevelCertificate certify_level(const lti::StateSpace& T, double level) {
     std::vector<double> test{0.0};
     for (std::size_t k = 0; k + 1 < w.size(); ++k)
       if (w[k + 1] > w[k]) test.push_back(0.5 * (w[k] + w[k + 1]));
-    test.insert(test.end(), near.begin(), near.end());
+
     // The poles, for the samples below (when any are taken).
     ComplexVector poles;
     if (unresolved || n <= kPoleSampleMaxStates) {
@@ -191,7 +199,7 @@ LevelCertificate certify_level(const lti::StateSpace& T, double level) {
     // Up to here: refined evaluations (the proof, and the band where double σ̄ was seen wrong
     // in the 5th digit); the samples below are a check, screened from one Hessenberg form
     // (kScreenMargin).
-    std::vector<double> samples;
+    std::vector<double> samples = near;
     if (n <= kPoleSampleMaxStates) {
       // Also σ̄ at every pole's frequency |Im λ| (Bruinsma & Steinbuch's candidates): on
       // ill-conditioned closed loops (γ ~ 3e5, random20u of the cross-check) the eigenvalues of
@@ -222,12 +230,14 @@ LevelCertificate certify_level(const lti::StateSpace& T, double level) {
     for (std::size_t k = 0; k < test.size(); ++k)
       if (above(proved[k], test[k])) return c;
     if (!samples.empty()) {
-      const std::vector<double> s =
-          norms::sigma_max_at(lti::StateSpace(A, B, C, D, T.Ts()), samples);
+      const lti::StateSpace Tb(A, B, C, D, T.Ts());
+      const std::vector<double> s = norms::sigma_max_at(Tb, samples);
+      std::vector<double> close;
       for (std::size_t k = 0; k < samples.size(); ++k)
-        if (s[k] >= level * (1.0 - kScreenMargin) &&
-            above(norms::sigma_max_at(T, samples[k]), samples[k]))
-          return c;
+        if (!(s[k] < level * (1.0 - kScreenMargin))) close.push_back(samples[k]);
+      const std::vector<double> sc = norms::sigma_max_refined_at(Tb, close);
+      for (std::size_t k = 0; k < close.size(); ++k)
+        if (above(sc[k], close[k])) return c;
     }
   }
   c.below = true;
