@@ -9,6 +9,11 @@
 namespace maglev::norms::detail {
 
 namespace {
+// sigma_max_refined: contraction factor the Hessenberg refinement must show, and the relative
+// correction size counted as converged whatever the first one was (a few ε).
+constexpr double kRefineContraction = 1e-4;
+constexpr double kRefinedLevel = 1e-15;
+
 // a / b by Smith's algorithm (Smith, CACM 5(8), 1962): scaled by the larger part of b, so no
 // overflow or underflow for any finite b ≠ 0, without libgcc's __divdc3 (which also sorts out
 // infinite and NaN operands, which a finite elimination never has; its cost was 3 % of a
@@ -86,7 +91,6 @@ void FrequencyEvaluator::reset(const Matrix& A, const Matrix& B, const Matrix& C
   X_.resize(n, D.cols());
   G_.resize(D.rows(), D.cols());
   Al_ = A.cast<long double>();
-  Qc_.resize(0, 0);  // Q in complex form, made by the first sigma_max_refined()
   swapped_.assign(static_cast<std::size_t>(n), 0);
   mult_.resize(n);
 }
@@ -132,13 +136,17 @@ double FrequencyEvaluator::sigma_max_refined(double w) {
   for (Eigen::Index k = 0; k < n; ++k)
     if (M_(k, k) == Complex(0.0)) return std::numeric_limits<double>::infinity();
   // Y ← (zI − A)⁻¹ Y for Y in the original coordinates: Q (zI − H)⁻¹ Qᵀ Y.
-  if (Qc_.rows() != n) {
-    Qc_ = Q_.cast<Complex>();
-    QcT_ = Qc_.transpose();
-  }
   auto solve = [&](ComplexMatrix& Y) {
     RowMajor& T = Y_;
-    T.noalias() = QcT_ * Y;
+    // Q real: its products with a complex block as two real matrix–vector products a column
+    // (no packing of the n×n factor for a few columns).
+    T.resize(n, Y.cols());
+    for (Eigen::Index j = 0; j < Y.cols(); ++j) {
+      qr_.noalias() = Q_.transpose() * Y.col(j).real();
+      qi_.noalias() = Q_.transpose() * Y.col(j).imag();
+      T.col(j).real() = qr_;
+      T.col(j).imag() = qi_;
+    }
     for (Eigen::Index k = 0; k + 1 < n; ++k) {
       if (swapped_[static_cast<std::size_t>(k)]) T.row(k).swap(T.row(k + 1));
       if (mult_(k) != Complex(0.0)) T.row(k + 1) -= mult_(k) * T.row(k);
@@ -147,7 +155,12 @@ double FrequencyEvaluator::sigma_max_refined(double w) {
       if (k + 1 < n) T.row(k) -= M_.row(k).tail(n - k - 1) * T.bottomRows(n - k - 1);
       T.row(k) *= divide(Complex(1.0), M_(k, k));
     }
-    Y.noalias() = Qc_ * T;
+    for (Eigen::Index j = 0; j < Y.cols(); ++j) {
+      qr_.noalias() = Q_ * T.col(j).real();
+      qi_.noalias() = Q_ * T.col(j).imag();
+      Y.col(j).real() = qr_;
+      Y.col(j).imag() = qi_;
+    }
   };
   using CL = std::complex<long double>;
   using MCL = Eigen::Matrix<CL, Eigen::Dynamic, Eigen::Dynamic>;
@@ -155,16 +168,28 @@ double FrequencyEvaluator::sigma_max_refined(double w) {
   solve(Xd);
   MCL X = Xd.cast<CL>();
   const CL zl(static_cast<long double>(z.real()), static_cast<long double>(z.imag()));
+  double correction[2] = {0.0, 0.0};  // ‖correction‖ / ‖X‖ (max norms) of each step
   for (int step = 0; step < 2; ++step) {
     // R = B − (zI − A)X = B − zX + AX, in long double (A real: its products with Re X, Im X).
     const Eigen::Matrix<long double, Eigen::Dynamic, Eigen::Dynamic> Xr = X.real(), Xi = X.imag();
     MCL R = B_.cast<long double>().cast<CL>() - zl * X;
-    R.real() += Al_ * Xr;
-    R.imag() += Al_ * Xi;
+    for (Eigen::Index j = 0; j < X.cols(); ++j) {
+      R.col(j).real() += Al_ * Xr.col(j);
+      R.col(j).imag() += Al_ * Xi.col(j);
+    }
     ComplexMatrix Rd = R.cast<Complex>();
     solve(Rd);
     X += Rd.cast<CL>();
+    const double xn = static_cast<double>(X.cwiseAbs().maxCoeff());
+    correction[step] = xn > 0.0 ? Rd.cwiseAbs().maxCoeff() / xn : 0.0;
   }
+  // Refinement contracts by about cond·(the solver's relative backward error) a step. Through
+  // the Hessenberg form that error is ε‖A‖ in norm, which a graded A (entries over many orders,
+  // as the closed loop of a controller next to the H∞ optimum: ‖A‖ = 3.5e9) can make far worse
+  // than an LU's: unless the second correction is kRefineContraction times smaller than the
+  // first (or at rounding level), the value comes from the dense LU refinement instead.
+  if (!(correction[1] <= std::max(kRefineContraction * correction[0], kRefinedLevel)))
+    return detail::sigma_max_refined(A_, B_, C_, Dc_, z);
   const ComplexMatrix G = (C_.cast<long double>().cast<CL>() * X).cast<Complex>() + Dc_;
   if (!G.allFinite()) return std::numeric_limits<double>::infinity();
   return detail::sigma_max(G);

@@ -48,7 +48,9 @@ class FrequencyEvaluator {
   /// rounding acts as a backward error of the solver, which refinement removes as it removes
   /// an LU's). Needed where that rounding (of the order of eps·‖A‖) moves poles that are small
   /// against ‖A‖ (a closed loop with poles from −2e-7 to −3e6 reads 1e-4 high at low frequency
-  /// in plain double).
+  /// in plain double). When the refinement does not contract (a graded A, for which the
+  /// reduction's backward error ε‖A‖ is too large), the dense LU refinement of
+  /// detail::sigma_max_refined is used instead (O(n³)).
   double sigma_max_refined(double w);
 
  private:
@@ -61,7 +63,7 @@ class FrequencyEvaluator {
   Eigen::Matrix<long double, Eigen::Dynamic, Eigen::Dynamic> Al_;
   std::vector<char> swapped_;
   ComplexVector mult_;
-  ComplexMatrix Qc_, QcT_;
+  Vector qr_, qi_;
   ComplexMatrix Cqc_, Dc_, G_;
   // Row-major: the elimination and the back substitution run along rows.
   using RowMajor = Eigen::Matrix<Complex, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;

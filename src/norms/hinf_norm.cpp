@@ -270,10 +270,10 @@ HinfNormResult hinf_norm_pass(const lti::StateSpace& sys, const HinfNormOptions&
     for (Eigen::Index i = 0; i < n; ++i) smallest = std::min(smallest, std::abs(poles(i)));
     if (kEps * a_norm > kRefineAlways * smallest) eval.set_refined(true);
     // Short of that, the peak found and ω = 0 (where slow poles weigh most) are checked the
-    // accurate way at the end (disagrees), and the pass repeated accurately if they differ, when
-    // eps·‖A‖/min|λ| > tol/10 (the Skogestad mixed-sensitivity loop: 2e4·tol); a well-spread
-    // system (chain60's closed loop: 0.02·tol) skips the two O(n³) evaluations.
-    if (kEps * a_norm <= 0.1 * options.tol * smallest) disagrees = nullptr;
+    // accurate way at the end (disagrees; two O(n²) evaluations), and the pass repeated
+    // accurately if they differ. Always: eps·‖A‖/min|λ| does not see a non-normal A (the closed
+    // loop of chain60's controller 5e-5 above its optimum, eps·‖A‖/min|λ| = 0.02·tol, read σ̄
+    // 13.34 where it is 12.91).
   }
   r.stable = true;
   for (Eigen::Index i = 0; i < n; ++i) {
@@ -459,7 +459,11 @@ HinfNormResult hinf_norm_pass(const lti::StateSpace& sys, const HinfNormOptions&
     auto restart_from_near = [&]() {
       double g_near = gamma, w_near = 0.0;
       for (const double w : near) {
-        const double g = eval.sigma_max(w);
+        double g = eval.sigma_max(w);
+        // Next to a lightly damped pole the Hessenberg reading can be high in the 5th digit
+        // (chain16's closed loop of the synthesis benchmark: 2e-5): a value above γ counts only
+        // as its refined reading.
+        if (g > g_near && !eval.refined()) g = eval.sigma_max_refined(w);
         if (g > g_near) g_near = g, w_near = w;
       }
       if (!(g_near > gamma)) return false;

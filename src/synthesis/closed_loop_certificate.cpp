@@ -32,16 +32,6 @@ constexpr double kResolveFactor = 1e2;
 // counts as a crossing candidate (a simple imaginary eigenvalue moves by about ε‖H‖·κ).
 constexpr double kFullAxisRel = 1e-6;
 constexpr double kFullAxisAbs = 1e3;
-// Eigenvalues with |Re μ| ≤ kNearAxisRel·|μ| that are not taken as crossings get test points at
-// ω, ω ± |Re μ|, ω ± 2|Re μ| (a check: an ill-conditioned level set, random20u of the synthesis
-// benchmark at γ ≈ 3.4e5, showed the crossings of a peak 2.7e-5 above γ at 1.053 rad/s as
-// μ ≈ ±0.055 + 1.116j).
-constexpr double kNearAxisRel = 0.1;
-// ... no farther off than a double eigenvalue split by rounding (|Im ν| ≤ kNearAxisSplit·
-// √(tol·|ν|), for H itself |Re μ| ≤ kNearAxisSplit·√(tol·|μ|), tol the absolute axis
-// tolerance of each; 3 = 10/√10: the same bound as norms::hinf_norm's, whose axis tolerance is
-// ten times tighter).
-constexpr double kNearAxisSplit = 3.0;
 // Closed loops up to this order also get σ̄ checked at their poles' frequencies and on a log
 // grid of 10 points per decade over at most 8 decades of the poles' range.
 constexpr Eigen::Index kPoleSampleMaxStates = 60;
@@ -112,15 +102,7 @@ LevelCertificate certify_level(const lti::StateSpace& T, double level) {
     }
     const double abs_tol = kAxisAbs * kEps * eig.w_norm();
     std::vector<double> w{0.0};
-    // Test points next to eigenvalues μ = a + jω near the axis but visibly off it (the crossing
-    // μ stands for, moved by rounding, lies within a few |a| of ω): checks, as in
-    // norms::hinf_norm (kNearAxisRel there).
-    std::vector<double> near;
-    auto add_near = [&near](Complex mu) {
-      const double wn = std::abs(mu.imag()), a = std::abs(mu.real());
-      for (const double k : {-2.0, -1.0, 0.0, 1.0, 2.0})
-        if (wn + k * a > 0.0) near.push_back(wn + k * a);
-    };
+
     bool unresolved = false;
     for (Eigen::Index i = 0; i < n; ++i) {
       const Complex nu = eig.nu(i);
@@ -131,13 +113,8 @@ LevelCertificate certify_level(const lti::StateSpace& T, double level) {
         unresolved = true;
         continue;
       }
-      const bool on_axis =
-          nu.real() <= abs_tol && std::abs(nu.imag()) <= 2.0 * kAxisRel * std::abs(nu) + abs_tol;
-      if (on_axis) w.push_back(std::sqrt(std::max(0.0, -nu.real())));
-      if (nu.real() < 0.0 && std::abs(nu.imag()) <= 2.0 * kNearAxisRel * std::abs(nu) &&
-          std::abs(nu.imag()) <= kNearAxisSplit * std::sqrt(abs_tol * std::abs(nu)) &&
-          (!on_axis || std::abs(nu.imag()) > 2.0 * kAxisRel * std::abs(nu)))
-        add_near(std::sqrt(nu));
+      if (nu.real() <= abs_tol && std::abs(nu.imag()) <= 2.0 * kAxisRel * std::abs(nu) + abs_tol)
+        w.push_back(std::sqrt(std::max(0.0, -nu.real())));
     }
     double w_res = 0.0;  // below it σ̄ is sampled (a check, not a proof)
     if (unresolved) {
@@ -156,13 +133,8 @@ LevelCertificate certify_level(const lti::StateSpace& T, double level) {
       for (Eigen::Index i = 0; i < mu.size(); ++i) {
         if (mu(i).imag() < 0.0) continue;
         if (std::abs(mu(i)) <= kResolveFactor * h_tol) continue;  // sampled below
-        const bool on_axis = std::abs(mu(i).real()) <= kFullAxisRel * std::abs(mu(i)) + h_tol;
-        if (on_axis) w.push_back(mu(i).imag());
-        if (std::abs(mu(i).real()) <= kNearAxisRel * std::abs(mu(i)) &&
-            std::abs(mu(i).real()) <=
-                kNearAxisSplit * std::sqrt(h_tol * std::abs(mu(i))) &&
-            (!on_axis || std::abs(mu(i).real()) > kFullAxisRel * std::abs(mu(i))))
-          add_near(mu(i));
+        if (std::abs(mu(i).real()) <= kFullAxisRel * std::abs(mu(i)) + h_tol)
+          w.push_back(mu(i).imag());
       }
       // The sampled band: up to where ν resolves crossings (the eigenvalues of H are used
       // above the lower of the two limits as well; sampling the band costs one solve a point).
@@ -199,7 +171,7 @@ LevelCertificate certify_level(const lti::StateSpace& T, double level) {
     // Up to here: refined evaluations (the proof, and the band where double σ̄ was seen wrong
     // in the 5th digit); the samples below are a check, screened from one Hessenberg form
     // (kScreenMargin).
-    std::vector<double> samples = near;
+    std::vector<double> samples;
     if (n <= kPoleSampleMaxStates) {
       // Also σ̄ at every pole's frequency |Im λ| (Bruinsma & Steinbuch's candidates): on
       // ill-conditioned closed loops (γ ~ 3e5, random20u of the cross-check) the eigenvalues of

@@ -253,26 +253,40 @@ HinfResult hinf_synthesis(const GeneralizedPlant& P, const HinfOptions& opt) {
       width_back[1] = width_back[0];
       width_back[0] = before;
     }
-    // 5. Controller at hi: the descriptor evaluation first, the explicit one if that fails.
+    // 5. Controllers at hi by both evaluations (descriptor and explicit), transformed back; the
+    // one with the smaller ‖A_K‖ is certified first, the other if that fails. Next to the optimum
+    // one of them can carry a pole near infinity that the other does not (chain60 of the
+    // benchmark: ‖A‖ of the closed loop 3.5e9 against 1.7e5), whose stiff closed loop is both
+    // the worse controller and the costlier certificate (refined readings by dense LU).
     const GammaTest& best = *b.hi;
     std::string why;
     std::optional<lti::StateSpace> K;
     std::optional<ClosedLoopCertificate> cert;
-    for (int form = 0; form < 2 && !(cert && cert->certified()); ++form) {
+    std::optional<lti::StateSpace> candidates[2];
+    for (int form = 0; form < 2; ++form) {
       std::optional<lti::StateSpace> K0;
       if (form == 0)
         K0 = central_controller(N.plant, best);
       else
         K0 = central_controller_explicit(N.plant, best);
       if (!K0) continue;
-      std::optional<lti::StateSpace> Kf = recover_controller(N, *K0);
-      if (Kf && P.is_discrete()) Kf = bilinear_to_discrete(*Kf, P.Ts());
-      if (!Kf) {
-        if (form == 0) why = "controller not realisable (loop shift ill-posed or pole at s = 1)";
-        continue;
-      }
-      // 6. Certificate on the original plant: stable and ‖F_l(P, K)‖∞ < γ by the level test.
-      ClosedLoopCertificate c = certify_closed_loop(P, *Kf, best.gamma);
+      candidates[form] = recover_controller(N, *K0);
+      if (candidates[form] && P.is_discrete())
+        candidates[form] = bilinear_to_discrete(*candidates[form], P.Ts());
+    }
+    if (!candidates[0] && !candidates[1])
+      why = "controller not realisable (loop shift ill-posed or pole at s = 1)";
+    auto size = [](const std::optional<lti::StateSpace>& k) {
+      return k ? k->A().norm() : std::numeric_limits<double>::infinity();
+    };
+    const int first = size(candidates[1]) < size(candidates[0]) ? 1 : 0;
+    for (int form : {first, 1 - first}) {
+      if (!candidates[form]) continue;
+      std::optional<lti::StateSpace>& Kf = candidates[form];
+      // 6. Certificate on the original plant: stable, ‖F_l(P, K)‖∞ < γ by the level test, and
+      // the norm (computed for the result) below γ as well: two computations of the peak that
+      // fail differently on an ill-conditioned closed loop.
+      ClosedLoopCertificate c = certify_closed_loop(P, *Kf, best.gamma, kReportedNormTol);
       std::string w;
       if (!c.well_posed)
         w = "closed loop not well-posed";
@@ -281,11 +295,15 @@ HinfResult hinf_synthesis(const GeneralizedPlant& P, const HinfOptions& opt) {
       else if (!c.below_level)
         w = "closed-loop norm not certified below gamma " + number(best.gamma) + ": " +
             c.level_message;
-      if (form == 0 || w.empty() || !cert || !cert->stable) {
+      else if (!(c.hinf_norm < best.gamma))
+        w = "closed-loop norm " + number(c.hinf_norm) + " not below gamma " +
+            number(best.gamma) + " (the level test did not see the peak)";
+      if (!cert || w.empty() || !cert->stable) {
         why = w;
         K = std::move(Kf);
         cert = std::move(c);
       }
+      if (w.empty()) break;
     }
     // A stable closed loop whose norm slightly exceeds the γ of its controller (rounding in the
     // controller next to the optimum) still certifies its own norm as an achievable bound: the
@@ -294,8 +312,7 @@ HinfResult hinf_synthesis(const GeneralizedPlant& P, const HinfOptions& opt) {
     // norm bound would not be smaller, up to rounding.)
     if (!why.empty() && cert && cert->well_posed && cert->stable &&
         !(alternative && alternative->gamma <= best.gamma)) {
-      ClosedLoopCertificate c =
-          certify_closed_loop(P, *K, std::numeric_limits<double>::quiet_NaN(), kReportedNormTol);
+      const ClosedLoopCertificate& c = *cert;
       const double bound = c.hinf_norm_upper * (1.0 + kOwnNormMargin);
       if (std::isfinite(bound) && (!alternative || bound < alternative->gamma) &&
           certify_closed_loop(P, *K, bound).certified()) {
@@ -328,9 +345,7 @@ HinfResult hinf_synthesis(const GeneralizedPlant& P, const HinfOptions& opt) {
       return finish(*alternative);
     }
     if (why.empty()) {
-      // The norm reported, computed once for the controller returned.
-      const ClosedLoopCertificate c =
-          certify_closed_loop(P, *K, std::numeric_limits<double>::quiet_NaN(), kReportedNormTol);
+      const ClosedLoopCertificate& c = *cert;
       HinfResult r;
       r.status = Status::kSolved;
       r.K = std::move(*K);
