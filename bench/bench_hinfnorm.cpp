@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "mateq/blas_threads.h"
 #include "lti/state_space.h"
 #include "norms/hinf_norm.h"
 #include "paired_timing.h"
@@ -86,6 +87,9 @@ std::map<std::string, double>& times() {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // One BLAS thread for both sides (mateq/blas_threads.h: a threaded OpenBLAS spins on these
+  // sizes, SLICOT's routines more than maglev's).
+  maglev::mateq::use_single_threaded_blas();
   const auto ps = plants();
   for (const auto& pl : ps) {
     const auto mine = maglev::norms::hinf_norm(pl.sys, {kTol, 60});

@@ -5,6 +5,8 @@
 // program prints, per plant, both γ's and the time ratio maglev/SB10AD, and the geometric mean.
 #include <benchmark/benchmark.h>
 
+#include <malloc.h>
+
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -13,6 +15,7 @@
 
 #include "hinf_bench_plants.h"
 #include "slicot_hinf.h"
+#include "mateq/blas_threads.h"
 #include "synthesis/hinf_synthesis.h"
 
 namespace {
@@ -68,6 +71,15 @@ class Collector : public benchmark::ConsoleReporter {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // One BLAS thread for both sides (mateq/blas_threads.h: a threaded OpenBLAS spins on these
+  // sizes, SLICOT's routines more than maglev's).
+  maglev::mateq::use_single_threaded_blas();
+  // Steady-state heap (as bench_riccati): blocks above 128 kB would otherwise be mmap'ed and
+  // returned on every free, and touched again with page faults by the next solve (a fifth of a
+  // 60-state synthesis' time in the kernel); SB10AD's workspace is allocated once, outside the
+  // timed loop.
+  mallopt(M_MMAP_THRESHOLD, 64 << 20);
+  mallopt(M_TRIM_THRESHOLD, 64 << 20);
   for (std::size_t i = 0; i < plants().size(); ++i) {
     // The optimum from maglev (certified; the cross-check program verifies it against SB10FD).
     const double g = maglev::synthesis::hinf_synthesis(plants()[i].plant).gamma;

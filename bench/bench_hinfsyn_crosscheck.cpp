@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "mateq/blas_threads.h"
 #include "core/errors.h"
 #include "hinf_bench_plants.h"
 #include "lti/interconnect.h"
@@ -105,6 +106,9 @@ Check slicot_at(const synthesis::GeneralizedPlant& P, double gamma, bench::Slico
 }  // namespace
 
 int main() {
+  // One BLAS thread for both sides (mateq/blas_threads.h: a threaded OpenBLAS spins on these
+  // sizes, SLICOT's routines more than maglev's).
+  maglev::mateq::use_single_threaded_blas();
   auto plants = bench::benchmark_plants();
   plants.push_back(bench::mass_spring_chain(25));        // 50 states
   plants.push_back(bench::random_plant(20, 1.0, 21));    // strongly unstable

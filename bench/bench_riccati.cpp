@@ -27,6 +27,7 @@
 #include <string>
 #include <vector>
 
+#include "mateq/blas_threads.h"
 #include "mateq/riccati.h"
 #include "paired_timing.h"
 
@@ -186,6 +187,9 @@ std::string name(const char* eq, const char* impl, const std::string& kind, int 
 }  // namespace
 
 int main(int argc, char** argv) {
+  // One BLAS thread for both sides (mateq/blas_threads.h: a threaded OpenBLAS spins on these
+  // sizes, SLICOT's routines more than maglev's).
+  maglev::mateq::use_single_threaded_blas();
   // Steady-state heap: without this glibc gives the top of the heap back to the kernel after
   // every solve (> 128 kB freed) and takes it back with page faults in the next, which measured
   // ~20 % of a 60-state DARE. SB02OD's workspace is allocated once outside the timed loop, so

@@ -10,6 +10,7 @@
 
 #include "app/verb_registry.h"
 #include "core/errors.h"
+#include "mateq/blas_threads.h"
 
 namespace {
 
@@ -25,6 +26,7 @@ int fail(int code, const std::string& message) {
 
 int main(int argc, char** argv) {
   using namespace maglev;
+  mateq::use_single_threaded_blas();  // small matrices; results independent of the core count
   try {
     CLI::App app{
         "maglev: design, run and simulate the MR-H-infinity controller of a 6-DOF magnetically "

@@ -180,8 +180,12 @@ double FrequencyEvaluator::sigma_max_refined(double w) {
     ComplexMatrix Rd = R.cast<Complex>();
     solve(Rd);
     X += Rd.cast<CL>();
-    const double xn = static_cast<double>(X.cwiseAbs().maxCoeff());
-    correction[step] = xn > 0.0 ? Rd.cwiseAbs().maxCoeff() / xn : 0.0;
+    // Max norms by |re| + |im| in double (within √2 of the modulus; no hypotl).
+    auto size = [](const ComplexMatrix& M) {
+      return (M.real().cwiseAbs() + M.imag().cwiseAbs()).maxCoeff();
+    };
+    const double xn = size(Xd);
+    correction[step] = xn > 0.0 ? size(Rd) / xn : 0.0;
   }
   // Refinement contracts by about cond·(the solver's relative backward error) a step. Through
   // the Hessenberg form that error is ε‖A‖ in norm, which a graded A (entries over many orders,

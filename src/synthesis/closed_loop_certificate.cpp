@@ -47,6 +47,12 @@ constexpr double kGridStep = 2.1544346900318838;  // 10^(1/3)
 // damped pole of the closed loop (chain16 of bench/hinf_bench_plants.h at γ 1e-5 above its
 // optimum): the screen's margin is fifty times that.
 constexpr double kScreenMargin = 1e-3;
+// ... narrowed to kScreenSafety times the plain reading's error seen at the highest sample (plus
+// kScreenFloor): a well-conditioned closed loop, whose readings agree to ~1e-13, re-reads only
+// samples within ~1e-9 of the level instead of every sample of a flat σ̄ next to the optimum.
+constexpr double kScreenSafety = 100.0;
+constexpr double kScreenFloor = 1e-9;
+constexpr double kTiny = 1e-300;
 
 std::string number(double x) {
   std::ostringstream os;
@@ -204,9 +210,21 @@ LevelCertificate certify_level(const lti::StateSpace& T, double level) {
     if (!samples.empty()) {
       const lti::StateSpace Tb(A, B, C, D, T.Ts());
       const std::vector<double> s = norms::sigma_max_at(Tb, samples);
+      // The highest reading refined first; the screen's margin is kScreenSafety times the
+      // discrepancy found there (the reading's error on this closed loop), at least
+      // kScreenFloor, at most kScreenMargin.
+      std::size_t top = 0;
+      for (std::size_t k = 1; k < samples.size(); ++k)
+        if (!(s[k] <= s[top])) top = k;
+      const double top_refined = norms::sigma_max_refined_at(Tb, std::vector<double>{samples[top]})[0];
+      if (above(top_refined, samples[top])) return c;
+      const double margin = std::clamp(
+          kScreenSafety * std::abs(s[top] - top_refined) / std::max(top_refined, kTiny) +
+              kScreenFloor,
+          kScreenFloor, kScreenMargin);
       std::vector<double> close;
       for (std::size_t k = 0; k < samples.size(); ++k)
-        if (!(s[k] < level * (1.0 - kScreenMargin))) close.push_back(samples[k]);
+        if (k != top && !(s[k] < level * (1.0 - margin))) close.push_back(samples[k]);
       const std::vector<double> sc = norms::sigma_max_refined_at(Tb, close);
       for (std::size_t k = 0; k < close.size(); ++k)
         if (above(sc[k], close[k])) return c;

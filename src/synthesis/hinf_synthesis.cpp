@@ -31,8 +31,9 @@ constexpr int kMaxCertificateFailures = 8;
 // Accuracy of the closed-loop norm reported (norms::hinf_norm's relative tolerance).
 constexpr double kReportedNormTol = 1e-9;
 // A controller's own norm as a bound: proved by the level test this far above the computed
-// upper end (σ̄ evaluations differ by rounding amplified by the closed loop's conditioning).
-constexpr double kOwnNormMargin = 1e-7;
+// upper end (σ̄ evaluations differ by rounding amplified by the closed loop's conditioning: the
+// refined readings of chain60's closed loops next to the optimum agree to ~1e-7).
+constexpr double kOwnNormMargin = 1e-6;
 
 std::string number(double x) {
   std::ostringstream os;
@@ -376,7 +377,12 @@ HinfResult hinf_synthesis(const GeneralizedPlant& P, const HinfOptions& opt) {
     // A certified bound within the tolerance of the largest infeasible γ answers the problem:
     // no γ below that one is feasible (typically a controller at γ within 1e-5 of the optimum
     // whose closed-loop norm reads above γ in the 9th digit).
-    if (alternative && b.infeasible > 0.0 && alternative->gamma <= b.infeasible * (1.0 + opt.tol)) {
+    // Likewise a bound within the tolerance of the γ whose controller just failed: the search
+    // goes on only above that γ, where no controller can beat the bound by more than tol (the
+    // strongly unstable random30u of the benchmark: controllers fail the certificate over 3e-4
+    // above the Riccati boundary, one failed controller's own norm is the answer).
+    if (alternative && ((b.infeasible > 0.0 && alternative->gamma <= b.infeasible * (1.0 + opt.tol)) ||
+                        alternative->gamma <= best.gamma * (1.0 + opt.tol))) {
       alternative->iterations = search.iterations();
       return finish(*alternative);
     }
@@ -388,11 +394,28 @@ HinfResult hinf_synthesis(const GeneralizedPlant& P, const HinfOptions& opt) {
       return fail(Status::kNumericalFailure,
                   "no certified controller: at gamma = " + number(best.gamma) + ", " + why,
                   search.iterations());
-    // Resume above the failed γ.
+    // Resume above the failed γ: the next controller is the one a step above it, the step
+    // (in log γ) 0.9·tol_log after the first failure and doubling with each further one, so that
+    // a band of failing controllers (random30u: 3e-4 wide) costs a few certificates, not one per
+    // tol/2. Every γ above a feasible one is feasible, so the test there only supplies X and Y;
+    // lo is set just under it so that the bracket counts as closed (lo is no longer an
+    // infeasibility bound after a certificate failure: b.infeasible keeps that).
     degenerate_candidate = false;
-    b.lo = best.gamma;
+    const double failed = best.gamma;
     b.lo_kind = GammaFailure::kParrott;  // no indicator: bisect
     width_back[0] = width_back[1] = std::numeric_limits<double>::infinity();
+    const double step = 0.9 * tol_log * std::ldexp(1.0, certificate_failures - 1);
+    const double target = failed * std::exp(step);
+    if (target < b.displaced.back().gamma && search.budget_left()) {
+      GammaTest t = search.test(target);
+      if (t.feasible()) {
+        b.history.push_back(scalars_of(t));
+        b.hi = std::move(t);
+        b.lo = std::max(failed, target * std::exp(-0.9 * tol_log));
+        continue;
+      }
+    }
+    b.lo = failed;
     b.hi = std::move(b.displaced.back());
     b.displaced.pop_back();
   }
