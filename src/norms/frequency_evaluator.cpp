@@ -91,6 +91,8 @@ void FrequencyEvaluator::reset(const Matrix& A, const Matrix& B, const Matrix& C
   X_.resize(n, D.cols());
   G_.resize(D.rows(), D.cols());
   Al_ = A.cast<long double>();
+  Bl_ = B.cast<long double>();
+  Cl_ = C.cast<long double>();
   swapped_.assign(static_cast<std::size_t>(n), 0);
   mult_.resize(n);
 }
@@ -162,30 +164,33 @@ double FrequencyEvaluator::sigma_max_refined(double w) {
       Y.col(j).imag() = qi_;
     }
   };
-  using CL = std::complex<long double>;
-  using MCL = Eigen::Matrix<CL, Eigen::Dynamic, Eigen::Dynamic>;
-  ComplexMatrix Xd = B_.cast<Complex>();
-  solve(Xd);
-  MCL X = Xd.cast<CL>();
-  const CL zl(static_cast<long double>(z.real()), static_cast<long double>(z.imag()));
+  // X = Xr + jXi and the residual R = B − (zI − A)X = B − zX + AX in long double (real and
+  // imaginary parts apart: A, B real), the solves in double; buffers kept between calls.
+  Xd_ = B_.cast<Complex>();
+  solve(Xd_);
+  Xr_ = Xd_.real().cast<long double>();
+  Xi_ = Xd_.imag().cast<long double>();
+  const long double zr = z.real(), zi = z.imag();
+  // Max norms by |re| + |im| in double (within √2 of the modulus).
+  auto size = [](const ComplexMatrix& M) {
+    return (M.real().cwiseAbs() + M.imag().cwiseAbs()).maxCoeff();
+  };
+  const double xn = size(Xd_);
   double correction[2] = {0.0, 0.0};  // ‖correction‖ / ‖X‖ (max norms) of each step
   for (int step = 0; step < 2; ++step) {
-    // R = B − (zI − A)X = B − zX + AX, in long double (A real: its products with Re X, Im X).
-    const Eigen::Matrix<long double, Eigen::Dynamic, Eigen::Dynamic> Xr = X.real(), Xi = X.imag();
-    MCL R = B_.cast<long double>().cast<CL>() - zl * X;
-    for (Eigen::Index j = 0; j < X.cols(); ++j) {
-      R.col(j).real() += Al_ * Xr.col(j);
-      R.col(j).imag() += Al_ * Xi.col(j);
+    Rr_ = Bl_ - zr * Xr_ + zi * Xi_;
+    Ri_ = -zr * Xi_ - zi * Xr_;
+    for (Eigen::Index j = 0; j < Xr_.cols(); ++j) {
+      Rr_.col(j).noalias() += Al_ * Xr_.col(j);
+      Ri_.col(j).noalias() += Al_ * Xi_.col(j);
     }
-    ComplexMatrix Rd = R.cast<Complex>();
-    solve(Rd);
-    X += Rd.cast<CL>();
-    // Max norms by |re| + |im| in double (within √2 of the modulus; no hypotl).
-    auto size = [](const ComplexMatrix& M) {
-      return (M.real().cwiseAbs() + M.imag().cwiseAbs()).maxCoeff();
-    };
-    const double xn = size(Xd);
-    correction[step] = xn > 0.0 ? size(Rd) / xn : 0.0;
+    Rd_.resize(n, Xr_.cols());
+    Rd_.real() = Rr_.cast<double>();
+    Rd_.imag() = Ri_.cast<double>();
+    solve(Rd_);
+    Xr_ += Rd_.real().cast<long double>();
+    Xi_ += Rd_.imag().cast<long double>();
+    correction[step] = xn > 0.0 ? size(Rd_) / xn : 0.0;
   }
   // Refinement contracts by about cond·(the solver's relative backward error) a step. Through
   // the Hessenberg form that error is ε‖A‖ in norm, which a graded A (entries over many orders,
@@ -194,9 +199,11 @@ double FrequencyEvaluator::sigma_max_refined(double w) {
   // first (or at rounding level), the value comes from the dense LU refinement instead.
   if (!(correction[1] <= std::max(kRefineContraction * correction[0], kRefinedLevel)))
     return detail::sigma_max_refined(A_, B_, C_, Dc_, z);
-  const ComplexMatrix G = (C_.cast<long double>().cast<CL>() * X).cast<Complex>() + Dc_;
-  if (!G.allFinite()) return std::numeric_limits<double>::infinity();
-  return detail::sigma_max(G);
+  G_.real() = (Cl_ * Xr_).cast<double>();
+  G_.imag() = (Cl_ * Xi_).cast<double>();
+  G_ += Dc_;
+  if (!G_.allFinite()) return std::numeric_limits<double>::infinity();
+  return detail::sigma_max(G_);
 }
 
 double FrequencyEvaluator::sigma_max(double w) {

@@ -60,7 +60,9 @@ class FrequencyEvaluator {
   Eigen::HessenbergDecomposition<Matrix> hd_;
   Matrix H_, Bq_, Cq_, Q_;
   // For sigma_max_refined: A in long double, the elimination's row swaps and multipliers.
-  Eigen::Matrix<long double, Eigen::Dynamic, Eigen::Dynamic> Al_;
+  using LongMatrix = Eigen::Matrix<long double, Eigen::Dynamic, Eigen::Dynamic>;
+  LongMatrix Al_, Bl_, Cl_, Xr_, Xi_, Rr_, Ri_;
+  ComplexMatrix Xd_, Rd_;
   std::vector<char> swapped_;
   ComplexVector mult_;
   Vector qr_, qi_;
