@@ -261,6 +261,7 @@ HinfNormResult hinf_norm_pass(const lti::StateSpace& sys, const HinfNormOptions&
   }
   const double a_norm = std::max(matrix_norm1(bal.A), std::numeric_limits<double>::min());
   const double pole_tol = kPoleOnAxisFactor * kEps * a_norm;
+  bool check_zero = true;
   if (!refined && !discrete) {
     // The Hessenberg form carries rounding of order eps·‖A‖, which moves a pole λ by up to that
     // much: relative eps·‖A‖/|λ|. Where that is large (kRefineAlways; the DC motor's −2e-7 …
@@ -270,10 +271,12 @@ HinfNormResult hinf_norm_pass(const lti::StateSpace& sys, const HinfNormOptions&
     for (Eigen::Index i = 0; i < n; ++i) smallest = std::min(smallest, std::abs(poles(i)));
     if (kEps * a_norm > kRefineAlways * smallest) eval.set_refined(true);
     // Short of that, the peak found and ω = 0 (where slow poles weigh most) are checked the
-    // accurate way at the end (disagrees; two O(n²) evaluations), and the pass repeated
-    // accurately if they differ. Always: eps·‖A‖/min|λ| does not see a non-normal A (the closed
+    // accurate way at the end (disagrees; O(n²) evaluations), and the pass repeated accurately
+    // if they differ. The peak always: eps·‖A‖/min|λ| does not see a non-normal A (the closed
     // loop of chain60's controller 5e-5 above its optimum, eps·‖A‖/min|λ| = 0.02·tol, read σ̄
-    // 13.34 where it is 12.91).
+    // 13.34 where it is 12.91). The check at ω = 0 only where slow poles can matter
+    // (eps·‖A‖/min|λ| > tol/10; the Skogestad mixed-sensitivity loop: 2e4·tol).
+    check_zero = kEps * a_norm > 0.1 * options.tol * smallest;
   }
   r.stable = true;
   for (Eigen::Index i = 0; i < n; ++i) {
@@ -541,7 +544,7 @@ HinfNormResult hinf_norm_pass(const lti::StateSpace& sys, const HinfNormOptions&
     // The lower bound γ_lb is a σ̄ the fast evaluator computed: check it once the accurate way.
     const double check = eval.sigma_max_refined(w_peak);
     *disagrees = !(std::abs(check - gamma_lb) <= 0.5 * options.tol * gamma_lb);
-    if (!*disagrees && w_peak != 0.0) {
+    if (!*disagrees && w_peak != 0.0 && check_zero) {
       const double at_zero = eval.sigma_max_refined(0.0);
       *disagrees = !(at_zero <= gamma_lb * (1.0 + 0.5 * options.tol));
     }
