@@ -1,0 +1,80 @@
+// The γ-iteration's root-finding indicator and the public helpers it relies on: the coupling
+// indicator γ²/ρ(XY) − 1 is nearly linear in log γ next to a coupling-bound optimum (so that
+// secant steps converge fast from either side), norms::eigenvalues, and
+// the batch σ̄ readings against their single-frequency versions.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "../../../bench/hinf_bench_plants.h"
+#include "core/errors.h"
+#include "norms/eigenvalues.h"
+#include "norms/hinf_norm.h"
+#include "synthesis/hinf_gamma_test.h"
+#include "synthesis/hinf_normalization.h"
+#include "synthesis/hinf_synthesis.h"
+
+namespace maglev::synthesis::test {
+namespace {
+
+TEST(GammaSearch, CouplingIndicatorIsNearlyLinearNextToTheOptimum) {
+  // random4s of the benchmark (4 states, stable): its optimum is set by ρ(XY) = γ², the
+  // tests below it fail by coupling (kCoupling).
+  const GeneralizedPlant P = bench::random_plant(4, -0.5, 11).plant;
+  const HinfResult r = hinf_synthesis(P);
+  ASSERT_EQ(r.status, Status::kSolved) << r.message;
+  const NormalizedPlant N = normalize_plant(P);
+  const GammaTest below = test_gamma(N.plant, r.gamma_infeasible * 0.97);
+  ASSERT_EQ(below.failure, GammaFailure::kCoupling) << below.message;
+  const GammaTest above = test_gamma(N.plant, r.gamma * 1.1);
+  ASSERT_TRUE(above.feasible());
+  // Signs and definition: positive where ρ(XY) < γ², equal to 1/(ρ/γ²) − 1.
+  const double fl = indicator(below, GammaFailure::kCoupling);
+  const double fh = indicator(above, GammaFailure::kCoupling);
+  EXPECT_LT(fl, 0.0);
+  EXPECT_GT(fh, 0.0);
+  EXPECT_DOUBLE_EQ(fh, 1.0 / above.coupling - 1.0);
+  // One secant step in log γ across a bracket from 3 % below the optimum to 10 % above lands
+  // within 0.4 % of it (measured 0.21 %; with the indicator −log(ρ/γ²) used before, 1.0 %: that
+  // one is convex in log γ and kept regula falsi one-sided).
+  const double tl = std::log(below.gamma), th = std::log(above.gamma);
+  const double root = std::exp(tl + (th - tl) * (-fl) / (fh - fl));
+  EXPECT_NEAR(root, r.gamma, 4e-3 * r.gamma);
+}
+
+TEST(NormsHelpers, EigenvaluesOfAKnownMatrix) {
+  // Companion matrix of (s + 1)(s + 2)(s² + 2s + 5): eigenvalues −1, −2, −1 ± 2j.
+  // (s + 1)(s + 2) = s² + 3s + 2; times s² + 2s + 5: s⁴ + 5s³ + 13s² + 19s + 10.
+  Matrix A = Matrix::Zero(4, 4);
+  A.row(0) << -5.0, -13.0, -19.0, -10.0;
+  A(1, 0) = A(2, 1) = A(3, 2) = 1.0;
+  const auto ev = norms::eigenvalues(A);
+  ASSERT_TRUE(ev.has_value());
+  std::vector<Complex> want{{-1.0, 0.0}, {-2.0, 0.0}, {-1.0, 2.0}, {-1.0, -2.0}};
+  for (const Complex w : want) {
+    double best = 1e300;
+    for (Eigen::Index i = 0; i < ev->size(); ++i) best = std::min(best, std::abs((*ev)(i) - w));
+    EXPECT_LT(best, 1e-12) << w;  // a companion matrix of a well-separated quartic: ~10ε
+  }
+  EXPECT_THROW(norms::eigenvalues(Matrix::Zero(2, 3)), InvalidInput);
+}
+
+TEST(NormsHelpers, BatchReadingsMatchTheSingleFrequencyOnes) {
+  const GeneralizedPlant P = bench::mass_spring_chain(5).plant;  // 10 states, lightly damped
+  const lti::StateSpace& G = P.system();
+  const std::vector<double> w{0.0, 0.1, 0.5, 1.0, 1.3, 2.0, 10.0};
+  const std::vector<double> plain = norms::sigma_max_at(G, w);
+  const std::vector<double> refined = norms::sigma_max_refined_at(G, w);
+  ASSERT_EQ(plain.size(), w.size());
+  ASSERT_EQ(refined.size(), w.size());
+  for (std::size_t k = 0; k < w.size(); ++k) {
+    const double dense = norms::sigma_max_refined_at(G, w[k]);
+    // Well-conditioned (‖A‖ ≈ 4, poles ≥ 0.1 away from the axis points): agreement to ~1e-12.
+    EXPECT_NEAR(refined[k], dense, 1e-12 * dense) << w[k];
+    EXPECT_NEAR(plain[k], dense, 1e-10 * dense) << w[k];
+  }
+}
+
+}  // namespace
+}  // namespace maglev::synthesis::test
