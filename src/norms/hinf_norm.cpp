@@ -559,9 +559,9 @@ HinfNormResult hinf_norm(const lti::StateSpace& sys, const HinfNormOptions& opti
   HinfNormResult r = hinf_norm_pass(sys, options, false, &disagrees);
   if (!disagrees) return r;
   // The Hessenberg evaluation was off by more than the tolerance at the peak (poles that are
-  // small against ‖A‖): the whole iteration again with the accurate evaluation.
+  // small against ‖A‖, or a non-normal A): the whole iteration again with the accurate one.
   r = hinf_norm_pass(sys, options, true, nullptr);
-  if (has_solution(r.status)) r.message += " (gains re-evaluated by refined dense solves)";
+  if (has_solution(r.status)) r.message += " (gains re-evaluated with iterative refinement)";
   return r;
 }
 
