@@ -9,10 +9,11 @@
 namespace maglev::norms::detail {
 
 namespace {
-// sigma_max_refined: contraction factor the Hessenberg refinement must show, and the relative
-// correction size counted as converged whatever the first one was (a few ε).
-constexpr double kRefineContraction = 1e-4;
-constexpr double kRefinedLevel = 1e-15;
+// sigma_max_refined: the Hessenberg refinement is accepted when its second correction is at
+// rounding level (relative to X), or when it contracts and the error it leaves, estimated as the
+// next correction c₂·(c₂/c₁) of a linearly converging iteration, is below kRefinedAccuracy.
+constexpr double kRefinedLevel = 1e-14;
+constexpr double kRefinedAccuracy = 1e-12;
 
 // a / b by Smith's algorithm (Smith, CACM 5(8), 1962): scaled by the larger part of b, so no
 // overflow or underflow for any finite b ≠ 0, without libgcc's __divdc3 (which also sorts out
@@ -195,10 +196,12 @@ double FrequencyEvaluator::sigma_max_refined(double w) {
   // Refinement contracts by about cond·(the solver's relative backward error) a step. Through
   // the Hessenberg form that error is ε‖A‖ in norm, which a graded A (entries over many orders,
   // as the closed loop of a controller next to the H∞ optimum: ‖A‖ = 3.5e9) can make far worse
-  // than an LU's: unless the second correction is kRefineContraction times smaller than the
-  // first (or at rounding level), the value comes from the dense LU refinement instead.
-  if (!(correction[1] <= std::max(kRefineContraction * correction[0], kRefinedLevel)))
-    return detail::sigma_max_refined(A_, B_, C_, Dc_, z);
+  // than an LU's: unless the corrections show convergence (kRefinedLevel, kRefinedAccuracy),
+  // the value comes from the dense LU refinement instead.
+  const bool converged = correction[1] <= kRefinedLevel ||
+                         (correction[1] < correction[0] &&
+                          correction[1] * (correction[1] / correction[0]) <= kRefinedAccuracy);
+  if (!converged) return detail::sigma_max_refined(A_, B_, C_, Dc_, z);
   G_.real() = (Cl_ * Xr_).cast<double>();
   G_.imag() = (Cl_ * Xi_).cast<double>();
   G_ += Dc_;

@@ -48,8 +48,8 @@ class FrequencyEvaluator {
   /// rounding acts as a backward error of the solver, which refinement removes as it removes
   /// an LU's). Needed where that rounding (of the order of eps·‖A‖) moves poles that are small
   /// against ‖A‖ (a closed loop with poles from −2e-7 to −3e6 reads 1e-4 high at low frequency
-  /// in plain double). When the refinement does not contract (a graded A, for which the
-  /// reduction's backward error ε‖A‖ is too large), the dense LU refinement of
+  /// in plain double). When the refinement does not show convergence to ~1e-12 (a graded A,
+  /// for which the reduction's backward error ε‖A‖ is too large), the dense LU refinement of
   /// detail::sigma_max_refined is used instead (O(n³)).
   double sigma_max_refined(double w);
 
