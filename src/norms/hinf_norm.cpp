@@ -211,11 +211,14 @@ namespace {
 // the check at the end would only send the pass round again.
 constexpr double kRefineAlways = 1e-4;
 
-// One pass of the level-set iteration; `refined`: every σ̄ by the accurate dense evaluation.
+// One pass of the level-set iteration; `refined`: every σ̄ by the accurate evaluation.
 // `disagrees` (when not null) is set when the fast evaluation at the peak found differs from the
-// accurate one by more than tol/2: the caller then repeats the pass refined.
+// accurate one by more than tol/2: the caller then repeats the pass refined, with `seed` the
+// peak frequency of the first pass: the initial lower bound is then σ̄ there and at ω = 0
+// instead of at one frequency per pole (any σ̄ is a valid lower bound; the level-set iteration
+// converges from it as from the pole candidates, and n/2 accurate readings are saved).
 HinfNormResult hinf_norm_pass(const lti::StateSpace& sys, const HinfNormOptions& options,
-                              bool refined, bool* disagrees) {
+                              bool refined, bool* disagrees, const double* seed = nullptr) {
   constexpr std::string_view where = "hinf_norm";
   demand(options.tol > 0.0 && options.tol <= 0.1, where,
          "tol must lie in (0, 0.1], got " + std::to_string(options.tol));
@@ -301,7 +304,8 @@ HinfNormResult hinf_norm_pass(const lti::StateSpace& sys, const HinfNormOptions&
   // the resonance ω_n·√(1 − 2ζ²) of the standard second-order mode (ω_n for ζ ≥ 1/√2 and for real
   // poles); a discrete pole is taken through s = log(z)/Ts.
   std::vector<double> cand{0.0};
-  for (Eigen::Index i = 0; i < n; ++i) {
+  if (seed != nullptr && std::isfinite(*seed)) cand.push_back(discrete ? *seed * Ts : *seed);
+  for (Eigen::Index i = 0; i < n && seed == nullptr; ++i) {
     Complex s = poles(i);
     if (s.imag() < 0.0) continue;  // its conjugate gives the same frequency
     if (discrete) {
@@ -560,7 +564,8 @@ HinfNormResult hinf_norm(const lti::StateSpace& sys, const HinfNormOptions& opti
   if (!disagrees) return r;
   // The Hessenberg evaluation was off by more than the tolerance at the peak (poles that are
   // small against ‖A‖, or a non-normal A): the whole iteration again with the accurate one.
-  r = hinf_norm_pass(sys, options, true, nullptr);
+  const double seed = r.frequency;
+  r = hinf_norm_pass(sys, options, true, nullptr, &seed);
   if (has_solution(r.status)) r.message += " (gains re-evaluated with iterative refinement)";
   return r;
 }
