@@ -199,6 +199,7 @@ LevelCertificate certify_level(const lti::StateSpace& T, double level) {
     auto above = [&c, level](double s, double wt) {
       if (s < level) return false;
       c.why = "sigma_max = " + number(s) + " >= " + number(level) + " at " + number(wt) + " rad/s";
+      c.sigma_found = s;
       return true;
     };
     // Refined (norms::sigma_max_refined_at) where the proof rests on the value: closed loops
@@ -266,23 +267,27 @@ ClosedLoopCertificate certify_closed_loop(const GeneralizedPlant& P, const lti::
         const LevelCertificate l = certify_level(*Tc, level);
         c.below_level = l.below;
         c.level_message = l.why;
+        c.level_sigma_found = l.sigma_found;
       }
     } else {
       const LevelCertificate l = certify_level(c.closed_loop, level);
       c.below_level = l.below;
       c.level_message = l.why;
+      c.level_sigma_found = l.sigma_found;
     }
   }
-  if (norm_tol > 0.0) {
-    norms::HinfNormOptions o;
-    o.tol = norm_tol;
-    const norms::HinfNormResult h = norms::hinf_norm(c.closed_loop, o);
-    if (has_solution(h.status)) {
-      c.hinf_norm = h.norm;
-      c.hinf_norm_upper = h.norm * (1.0 + norm_tol);  // hinf_norm's guaranteed bracket
-    }
-  }
+  if (norm_tol > 0.0) add_closed_loop_norm(c, norm_tol);
   return c;
+}
+
+void add_closed_loop_norm(ClosedLoopCertificate& c, double norm_tol) {
+  norms::HinfNormOptions o;
+  o.tol = norm_tol;
+  const norms::HinfNormResult h = norms::hinf_norm(c.closed_loop, o);
+  if (has_solution(h.status)) {
+    c.hinf_norm = h.norm;
+    c.hinf_norm_upper = h.norm * (1.0 + norm_tol);  // hinf_norm's guaranteed bracket
+  }
 }
 
 }  // namespace maglev::synthesis

@@ -16,6 +16,8 @@ struct LevelCertificate {
   bool below = false;  ///< proved: sup_ω σ̄(T(jω)) < level
   std::string why;     ///< when not proved: where σ̄ reaches the level, or what failed
   int candidates = 0;  ///< candidate crossing frequencies examined
+  /// When a σ̄ at or above the level was found: that σ̄ (a lower bound of ‖T‖∞), else NaN.
+  double sigma_found = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// Proves sup_ω σ̄(T(jω)) < γ for a continuous T (Boyd, Balakrishnan & Kabamba, Math. Control
@@ -43,6 +45,8 @@ struct ClosedLoopCertificate {
   double level = std::numeric_limits<double>::quiet_NaN();
   bool below_level = false;
   std::string level_message;
+  /// LevelCertificate::sigma_found of the level test (NaN if none).
+  double level_sigma_found = std::numeric_limits<double>::quiet_NaN();
   /// ‖T‖∞ (peak gain) by norms::hinf_norm, lower end of its bracket (NaN unless requested).
   double hinf_norm = std::numeric_limits<double>::quiet_NaN();
   /// Upper end of the norm's bracket: ‖T‖∞ ≤ hinf_norm_upper = (1 + tol)·hinf_norm
@@ -52,6 +56,10 @@ struct ClosedLoopCertificate {
   /// True when the loop is well posed, stable and (if a level was given) ‖T‖∞ < level proved.
   bool certified() const { return well_posed && stable && (std::isnan(level) || below_level); }
 };
+
+/// Sets c.hinf_norm and c.hinf_norm_upper: ‖c.closed_loop‖∞ by norms::hinf_norm to relative
+/// accuracy norm_tol (left NaN if the norm computation fails).
+void add_closed_loop_norm(ClosedLoopCertificate& c, double norm_tol);
 
 /// Closed loop of P with u = K y and its poles; if `level` is not NaN, the level test
 /// ‖T‖∞ < level (only when the loop is stable); if `norm_tol` > 0, ‖T‖∞ by norms::hinf_norm to

@@ -286,8 +286,13 @@ HinfResult hinf_synthesis(const GeneralizedPlant& P, const HinfOptions& opt) {
       std::optional<lti::StateSpace>& Kf = candidates[form];
       // 6. Certificate on the original plant: stable, ‖F_l(P, K)‖∞ < γ by the level test, and
       // the norm (computed for the result) below γ as well: two computations of the peak that
-      // fail differently on an ill-conditioned closed loop.
-      ClosedLoopCertificate c = certify_closed_loop(P, *Kf, best.gamma, kReportedNormTol);
+      // fail differently on an ill-conditioned closed loop. The norm also when the level test
+      // failed by a σ̄ within tol of γ (the controller's own norm may then end the search as a
+      // bound); not when σ̄ was found farther above (random30u: five such failures, each norm on
+      // a stiff closed loop as dear as the level test).
+      ClosedLoopCertificate c = certify_closed_loop(P, *Kf, best.gamma);
+      if (c.stable && (c.below_level || !(c.level_sigma_found > best.gamma * (1.0 + opt.tol))))
+        add_closed_loop_norm(c, kReportedNormTol);
       std::string w;
       if (!c.well_posed)
         w = "closed loop not well-posed";
@@ -313,6 +318,10 @@ HinfResult hinf_synthesis(const GeneralizedPlant& P, const HinfOptions& opt) {
     // norm bound would not be smaller, up to rounding.)
     if (!why.empty() && cert && cert->well_posed && cert->stable &&
         !(alternative && alternative->gamma <= best.gamma)) {
+      // The norm not computed above: now, if this is the last controller the search will try.
+      if (std::isnan(cert->hinf_norm_upper) && !alternative &&
+          (certificate_failures + 1 > kMaxCertificateFailures || b.displaced.empty()))
+        add_closed_loop_norm(*cert, kReportedNormTol);
       const ClosedLoopCertificate& c = *cert;
       const double bound = c.hinf_norm_upper * (1.0 + kOwnNormMargin);
       if (std::isfinite(bound) && (!alternative || bound < alternative->gamma) &&
