@@ -2,7 +2,8 @@
 // states, bench/hinf_bench_plants.h), same γ tolerance: maglev relative 1e-4 (default), SB10AD
 // GTOL = 1e-4·γ (its tolerance is absolute). SB10AD starts its bisection at 10·γ_opt, a
 // feasible start handed to it for free (maglev finds its own bracket). After the runs the
-// program prints, per plant, both γ's and the time ratio maglev/SB10AD, and the geometric mean.
+// program prints, per plant, both γ's and the time ratio maglev/SB10AD, and the geometric mean;
+// then a paired table (alternating single calls, median of rounds), the figure to quote.
 #include <benchmark/benchmark.h>
 
 #include <malloc.h>
@@ -14,6 +15,7 @@
 #include <vector>
 
 #include "hinf_bench_plants.h"
+#include "paired_timing.h"
 #include "slicot_hinf.h"
 #include "mateq/blas_threads.h"
 #include "synthesis/hinf_synthesis.h"
@@ -111,6 +113,32 @@ int main(int argc, char** argv) {
   if (count > 0)
     std::printf("geometric mean of maglev/SB10AD over %d plants: wall %.3f, cpu %.3f\n", count,
                 std::exp(log_sum / count), std::exp(log_cpu / count));
+  // Paired (bench/paired_timing.h): single calls of maglev and SB10AD alternated, the median of
+  // kPairedRounds per-round ratios (the separate runs above drift by ±30 % under load).
+  constexpr int kPairedRounds = 7;
+  std::printf("\npaired (alternating calls, median of %d rounds)\n", kPairedRounds);
+  double log_paired = 0.0;
+  int paired = 0;
+  for (const auto& p : plants()) {
+    if (std::isnan(gamma_slicot[p.name]) || gamma_maglev.count(p.name) == 0) continue;
+    maglev::bench::SlicotWork w;
+    const double g = gamma_maglev[p.name];
+    auto mine = [&] {
+      benchmark::DoNotOptimize(maglev::synthesis::hinf_synthesis(p.plant).gamma);
+    };
+    auto theirs = [&] {
+      benchmark::DoNotOptimize(maglev::bench::sb10ad(p.plant, 10.0 * g, 1e-4 * g, w).gamma);
+    };
+    const maglev::bench::PairedRatio pr =
+        maglev::bench::paired_ratio(mine, theirs, kPairedRounds, 0.0);
+    std::printf("paired maglev/SB10AD %-12s %10.3f ms %10.3f ms %6.3f\n", p.name.c_str(),
+                1e-3 * pr.a_us, 1e-3 * pr.b_us, pr.ratio);
+    log_paired += std::log(pr.ratio);
+    ++paired;
+  }
+  if (paired > 0)
+    std::printf("paired geometric mean maglev/SB10AD over %d plants: %.3f\n", paired,
+                std::exp(log_paired / paired));
   benchmark::Shutdown();
   return 0;
 }

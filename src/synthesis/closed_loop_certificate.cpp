@@ -63,7 +63,8 @@ std::string number(double x) {
 
 }  // namespace
 
-LevelCertificate certify_level(const lti::StateSpace& T, double level) {
+LevelCertificate certify_level(const lti::StateSpace& T, double level,
+                               const ComplexVector* known_poles) {
   LevelCertificate c;
   const auto n = T.nx(), m = T.nu(), p = T.ny();
   if (!(level > 0.0) || !std::isfinite(level)) {
@@ -155,7 +156,9 @@ LevelCertificate certify_level(const lti::StateSpace& T, double level) {
 
     // The poles, for the samples below (when any are taken).
     ComplexVector poles;
-    if (unresolved || n <= kPoleSampleMaxStates) {
+    if (known_poles != nullptr) {
+      poles = *known_poles;  // of T.A(): the balancing similarity leaves them unchanged
+    } else if (unresolved || n <= kPoleSampleMaxStates) {
       std::optional<ComplexVector> computed = norms::eigenvalues(A);
       if (!computed) {
         c.why = "poles of the closed loop not computed";
@@ -247,10 +250,12 @@ ClosedLoopCertificate certify_closed_loop(const GeneralizedPlant& P, const lti::
   c.well_posed = true;
   const Matrix& A = c.closed_loop.A();
   c.max_pole_real = -std::numeric_limits<double>::infinity();
+  ComplexVector poles(0);
   if (A.rows() > 0) {
-    const std::optional<ComplexVector> pe = norms::eigenvalues(A);
+    std::optional<ComplexVector> pe = norms::eigenvalues(A);
     if (!pe) return c;  // stable stays false: poles not computed
-    const ComplexVector& p = *pe;
+    poles = std::move(*pe);
+    const ComplexVector& p = poles;
     for (Eigen::Index i = 0; i < p.size(); ++i) {
       const double re = P.is_discrete() ? std::log(std::abs(p(i))) / P.Ts() : p(i).real();
       c.max_pole_real = std::max(c.max_pole_real, re);
@@ -270,7 +275,7 @@ ClosedLoopCertificate certify_closed_loop(const GeneralizedPlant& P, const lti::
         c.level_sigma_found = l.sigma_found;
       }
     } else {
-      const LevelCertificate l = certify_level(c.closed_loop, level);
+      const LevelCertificate l = certify_level(c.closed_loop, level, &poles);
       c.below_level = l.below;
       c.level_message = l.why;
       c.level_sigma_found = l.sigma_found;
@@ -284,10 +289,16 @@ void add_closed_loop_norm(ClosedLoopCertificate& c, double norm_tol) {
   norms::HinfNormOptions o;
   o.tol = norm_tol;
   const norms::HinfNormResult h = norms::hinf_norm(c.closed_loop, o);
-  if (has_solution(h.status)) {
-    c.hinf_norm = h.norm;
-    c.hinf_norm_upper = h.norm * (1.0 + norm_tol);  // hinf_norm's guaranteed bracket
-  }
+  if (!has_solution(h.status)) return;
+  // The lower end: σ̄ at the peak frequency re-read the refined way (hinf_norm's own value may
+  // be a fast reading off by up to tol/2, which next to the optimum, where the closed loop is
+  // flat within 1e-9 of γ, would read the norm above γ). The upper end: hinf_norm's bracket,
+  // (1 + tol) times the level its last test was run at.
+  const double s = std::isfinite(h.norm) && !(h.frequency < 0.0)
+                       ? norms::sigma_max_refined_at(c.closed_loop, h.frequency)
+                       : h.norm;
+  c.hinf_norm = std::isfinite(s) ? s : h.norm;
+  c.hinf_norm_upper = std::max(h.norm, c.hinf_norm) * (1.0 + norm_tol);
 }
 
 }  // namespace maglev::synthesis

@@ -33,7 +33,9 @@ struct LevelCertificate {
 /// (fast and slow poles together), σ̄ is also sampled on a log grid there (a check, not a proof).
 /// One eigenvalue problem of order n instead of the iteration of a norm computation. Stability of T
 /// is NOT checked here (the caller does: the test bounds the L∞ norm).
-LevelCertificate certify_level(const lti::StateSpace& T, double level);
+/// `poles`, when given, are T's poles (eigenvalues of T.A()), computed by the caller already.
+LevelCertificate certify_level(const lti::StateSpace& T, double level,
+                               const ComplexVector* poles = nullptr);
 
 struct ClosedLoopCertificate {
   bool well_posed = false;  ///< I − D22 Dk invertible
@@ -47,7 +49,8 @@ struct ClosedLoopCertificate {
   std::string level_message;
   /// LevelCertificate::sigma_found of the level test (NaN if none).
   double level_sigma_found = std::numeric_limits<double>::quiet_NaN();
-  /// ‖T‖∞ (peak gain) by norms::hinf_norm, lower end of its bracket (NaN unless requested).
+  /// ‖T‖∞ (peak gain) by norms::hinf_norm, lower end of its bracket: σ̄ at hinf_norm's peak
+  /// frequency read the refined way (NaN unless requested).
   double hinf_norm = std::numeric_limits<double>::quiet_NaN();
   /// Upper end of the norm's bracket: ‖T‖∞ ≤ hinf_norm_upper = (1 + tol)·hinf_norm
   /// (norms/hinf_norm.h: γ̂ ≤ ‖T‖∞ ≤ (1 + tol)γ̂).

@@ -28,8 +28,9 @@ constexpr double kZeroClosedLoopRelative = 1e3 * kEps;
 // How many times a γ that passed (a)–(d) may fail the closed-loop certificate before the search
 // gives up with a numerical failure.
 constexpr int kMaxCertificateFailures = 8;
-// Accuracy of the closed-loop norm reported (norms::hinf_norm's relative tolerance).
-constexpr double kReportedNormTol = 1e-9;
+// Accuracy of the closed-loop norm reported (norms::hinf_norm's relative tolerance; its value
+// re-read the refined way at the peak, add_closed_loop_norm).
+constexpr double kReportedNormTol = 1e-6;
 // A controller's own norm as a bound: proved by the level test this far above the computed
 // upper end (σ̄ evaluations differ by rounding amplified by the closed loop's conditioning: the
 // refined readings of chain60's closed loops next to the optimum agree to ~1e-7).
