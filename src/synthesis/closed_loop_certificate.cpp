@@ -37,20 +37,23 @@ constexpr double kFullAxisAbs = 1e3;
 constexpr Eigen::Index kPoleSampleMaxStates = 60;
 constexpr double kDenseGridStep = 1.2589254117941673;  // 10^(1/10)
 constexpr double kDenseGridDecades = 8.0;
-// The sampled band (see certify_level): at most 10 decades, 3 points per decade (a check, priced
-// at one dense solve per point).
+// The sampled band (see certify_level): at most 10 decades, 3 points per decade (a check, read
+// the refined way, O(n²) a point unless the refinement falls back to a dense LU).
 constexpr double kMinGridRatio = 1e-10;
 constexpr double kGridStep = 2.1544346900318838;  // 10^(1/3)
 // The checks at the poles' frequencies and on the dense grid read σ̄ from one Hessenberg form
 // (O(n²) a point); one that comes within this fraction of the level is re-read the refined way
-// (norms::sigma_max_refined_at, also O(n²)) before it counts. The Hessenberg reading was seen 2e-5 high next to a lightly
-// damped pole of the closed loop (chain16 of bench/hinf_bench_plants.h at γ 1e-5 above its
-// optimum): the screen's margin is fifty times that.
+// (norms::sigma_max_refined_at, also O(n²)) before it counts. The Hessenberg reading was seen
+// 2e-5 high next to a lightly damped pole of the closed loop (chain16 of
+// bench/hinf_bench_plants.h at γ 1e-5 above its optimum): the screen's margin is fifty times
+// that.
 constexpr double kScreenMargin = 1e-3;
 // ... narrowed to kScreenSafety times the plain reading's error seen at the highest sample (plus
 // kScreenFloor): a well-conditioned closed loop, whose readings agree to ~1e-13, re-reads only
 // samples within ~1e-9 of the level instead of every sample of a flat σ̄ next to the optimum.
-constexpr double kScreenSafety = 100.0;
+// (The error measured at one frequency stands for the others': the factor 10 covers its spread
+// over a closed loop's band; samples are checks, the proof points are all read refined.)
+constexpr double kScreenSafety = 10.0;
 constexpr double kScreenFloor = 1e-9;
 constexpr double kTiny = 1e-300;
 
