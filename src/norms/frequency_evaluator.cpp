@@ -126,18 +126,7 @@ double FrequencyEvaluator::sigma_max_refined(double w) {
   const auto n = H_.rows();
   if ((!discrete_ && std::isinf(w)) || n == 0) return detail::sigma_max(Dc_);
   const Complex z = discrete_ ? std::polar(1.0, w) : Complex(0.0, w);
-  // LU of zI − H by the elimination of sigma_max(), swaps and multipliers kept.
-  M_ = (-H_).cast<Complex>();
-  M_.diagonal().array() += z;
-  for (Eigen::Index k = 0; k + 1 < n; ++k) {
-    const auto sk = static_cast<std::size_t>(k);
-    swapped_[sk] = std::norm(M_(k + 1, k)) > std::norm(M_(k, k));
-    if (swapped_[sk]) M_.row(k).tail(n - k).swap(M_.row(k + 1).tail(n - k));
-    mult_(k) = M_(k + 1, k) == Complex(0.0) ? Complex(0.0) : divide(M_(k + 1, k), M_(k, k));
-    if (mult_(k) != Complex(0.0)) M_.row(k + 1).tail(n - k - 1) -= mult_(k) * M_.row(k).tail(n - k - 1);
-  }
-  for (Eigen::Index k = 0; k < n; ++k)
-    if (M_(k, k) == Complex(0.0)) return std::numeric_limits<double>::infinity();
+  if (!factor(z)) return std::numeric_limits<double>::infinity();
   // Y ← (zI − A)⁻¹ Y for Y in the original coordinates: Q (zI − H)⁻¹ Qᵀ Y.
   auto solve = [&](ComplexMatrix& Y) {
     RowMajor& T = Y_;
@@ -150,14 +139,7 @@ double FrequencyEvaluator::sigma_max_refined(double w) {
       T.col(j).real() = qr_;
       T.col(j).imag() = qi_;
     }
-    for (Eigen::Index k = 0; k + 1 < n; ++k) {
-      if (swapped_[static_cast<std::size_t>(k)]) T.row(k).swap(T.row(k + 1));
-      if (mult_(k) != Complex(0.0)) T.row(k + 1) -= mult_(k) * T.row(k);
-    }
-    for (Eigen::Index k = n - 1; k >= 0; --k) {
-      if (k + 1 < n) T.row(k) -= M_.row(k).tail(n - k - 1) * T.bottomRows(n - k - 1);
-      T.row(k) *= divide(Complex(1.0), M_(k, k));
-    }
+    solve_factored(T);
     for (Eigen::Index j = 0; j < Y.cols(); ++j) {
       qr_.noalias() = Q_ * T.col(j).real();
       qi_.noalias() = Q_ * T.col(j).imag();
@@ -209,33 +191,43 @@ double FrequencyEvaluator::sigma_max_refined(double w) {
   return detail::sigma_max(G_);
 }
 
+bool FrequencyEvaluator::factor(Complex z) {
+  const auto n = H_.rows();
+  M_ = (-H_).cast<Complex>();
+  M_.diagonal().array() += z;
+  for (Eigen::Index k = 0; k + 1 < n; ++k) {
+    const auto sk = static_cast<std::size_t>(k);
+    swapped_[sk] = std::norm(M_(k + 1, k)) > std::norm(M_(k, k));
+    if (swapped_[sk]) M_.row(k).tail(n - k).swap(M_.row(k + 1).tail(n - k));
+    mult_(k) = M_(k + 1, k) == Complex(0.0) ? Complex(0.0) : divide(M_(k + 1, k), M_(k, k));
+    if (mult_(k) != Complex(0.0))
+      M_.row(k + 1).tail(n - k - 1) -= mult_(k) * M_.row(k).tail(n - k - 1);
+  }
+  for (Eigen::Index k = 0; k < n; ++k)
+    if (M_(k, k) == Complex(0.0)) return false;
+  return true;
+}
+
+void FrequencyEvaluator::solve_factored(RowMajor& T) const {
+  const auto n = H_.rows();
+  for (Eigen::Index k = 0; k + 1 < n; ++k) {
+    if (swapped_[static_cast<std::size_t>(k)]) T.row(k).swap(T.row(k + 1));
+    if (mult_(k) != Complex(0.0)) T.row(k + 1) -= mult_(k) * T.row(k);
+  }
+  for (Eigen::Index k = n - 1; k >= 0; --k) {
+    if (k + 1 < n) T.row(k) -= M_.row(k).tail(n - k - 1) * T.bottomRows(n - k - 1);
+    T.row(k) *= divide(Complex(1.0), M_(k, k));
+  }
+}
+
 double FrequencyEvaluator::sigma_max(double w) {
   if (refined_) return sigma_max_refined(w);
   const auto n = H_.rows();
   if ((!discrete_ && std::isinf(w)) || n == 0) return detail::sigma_max(Dc_);
   const Complex z = discrete_ ? std::polar(1.0, w) : Complex(0.0, w);
-  M_ = (-H_).cast<Complex>();
-  M_.diagonal().array() += z;
+  if (!factor(z)) return std::numeric_limits<double>::infinity();
   X_ = Bqc_;
-  // Elimination on the upper Hessenberg zI − H: only row k+1 has an entry below the diagonal
-  // in column k, so partial pivoting compares two rows.
-  for (Eigen::Index k = 0; k + 1 < n; ++k) {
-    if (std::norm(M_(k + 1, k)) > std::norm(M_(k, k))) {
-      M_.row(k).tail(n - k).swap(M_.row(k + 1).tail(n - k));
-      X_.row(k).swap(X_.row(k + 1));
-    }
-    if (M_(k + 1, k) == Complex(0.0)) continue;
-    const Complex l = divide(M_(k + 1, k), M_(k, k));
-    M_.row(k + 1).tail(n - k - 1) -= l * M_.row(k).tail(n - k - 1);
-    X_.row(k + 1) -= l * X_.row(k);
-  }
-  for (Eigen::Index k = n - 1; k >= 0; --k) {
-    const Complex piv = M_(k, k);
-    if (piv == Complex(0.0)) return std::numeric_limits<double>::infinity();
-    if (k + 1 < n) X_.row(k) -= M_.row(k).tail(n - k - 1) * X_.bottomRows(n - k - 1);
-    const Complex inv = divide(Complex(1.0), piv);
-    X_.row(k) *= inv;
-  }
+  solve_factored(X_);
   G_.noalias() = Cqc_ * X_;
   G_ += Dc_;
   return detail::sigma_max(G_);

@@ -59,7 +59,8 @@ class FrequencyEvaluator {
   bool discrete_ = false;
   Eigen::HessenbergDecomposition<Matrix> hd_;
   Matrix H_, Bq_, Cq_, Q_;
-  // For sigma_max_refined: A in long double, the elimination's row swaps and multipliers.
+  // The elimination's row swaps and multipliers (factor()); for sigma_max_refined: A, B, C in
+  // long double and its buffers.
   using LongMatrix = Eigen::Matrix<long double, Eigen::Dynamic, Eigen::Dynamic>;
   LongMatrix Al_, Bl_, Cl_, Xr_, Xi_, Rr_, Ri_;
   ComplexMatrix Xd_, Rd_;
@@ -70,6 +71,12 @@ class FrequencyEvaluator {
   // Row-major: the elimination and the back substitution run along rows.
   using RowMajor = Eigen::Matrix<Complex, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
   RowMajor Bqc_, M_, X_, Y_;
+  /// LU of zI − H into M_ (U), swapped_ and mult_, by Gaussian elimination with partial pivoting
+  /// between adjacent rows (only row k+1 has an entry below the diagonal in column k). False
+  /// when a pivot is exactly zero (z a pole).
+  bool factor(Complex z);
+  /// T ← (zI − H)⁻¹ T with the factors of the last factor().
+  void solve_factored(RowMajor& T) const;
 };
 
 }  // namespace maglev::norms::detail
