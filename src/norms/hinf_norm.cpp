@@ -177,31 +177,46 @@ double sigma_max_at(const lti::StateSpace& sys, double omega) {
   return detail::sigma_max(G);
 }
 
-std::vector<double> sigma_max_at(const lti::StateSpace& sys, const std::vector<double>& omegas) {
-  for (const double w : omegas) demand(!std::isnan(w), "sigma_max_at", "a frequency is NaN");
-  if (sys.nu() == 0 || sys.ny() == 0) return std::vector<double>(omegas.size(), 0.0);
-  if (sys.nx() == 0)
-    return std::vector<double>(omegas.size(), detail::sigma_max(sys.D().cast<Complex>()));
-  detail::FrequencyEvaluator fe(sys.A(), sys.B(), sys.C(), sys.D(), sys.is_discrete());
+SigmaMaxReader::SigmaMaxReader(const lti::StateSpace& sys) : Ts_(sys.Ts()) {
+  if (sys.nu() == 0 || sys.ny() == 0) return;
+  static_gain_ = detail::sigma_max(sys.D().cast<Complex>());
+  if (sys.nx() > 0)
+    eval_ = std::make_unique<detail::FrequencyEvaluator>(sys.A(), sys.B(), sys.C(), sys.D(),
+                                                         sys.is_discrete());
+}
+
+SigmaMaxReader::~SigmaMaxReader() = default;
+
+double SigmaMaxReader::plain(double omega) { return read(omega, false); }
+double SigmaMaxReader::refined(double omega) { return read(omega, true); }
+
+double SigmaMaxReader::read(double omega, bool refined) {
+  demand(!std::isnan(omega), "SigmaMaxReader", "the frequency is NaN");
+  if (!eval_) return static_gain_;
+  const double w = Ts_ > 0.0 ? omega * Ts_ : omega;
+  return refined ? eval_->sigma_max_refined(w) : eval_->sigma_max(w);
+}
+
+namespace {
+
+std::vector<double> read_all(const lti::StateSpace& sys, const std::vector<double>& omegas,
+                             bool refined) {
+  SigmaMaxReader reader(sys);
   std::vector<double> s;
   s.reserve(omegas.size());
-  for (const double w : omegas) s.push_back(fe.sigma_max(sys.is_discrete() ? w * sys.Ts() : w));
+  for (const double w : omegas) s.push_back(refined ? reader.refined(w) : reader.plain(w));
   return s;
+}
+
+}  // namespace
+
+std::vector<double> sigma_max_at(const lti::StateSpace& sys, const std::vector<double>& omegas) {
+  return read_all(sys, omegas, false);
 }
 
 std::vector<double> sigma_max_refined_at(const lti::StateSpace& sys,
                                          const std::vector<double>& omegas) {
-  for (const double w : omegas)
-    demand(!std::isnan(w), "sigma_max_refined_at", "a frequency is NaN");
-  if (sys.nu() == 0 || sys.ny() == 0) return std::vector<double>(omegas.size(), 0.0);
-  if (sys.nx() == 0)
-    return std::vector<double>(omegas.size(), detail::sigma_max(sys.D().cast<Complex>()));
-  detail::FrequencyEvaluator fe(sys.A(), sys.B(), sys.C(), sys.D(), sys.is_discrete());
-  std::vector<double> s;
-  s.reserve(omegas.size());
-  for (const double w : omegas)
-    s.push_back(fe.sigma_max_refined(sys.is_discrete() ? w * sys.Ts() : w));
-  return s;
+  return read_all(sys, omegas, true);
 }
 
 namespace {

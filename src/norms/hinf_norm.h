@@ -1,8 +1,8 @@
 #pragma once
 /// @file The H∞ norm (peak gain over frequency) of a continuous or discrete LTI system by the
 /// level-set method of Boyd–Balakrishnan and Bruinsma–Steinbuch.
+#include <memory>
 #include <string>
-
 #include <vector>
 
 #include "core/status.h"
@@ -10,6 +10,10 @@
 #include "lti/state_space.h"
 
 namespace maglev::norms {
+
+namespace detail {
+class FrequencyEvaluator;
+}
 
 /// Options of hinf_norm().
 struct HinfNormOptions {
@@ -73,6 +77,28 @@ HinfNormResult hinf_norm(const lti::StateSpace& sys, const HinfNormOptions& opti
 /// A convenience for callers who need a single value; hinf_norm() uses a Hessenberg form.
 double sigma_max_at(const lti::StateSpace& sys, double omega);
 
+/// σ̄ of one system at many frequencies (rad/s, as sigma_max_at) from one Hessenberg form of A,
+/// computed at construction (O(n³)): plain() in O(n²·m) a frequency, refined() as
+/// sigma_max_refined_at but through the same form (the solve and the refinement's corrections
+/// through its factors, the long-double residuals against A itself, so the reduction's rounding
+/// is refined away like an LU's; the dense refinement where that does not converge). +inf at a
+/// pole. InvalidInput for a NaN frequency.
+class SigmaMaxReader {
+ public:
+  explicit SigmaMaxReader(const lti::StateSpace& sys);
+  ~SigmaMaxReader();
+  SigmaMaxReader(const SigmaMaxReader&) = delete;
+  SigmaMaxReader& operator=(const SigmaMaxReader&) = delete;
+  double plain(double omega);
+  double refined(double omega);
+
+ private:
+  double read(double omega, bool refined);
+  std::unique_ptr<detail::FrequencyEvaluator> eval_;  // null: no states, inputs or outputs
+  double static_gain_ = 0.0;                          // σ̄(D), or 0 without inputs/outputs
+  double Ts_ = 0.0;
+};
+
 /// σ̄ at each of `omegas` (rad/s, as sigma_max_at) from one Hessenberg form of A: O(n³) once,
 /// then O(n²·m) a frequency instead of a dense O(n³) solve each. The values agree with
 /// sigma_max_at's to the rounding of the reduction (of the order of ε·‖A‖ against the distance to
@@ -85,10 +111,8 @@ std::vector<double> sigma_max_at(const lti::StateSpace& sys, const std::vector<d
 /// 1e-4 off in double at low frequency). +inf at a pole.
 double sigma_max_refined_at(const lti::StateSpace& sys, double omega);
 
-/// sigma_max_refined_at at each of `omegas`, from one Hessenberg form of A: the solve, and
-/// the refinement's corrections, through its factors (O(n²·m) a frequency after the O(n³)
-/// reduction; the long-double residuals are taken against A itself, so the reduction's rounding
-/// is refined away like an LU's).
+/// sigma_max_refined_at at each of `omegas`, from one Hessenberg form of A (SigmaMaxReader:
+/// O(n²·m) a frequency after the O(n³) reduction).
 std::vector<double> sigma_max_refined_at(const lti::StateSpace& sys,
                                          const std::vector<double>& omegas);
 

@@ -112,7 +112,6 @@ LevelCertificate certify_level(const lti::StateSpace& T, double level,
     }
     const double abs_tol = kAxisAbs * kEps * eig.w_norm();
     std::vector<double> w{0.0};
-
     bool unresolved = false;
     for (Eigen::Index i = 0; i < n; ++i) {
       const Complex nu = eig.nu(i);
@@ -208,33 +207,33 @@ LevelCertificate certify_level(const lti::StateSpace& T, double level,
       c.sigma_found = s;
       return true;
     };
-    // Refined (norms::sigma_max_refined_at) where the proof rests on the value: closed loops
-    // next to an optimum can have poles from −2e-7 to −3e6 (the DC motor), where σ̄ in double
-    // alone is wrong in the 5th digit at low frequencies.
-    const std::vector<double> proved = norms::sigma_max_refined_at(T, test);
-    for (std::size_t k = 0; k < test.size(); ++k)
-      if (above(proved[k], test[k])) return c;
+    // One Hessenberg form of the balanced closed loop for every reading below. Refined
+    // (SigmaMaxReader::refined) where the proof rests on the value: closed loops next to an
+    // optimum can have poles from −2e-7 to −3e6 (the DC motor), where σ̄ in double alone is
+    // wrong in the 5th digit at low frequencies.
+    norms::SigmaMaxReader reader(lti::StateSpace(A, B, C, D, T.Ts()));
+    for (const double wt : test)
+      if (above(reader.refined(wt), wt)) return c;
     if (!samples.empty()) {
-      const lti::StateSpace Tb(A, B, C, D, T.Ts());
-      const std::vector<double> s = norms::sigma_max_at(Tb, samples);
+      std::vector<double> s;
+      s.reserve(samples.size());
+      for (const double wt : samples) s.push_back(reader.plain(wt));
       // The highest reading refined first; the screen's margin is kScreenSafety times the
       // discrepancy found there (the reading's error on this closed loop), at least
       // kScreenFloor, at most kScreenMargin.
       std::size_t top = 0;
       for (std::size_t k = 1; k < samples.size(); ++k)
         if (!(s[k] <= s[top])) top = k;
-      const double top_refined = norms::sigma_max_refined_at(Tb, std::vector<double>{samples[top]})[0];
+      const double top_refined = reader.refined(samples[top]);
       if (above(top_refined, samples[top])) return c;
       const double margin = std::clamp(
           kScreenSafety * std::abs(s[top] - top_refined) / std::max(top_refined, kTiny) +
               kScreenFloor,
           kScreenFloor, kScreenMargin);
-      std::vector<double> close;
       for (std::size_t k = 0; k < samples.size(); ++k)
-        if (k != top && !(s[k] < level * (1.0 - margin))) close.push_back(samples[k]);
-      const std::vector<double> sc = norms::sigma_max_refined_at(Tb, close);
-      for (std::size_t k = 0; k < close.size(); ++k)
-        if (above(sc[k], close[k])) return c;
+        if (k != top && !(s[k] < level * (1.0 - margin)) &&
+            above(reader.refined(samples[k]), samples[k]))
+          return c;
     }
   }
   c.below = true;
@@ -255,12 +254,12 @@ ClosedLoopCertificate certify_closed_loop(const GeneralizedPlant& P, const lti::
   c.max_pole_real = -std::numeric_limits<double>::infinity();
   ComplexVector poles(0);
   if (A.rows() > 0) {
-    std::optional<ComplexVector> pe = norms::eigenvalues(A);
-    if (!pe) return c;  // stable stays false: poles not computed
-    poles = std::move(*pe);
-    const ComplexVector& p = poles;
-    for (Eigen::Index i = 0; i < p.size(); ++i) {
-      const double re = P.is_discrete() ? std::log(std::abs(p(i))) / P.Ts() : p(i).real();
+    std::optional<ComplexVector> computed = norms::eigenvalues(A);
+    if (!computed) return c;  // stable stays false: poles not computed
+    poles = std::move(*computed);
+    for (Eigen::Index i = 0; i < poles.size(); ++i) {
+      const double re =
+          P.is_discrete() ? std::log(std::abs(poles(i))) / P.Ts() : poles(i).real();
       c.max_pole_real = std::max(c.max_pole_real, re);
     }
   }
@@ -297,9 +296,8 @@ void add_closed_loop_norm(ClosedLoopCertificate& c, double norm_tol) {
   // be a fast reading off by up to tol/2, which next to the optimum, where the closed loop is
   // flat within 1e-9 of γ, would read the norm above γ). The upper end: hinf_norm's bracket,
   // (1 + tol) times the level its last test was run at.
-  const double s = std::isfinite(h.norm) && !(h.frequency < 0.0)
-                       ? norms::sigma_max_refined_at(c.closed_loop, h.frequency)
-                       : h.norm;
+  const double s =
+      std::isfinite(h.norm) ? norms::sigma_max_refined_at(c.closed_loop, h.frequency) : h.norm;
   c.hinf_norm = std::isfinite(s) ? s : h.norm;
   c.hinf_norm_upper = std::max(h.norm, c.hinf_norm) * (1.0 + norm_tol);
 }
