@@ -37,8 +37,8 @@ constexpr double kAxisAbsFactor = 1e3;
 // Before the iteration stops, σ̄ is also read next to every eigenvalue μ = a + jω of H(γ) near
 // the axis whose distance from it is not negligible (|a| between kAxisRelTol·|μ|, or the
 // absolute tolerance, and kNearAxisRel·|μ|; on ν = μ² and for discrete log z likewise; see
-// also kNearAxisSplit): at ω and
-// ω ± |a|, ω ± 2|a|, where the crossing that μ stands for lies if rounding moved it off the axis.
+// also kNearAxisSplit): at ω, ω ± |a| and ω ± 2|a|, where the crossing that μ stands for lies
+// if rounding moved it off the axis.
 // On an ill-conditioned level set (a 40-state closed loop at γ ≈ 3.4e5, random20u of the
 // synthesis benchmark: ‖H²‖ ≈ 8e14) the two crossings of a peak at 1.053 rad/s, 2.7e-5 above
 // γ, came out as μ ≈ ±0.055 + 1.116j, accepted as one crossing whose midpoints miss the peak;
@@ -405,6 +405,12 @@ HinfNormResult hinf_norm_pass(const lti::StateSpace& sys, const HinfNormOptions&
   std::vector<double>& near = ws.near;
   near.clear();
   near.reserve(static_cast<std::size_t>(2 * n));
+  // μ = a + jω off the axis by rounding: the crossing it stands for lies within a few |a| of ω
+  // (kNearAxisRel); frequencies kept in [0, top].
+  auto add_near = [&near](double w, double a, double top) {
+    for (const double k : {-2.0, -1.0, 0.0, 1.0, 2.0})
+      if (w + k * a >= 0.0 && w + k * a <= top) near.push_back(w + k * a);
+  };
 
   // The crossing interval [lo, hi] whose midpoint last raised γ_lb: σ̄ exceeded the level there,
   // so it holds a local maximum, polished at the end.
@@ -433,12 +439,8 @@ HinfNormResult hinf_norm_pass(const lti::StateSpace& sys, const HinfNormOptions&
           if (nu.real() < 0.0 && std::abs(nu.imag()) <= 2.0 * kNearAxisRel * std::abs(nu) &&
               std::abs(nu.imag()) <= kNearAxisSplit * std::sqrt(abs_tol * std::abs(nu)) &&
               (!on_axis || std::abs(nu.imag()) > 2.0 * kAxisRelTol * std::abs(nu))) {
-            // μ = a + jω off the axis by rounding: the crossing it stands for lies within a
-            // few |a| of ω (kNearAxisRel).
             const Complex mu = std::sqrt(nu);
-            const double w = std::abs(mu.imag()), a = std::abs(mu.real());
-            for (const double k : {-2.0, -1.0, 0.0, 1.0, 2.0})
-              if (w + k * a >= 0.0) near.push_back(w + k * a);
+            add_near(std::abs(mu.imag()), std::abs(mu.real()), kInf);
           }
         }
       }
@@ -463,9 +465,7 @@ HinfNormResult hinf_norm_pass(const lti::StateSpace& sys, const HinfNormOptions&
           if (std::abs(s.real()) <= kNearAxisRel * std::abs(s) &&
               std::abs(s.real()) <= kNearAxisSplit * std::sqrt(abs_tol * std::abs(s)) &&
               (!on_axis || std::abs(s.real()) > kAxisRelTol * std::abs(s))) {
-            const double a = std::abs(s.real());
-            for (const double k : {-2.0, -1.0, 0.0, 1.0, 2.0})
-              if (s.imag() + k * a >= 0.0 && s.imag() + k * a <= kPi) near.push_back(s.imag() + k * a);
+            add_near(s.imag(), std::abs(s.real()), kPi);
           }
         }
       }

@@ -96,11 +96,10 @@ class GammaSearch {
 
   // Next γ inside (lo, hi): a secant step in t = log γ on the indicator of lo's failing
   // condition (hinf_gamma_test.h `indicator`; nearly linear in t near the optimum, so the step
-  // converges superlinearly from either side), the
-  // geometric midpoint when that root falls outside the bracket or `bisect` is set (Brent's
-  // safeguard: after three steps that together did not halve the bracket). Kept at least
-  // `margin` inside either end: once the estimate is accurate the next test lands just across the root and the
-  // bracket closes.
+  // converges superlinearly from either side), the geometric midpoint when that root falls
+  // outside the bracket or `bisect` is set (Brent's safeguard: after three steps that together
+  // did not halve the bracket). Kept at least `margin` inside either end: once the estimate is
+  // accurate the next test lands just across the root and the bracket closes.
   double next(const Bracket& b, bool bisect) const {
     const double tl = std::log(b.lo), th = std::log(b.hi->gamma);
     const double width = th - tl;
@@ -317,11 +316,14 @@ HinfResult hinf_synthesis(const GeneralizedPlant& P, const HinfOptions& opt) {
     // norm computed, then proved by the level test just above it.
     // (Skipped when an earlier controller already certified a bound at or below this γ: its own
     // norm bound would not be smaller, up to rounding.)
+    // Whether a failure of this controller ends the search (certificate failures exhausted, or
+    // no feasible γ above it left to resume from).
+    const bool last_try =
+        certificate_failures + 1 > kMaxCertificateFailures || b.displaced.empty();
     if (!why.empty() && cert && cert->well_posed && cert->stable &&
         !(alternative && alternative->gamma <= best.gamma)) {
       // The norm not computed above: now, if this is the last controller the search will try.
-      if (std::isnan(cert->hinf_norm_upper) && !alternative &&
-          (certificate_failures + 1 > kMaxCertificateFailures || b.displaced.empty()))
+      if (std::isnan(cert->hinf_norm_upper) && !alternative && last_try)
         add_closed_loop_norm(*cert, kReportedNormTol);
       const ClosedLoopCertificate& c = *cert;
       const double bound = c.hinf_norm_upper * (1.0 + kOwnNormMargin);
@@ -384,23 +386,18 @@ HinfResult hinf_synthesis(const GeneralizedPlant& P, const HinfOptions& opt) {
       return finish(std::move(r));
     }
     if (opt.on_certificate_failure) opt.on_certificate_failure(best.gamma, why);
-    // A certified bound within the tolerance of the largest infeasible γ answers the problem:
-    // no γ below that one is feasible (typically a controller at γ within 1e-5 of the optimum
-    // whose closed-loop norm reads above γ in the 9th digit).
-    // Likewise a bound within the tolerance of the γ whose controller just failed: the search
-    // goes on only above that γ, where no controller can beat the bound by more than tol (the
-    // strongly unstable random30u of the benchmark: controllers fail the certificate over 3e-4
-    // above the Riccati boundary, one failed controller's own norm is the answer).
-    if (alternative && ((b.infeasible > 0.0 && alternative->gamma <= b.infeasible * (1.0 + opt.tol)) ||
-                        alternative->gamma <= best.gamma * (1.0 + opt.tol))) {
+    ++certificate_failures;
+    // A certified bound ends the search when it lies within the tolerance of the γ whose
+    // controller just failed: the search would go on only above that γ, where no controller can
+    // beat the bound by more than tol (typically a controller within 1e-5 of the optimum whose
+    // closed-loop norm reads above γ in the 9th digit; random30u of the benchmark, whose
+    // controllers fail the certificate over 3e-4 above the Riccati boundary). Or when this was
+    // the last try.
+    if (alternative && (last_try || alternative->gamma <= best.gamma * (1.0 + opt.tol))) {
       alternative->iterations = search.iterations();
       return finish(*alternative);
     }
-    if ((++certificate_failures > kMaxCertificateFailures || b.displaced.empty()) && alternative) {
-      alternative->iterations = search.iterations();
-      return finish(*alternative);
-    }
-    if (certificate_failures > kMaxCertificateFailures || b.displaced.empty())
+    if (last_try)
       return fail(Status::kNumericalFailure,
                   "no certified controller: at gamma = " + number(best.gamma) + ", " + why,
                   search.iterations());
