@@ -28,9 +28,12 @@ struct LevelCertificate {
 /// 0 < ω₁ < … < ω_k collected (eigenvalues of H(γ) near the axis, by Van Loan's squared-
 /// Hamiltonian method with a deliberately loose axis tolerance: a spurious candidate only adds a
 /// test point, a missed one could hide an interval), σ̄ < γ at ω = 0, at every midpoint and
-/// σ̄(D) < γ (the interval up to ∞) prove σ̄ < γ everywhere. σ̄ is evaluated by a dense complex
-/// LU solve refined with long-double residuals. Where ν's error hides low-frequency crossings
-/// (fast and slow poles together), σ̄ is also sampled on a log grid there (a check, not a proof).
+/// σ̄(D) < γ (the interval up to ∞) prove σ̄ < γ everywhere. σ̄ there is read the refined way
+/// (norms::SigmaMaxReader: long-double iterative refinement, through one Hessenberg form of the
+/// balanced closed loop). Where ν's error hides low-frequency crossings (fast and slow poles
+/// together), the full eigenproblem of H supplies them and σ̄ is also sampled on a log grid
+/// there; closed loops up to 60 states get σ̄ at their poles' frequencies and on a dense grid,
+/// screened in plain double (checks, not proofs).
 /// One eigenvalue problem of order n instead of the iteration of a norm computation. Stability of T
 /// is NOT checked here (the caller does: the test bounds the L∞ norm).
 /// `poles`, when given, are T's poles (eigenvalues of T.A()), computed by the caller already.
@@ -52,8 +55,8 @@ struct ClosedLoopCertificate {
   /// ‖T‖∞ (peak gain) by norms::hinf_norm, lower end of its bracket: σ̄ at hinf_norm's peak
   /// frequency read the refined way (NaN unless requested).
   double hinf_norm = std::numeric_limits<double>::quiet_NaN();
-  /// Upper end of the norm's bracket: ‖T‖∞ ≤ hinf_norm_upper = (1 + tol)·hinf_norm
-  /// (norms/hinf_norm.h: γ̂ ≤ ‖T‖∞ ≤ (1 + tol)γ̂).
+  /// Upper end of the norm's bracket: ‖T‖∞ ≤ hinf_norm_upper = (1 + tol)·max(hinf_norm, γ̂)
+  /// with γ̂ norms::hinf_norm's own value (norms/hinf_norm.h: γ̂ ≤ ‖T‖∞ ≤ (1 + tol)γ̂).
   double hinf_norm_upper = std::numeric_limits<double>::quiet_NaN();
   lti::StateSpace closed_loop;
   /// True when the loop is well posed, stable and (if a level was given) ‖T‖∞ < level proved.

@@ -61,7 +61,8 @@ struct GammaTest {
 };
 
 /// The indicator of `failure`'s condition at `t`, signed positive where it holds (coupling:
-/// −log(ρ(XY)/γ²)); NaN when `t` did not get that far or for kParrott/kNone.
+/// γ²/ρ(XY) − 1, nearly linear in log γ next to a coupling-bound optimum); NaN when `t` did not
+/// get that far or for kParrott/kNone.
 double indicator(const GammaTest& t, GammaFailure failure);
 
 /// max(σ̄[D1111 D1112], σ̄[D1111ᵀ D1121ᵀ]) for a normalised plant: no γ at or below it is

@@ -9,11 +9,14 @@
 ///   3. normalisation of D12, D21, loop shift of D22, state balancing
 ///      (synthesis/hinf_normalization.h);
 ///   4. γ-iteration on the feasibility test (a)–(d) of synthesis/hinf_gamma_test.h: bracket the
-///      optimum, then a safeguarded secant on log ρ(XY)/γ² in log γ with bisection fallback;
-///   5. the central controller at the smallest feasible γ tested, transformed back;
-///   6. the certificate, computed on the original plant: closed-loop poles (eigenvalues of
-///      F_l(P, K)) stable and ‖F_l(P, K)‖∞ ≤ γ by the Hamiltonian H∞-norm algorithm. A γ whose
-///      controller fails it is treated as infeasible and the iteration resumes above it.
+///      optimum, then a safeguarded secant in log γ on the indicator of the failing condition
+///      (hinf_gamma_test.h `indicator`) with bisection fallback;
+///   5. the central controller at the smallest feasible γ tested, by both evaluations
+///      (descriptor and explicit), transformed back, the better balanced one first;
+///   6. the certificate, computed on the original plant (synthesis/closed_loop_certificate.h):
+///      closed-loop poles stable, ‖F_l(P, K)‖∞ < γ by the level test, and the closed-loop norm
+///      below γ. A γ whose controller fails it is treated as infeasible and the iteration
+///      resumes a (doubling) step above it.
 /// References: Glover & Doyle, Syst. Control Lett. 11 (1988); Doyle, Glover, Khargonekar &
 /// Francis, IEEE TAC 34 (1989); Zhou, Doyle & Glover, "Robust and Optimal Control" (1996)
 /// ch. 16–17; Safonov, Limebeer & Chiang, Int. J. Control 50 (1989).
