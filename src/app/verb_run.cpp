@@ -10,6 +10,7 @@
 #include "app/verb_registry.h"
 #include "experiments/config.h"
 #include "experiments/realtime_run.h"
+#include "manipulator/controller_kinds.h"
 
 namespace {
 
@@ -31,8 +32,10 @@ const bool registered = maglev::app::register_verb(
            ->check(CLI::ExistingFile);
        cmd.add_option("--seconds", o->seconds, "real time to run, s (default 5)")
            ->check(CLI::Range(1e-3, 3600.0));
-       cmd.add_option("--controller", o->controller,
-                      "pid | mrhinf | mrhinf_preshaped | mrhinf_synth (default: [simulate])");
+       std::string kinds;
+       for (const auto& k : maglev::manipulator::kControllerKinds)
+         kinds += (kinds.empty() ? "" : " | ") + std::string(k.name);
+       cmd.add_option("--controller", o->controller, kinds + " (default: [simulate])");
        cmd.add_option("--priority", o->priority, "SCHED_FIFO priority, 0 = normal (default 80)")
            ->check(CLI::Range(0, 99));
        cmd.add_option("--cpu", o->cpu, "pin the loop thread to this CPU (default: none)")

@@ -1,6 +1,7 @@
 #include "experiments/config.h"
 
 #include <sstream>
+#include <utility>
 
 #include "core/errors.h"
 #include "sim/toml_section.h"
@@ -8,13 +9,24 @@
 namespace maglev::experiments {
 
 namespace {
-#define MAGLEV_CONTROLLER_NAMES \
-  { "pid", "mrhinf", "mrhinf_preshaped", "mrhinf_synth" }
+
+/// The controller-kind names of manipulator/controller_kinds.h as the reader's list of choices.
+template <std::size_t... I>
+void controller_names(sim::TomlSection& s, std::string_view key, std::vector<std::string>& out,
+                      std::index_sequence<I...>) {
+  s.text_list(key, out, {manipulator::kControllerKinds[I].name...});
+}
+template <std::size_t... I>
+void controller_name(sim::TomlSection& s, std::string_view key, std::string& out,
+                     std::index_sequence<I...>) {
+  s.text(key, out, {manipulator::kControllerKinds[I].name...});
+}
+constexpr auto kKindIndices = std::make_index_sequence<manipulator::kControllerKindCount>{};
 
 ExperimentConfig read_experiment(const toml::table* t, const std::string& where) {
   ExperimentConfig c;
   sim::TomlSection s(t, "experiment", where);
-  s.text_list("controllers", c.controllers, MAGLEV_CONTROLLER_NAMES);
+  controller_names(s, "controllers", c.controllers, kKindIndices);
   s.number_list("omega_over_pi", c.omega_over_pi, 0.01, 100.0, 32);
   s.number("radius_m", c.radius_m, 1e-6, 0.9e-3);
   s.text("disturbance", c.disturbance, {"off", "on", "both"});
@@ -26,7 +38,7 @@ ExperimentConfig read_experiment(const toml::table* t, const std::string& where)
   s.boolean("figures", c.figures);
   s.number_list("sweep_ka_ks", c.sweep_ka_ks, 1.0, 1e6, 16);
   s.number_list("sweep_model_error", c.sweep_model_error, 0.0, 0.5, 16);
-  s.text_list("sweep_controllers", c.sweep_controllers, MAGLEV_CONTROLLER_NAMES);
+  controller_names(s, "sweep_controllers", c.sweep_controllers, kKindIndices);
   s.finish();
   if (c.transient_s < c.ramp_s)
     throw InvalidInput("transient shorter than the radius ramp, " + s.where("transient_s"));
@@ -36,7 +48,7 @@ ExperimentConfig read_experiment(const toml::table* t, const std::string& where)
 SimulateConfig read_simulate(const toml::table* t, const std::string& where) {
   SimulateConfig c;
   sim::TomlSection s(t, "simulate", where);
-  s.text("controller", c.controller, MAGLEV_CONTROLLER_NAMES);
+  controller_name(s, "controller", c.controller, kKindIndices);
   s.text("path", c.path, {"circle", "step", "hold"});
   s.number("omega_rad_s", c.omega_rad_s, 0.0, 1000.0);
   s.number("radius_m", c.radius_m, 0.0, 0.9e-3);
@@ -142,11 +154,10 @@ sim::DesignModel design_model(const manipulator::ManipulatorModel& model) {
   return m;
 }
 
-manipulator::ControllerKind controller_kind(const std::string& name, const std::string& where) {
-  using manipulator::ControllerKind;
-  for (ControllerKind k : {ControllerKind::kPid, ControllerKind::kMrHinf,
-                           ControllerKind::kMrHinfPreshaped, ControllerKind::kMrHinfSynth})
-    if (manipulator::to_string(k) == name) return k;
+const manipulator::ControllerKindTraits& controller_kind(const std::string& name,
+                                                         const std::string& where) {
+  if (const manipulator::ControllerKindTraits* k = manipulator::find_controller_kind(name))
+    return *k;
   throw InvalidInput("unknown controller \"" + name + "\", " + where);
 }
 

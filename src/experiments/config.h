@@ -18,7 +18,7 @@ namespace maglev::experiments {
 
 /// [experiment]: the paper's matrix (PAPER section 4) and the sensitivity sweep.
 struct ExperimentConfig {
-  /// Controllers of the matrix, factory names of manipulator::make_controller.
+  /// Controllers of the matrix, kind names of manipulator/controller_kinds.h.
   std::vector<std::string> controllers = {"pid", "mrhinf", "mrhinf_preshaped", "mrhinf_synth"};
   /// Circle speeds as multiples of π rad/s: π/2, π, 2π, 4π (PAPER section 4).
   std::vector<double> omega_over_pi = {0.5, 1.0, 2.0, 4.0};
@@ -76,8 +76,10 @@ std::string to_toml_text(const Configuration& c);
 
 /// The simulator's view of [model]: a1, a0, b, K_a, K_s per axis.
 sim::DesignModel design_model(const manipulator::ManipulatorModel& model);
-/// The controller kind named `name`; InvalidInput otherwise.
-manipulator::ControllerKind controller_kind(const std::string& name, const std::string& where);
+/// The row of the controller kind named `name` (manipulator/controller_kinds.h); InvalidInput
+/// naming `where` otherwise.
+const manipulator::ControllerKindTraits& controller_kind(const std::string& name,
+                                                         const std::string& where);
 /// Axis index of "x", "y", "z", "psi", "phi", "theta".
 int axis_index(const std::string& name, const std::string& where);
 

@@ -13,7 +13,8 @@
 namespace maglev::experiments {
 
 namespace {
-/// q_m of an MR-H∞ controller after its step (model_trajectory(): aligned with y(k)).
+/// q_m of a controller with a reference model after its step (model_trajectory(): aligned with
+/// y(k)).
 class ControllerModelTrajectory final : public sim::ModelTrajectorySource {
  public:
   explicit ControllerModelTrajectory(const manipulator::ManipulatorController& c) : c_(c) {}
@@ -27,12 +28,12 @@ class ControllerModelTrajectory final : public sim::ModelTrajectorySource {
 RunController make_manipulator_controller(const std::string& name,
                                           const manipulator::ManipulatorModel& model,
                                           const manipulator::ControllerConfig& config) {
+  const manipulator::ControllerKindTraits& kind = controller_kind(name, "controller name");
   manipulator::ControllerConfig c = config;
-  c.kind = controller_kind(name, "controller name");
+  c.kind = kind.kind;
   RunController out;
   std::unique_ptr<manipulator::ManipulatorController> mc = manipulator::make_controller(c, model);
-  if (c.kind != manipulator::ControllerKind::kPid)
-    out.model = std::make_unique<ControllerModelTrajectory>(*mc);
+  if (kind.reference_model) out.model = std::make_unique<ControllerModelTrajectory>(*mc);
   out.controller = std::move(mc);
   return out;
 }
@@ -94,7 +95,7 @@ ReusingFactory reusing_factory(ControllerFactory inner) {
   pool->inner = std::move(inner);
   ReusingFactory result;
   result.factory = [pool](const std::string& name, const manipulator::ManipulatorModel& model,
-                       const manipulator::ControllerConfig& config) -> RunController {
+                          const manipulator::ControllerConfig& config) -> RunController {
     // Every value the construction depends on, doubles in their shortest round-trip form
     // (toml++ prints with std::to_chars): equal keys ⇔ equal inputs.
     const std::string key = name + '\n' + manipulator::toml_text(manipulator::to_toml(model)) +

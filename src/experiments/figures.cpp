@@ -8,6 +8,7 @@
 #include "experiments/plot.h"
 #include "experiments/report.h"
 #include "lti/frequency_response.h"
+#include "manipulator/controller_kinds.h"
 #include "manipulator/design.h"
 #include "manipulator/model.h"
 #include "manipulator/polynomial.h"
@@ -66,13 +67,18 @@ void error_time_figure(const Configuration& cfg, const MatrixResult& m, bool dis
                 (dist ? ", with disturbance" : ", no disturbance");
       const int col = axis == 0 ? sim::kErrX : sim::kErrY;
       const int mcol = axis == 0 ? sim::kModelErrX : sim::kModelErrY;
-      if (const auto* o = find_run(m, "pid", w, dist))
-        p.series.push_back(error_series(*o, col, "PID vs circle", 1, LineStyle::kSolid));
-      if (const auto* o = find_run(m, "mrhinf_preshaped", w, dist))
-        p.series.push_back(
-            error_series(*o, col, "MR-H∞ eq.16, pre-shaped, vs circle", 3, LineStyle::kSolid));
-      if (const auto* o = find_run(m, "mrhinf", w, dist))
-        p.series.push_back(error_series(*o, mcol, "MR-H∞ eq.16 vs q_m", 2, LineStyle::kSolid));
+      // The errors against the circle first, then those against q_m, each in the configured
+      // order of the controllers.
+      for (const auto error :
+           {manipulator::TrackingError::kPath, manipulator::TrackingError::kModel})
+        for (const std::string& name : e.controllers) {
+          const manipulator::ControllerKindTraits& k = controller_kind(name, "figures");
+          if (k.time_figure != error) continue;
+          if (const auto* o = find_run(m, name, w, dist))
+            p.series.push_back(error_series(
+                *o, error == manipulator::TrackingError::kModel ? mcol : col,
+                std::string(k.time_figure_legend), k.time_figure_color, LineStyle::kSolid));
+        }
       p.legend = (w == 0 && axis == 0);
       f.panels.push_back(std::move(p));
     }
@@ -85,8 +91,8 @@ void rms_figure(const Configuration& cfg, const MatrixResult& m, const std::stri
   const int nw = static_cast<int>(e.omega_over_pi.size());
   std::vector<double> omegas;
   for (double k : e.omega_over_pi) omegas.push_back(k * std::numbers::pi);
-  std::vector<Measure> measures{{"pid", false, "PID vs circle"}};
-  for (const auto& mm : mrhinf_measures(e)) measures.push_back(mm);
+  std::vector<Measure> measures{baseline_measure()};
+  for (const auto& mm : compared_measures(e.controllers)) measures.push_back(mm);
   const int colors[] = {1, 7, 2, 3, 4, 6, 5};
   Figure f;  // 2×2: the three panels and their shared legend in the fourth cell
   f.rows = 2;
@@ -183,6 +189,19 @@ std::function<cplx(double)> ss_response(const lti::StateSpace& k) {
   return [k](double w) { return lti::evaluate(k, cplx(0, w))(0, 0); };
 }
 
+/// The measure of the sweep figure: the first compared kind whose error-against-time curve is
+/// against the circle, else the first whose curve is against q_m (labelled by its legend).
+Measure sweep_figure_measure(const std::vector<std::string>& controllers) {
+  for (const auto error : {manipulator::TrackingError::kPath, manipulator::TrackingError::kModel})
+    for (const std::string& name : controllers) {
+      const manipulator::ControllerKindTraits& k = controller_kind(name, "figures");
+      if (!k.baseline && k.time_figure == error)
+        return {name, error == manipulator::TrackingError::kModel,
+                std::string(k.time_figure_legend)};
+    }
+  return {};
+}
+
 void sweep_figure(const Configuration& cfg, const MatrixResult& s, const std::string& stem) {
   const auto& e = cfg.experiment;
   const int nw = static_cast<int>(e.omega_over_pi.size());
@@ -192,11 +211,8 @@ void sweep_figure(const Configuration& cfg, const MatrixResult& s, const std::st
   f.rows = (cells + 1) / 2;
   f.width_px = 1400;
   f.height_px = 520 * f.rows;
-  Measure best{"mrhinf_preshaped", false, "pre-shaped"};
-  bool have = false;
-  for (const auto& c : e.sweep_controllers) have = have || c == "mrhinf_preshaped";
-  if (!have) best = {"mrhinf", true, "vs q_m"};
-  const Measure pid{"pid", false, "PID"};
+  const Measure best = sweep_figure_measure(e.sweep_controllers);
+  const Measure pid = baseline_measure();
   const int colors[] = {2, 3, 4, 6, 5, 1};
   int point = 0;
   for (std::size_t g = 0; g < e.sweep_ka_ks.size(); ++g) {
@@ -210,7 +226,7 @@ void sweep_figure(const Configuration& cfg, const MatrixResult& s, const std::st
     if (!unstable.empty()) t << " (PID unstable at " << unstable << ")";
     p.title = t.str();
     p.xlabel = "ω (rad/s)";
-    p.ylabel = "RMS ratio MR-H∞ (" + best.label + ") / PID";
+    p.ylabel = "RMS ratio (" + best.label + ") / PID";
     p.log_x = true;
     for (double k : e.omega_over_pi) p.x_ticks.emplace_back(k * std::numbers::pi, omega_text(k));
     for (std::size_t d = 0; d < e.sweep_model_error.size(); ++d, ++point) {

@@ -22,13 +22,14 @@ struct RunController {
   std::unique_ptr<rt::Controller> controller;
   std::unique_ptr<sim::ModelTrajectorySource> model;  ///< null: no model trajectory
 };
-/// Builds a controller by factory name for a model and controller configuration.
+/// Builds a controller by kind name (manipulator/controller_kinds.h) for a model and controller
+/// configuration.
 using ControllerFactory =
     std::function<RunController(const std::string& name, const manipulator::ManipulatorModel& model,
                                 const manipulator::ControllerConfig& config)>;
 
 /// manipulator::make_controller behind the ControllerFactory signature (q_m from
-/// ManipulatorController::model_trajectory() for the mrhinf variants).
+/// ManipulatorController::model_trajectory() for the kinds with a reference model).
 RunController make_manipulator_controller(const std::string& name,
                                           const manipulator::ManipulatorModel& model,
                                           const manipulator::ControllerConfig& config);

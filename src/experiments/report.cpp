@@ -7,17 +7,12 @@
 
 #include "experiments/reproduce.h"
 #include "manipulator/admissible_range.h"
+#include "manipulator/controller_kinds.h"
 
 namespace maglev::experiments {
 
 namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-bool has(const ExperimentConfig& e, const std::string& c) {
-  for (const auto& x : e.controllers)
-    if (x == c) return true;
-  return false;
-}
 
 std::string fmt(double v, int prec = 3) {
   if (!std::isfinite(v)) return "—";
@@ -67,17 +62,18 @@ std::string omega_text(double k) {
   return os.str();
 }
 
-std::vector<Measure> mrhinf_measures(const ExperimentConfig& e) {
+Measure baseline_measure() {
+  const manipulator::ControllerKindTraits& b = manipulator::baseline_controller_kind();
+  return {std::string(b.name), false, std::string(b.label) + " vs circle"};
+}
+
+std::vector<Measure> compared_measures(const std::vector<std::string>& controllers) {
   std::vector<Measure> m;
-  if (has(e, "mrhinf")) {
-    m.push_back({"mrhinf", false, "eq. 16 vs circle"});
-    m.push_back({"mrhinf", true, "eq. 16 vs q_m"});
-  }
-  if (has(e, "mrhinf_preshaped"))
-    m.push_back({"mrhinf_preshaped", false, "eq. 16 pre-shaped vs circle"});
-  if (has(e, "mrhinf_synth")) {
-    m.push_back({"mrhinf_synth", false, "synthesised vs circle"});
-    m.push_back({"mrhinf_synth", true, "synthesised vs q_m"});
+  for (const std::string& name : controllers) {
+    const manipulator::ControllerKindTraits& k = controller_kind(name, "compared_measures");
+    if (k.baseline) continue;
+    m.push_back({name, false, std::string(k.label) + " vs circle"});
+    if (k.compared_vs_model) m.push_back({name, true, std::string(k.label) + " vs q_m"});
   }
   return m;
 }
@@ -95,7 +91,7 @@ double measure_rms(const MatrixResult& r, const Measure& m, int w, bool d, int s
 
 ClaimCheck check_claims(const MatrixResult& r, const Measure& m, int nw, int sp) {
   ClaimCheck c;
-  const Measure pid{"pid", false, ""};
+  const Measure pid = baseline_measure();
   auto ratio = [&](int w, bool d) {
     return measure_rms(r, m, w, d, sp) / measure_rms(r, pid, w, d, sp);
   };
@@ -126,8 +122,8 @@ std::string report_markdown(const Configuration& cfg, const MatrixResult& m,
   const ExperimentConfig& e = cfg.experiment;
   const int nw = static_cast<int>(e.omega_over_pi.size());
   const bool both = e.disturbance == "both";
-  const std::vector<Measure> measures = mrhinf_measures(e);
-  const Measure pid{"pid", false, "PID vs circle"};
+  const std::vector<Measure> measures = compared_measures(e.controllers);
+  const Measure pid = baseline_measure();
   std::ostringstream r;
   r << "# Reproduction of Choi, Kim, Kwak: circle tracking, PID against MR-H∞\n\n"
     << "Produced by `maglev reproduce` from " << cfg.source
@@ -139,11 +135,15 @@ std::string report_markdown(const Configuration& cfg, const MatrixResult& m,
     << "Circles of radius " << e.radius_m * 1e3 << " mm in x–y at ω = ";
   for (int w = 0; w < nw; ++w)
     r << (w ? ", " : "") << omega_text(e.omega_over_pi[static_cast<std::size_t>(w)]);
-  r << " rad/s (PAPER section 4), the levitation axes z, ψ, φ regulated at 0, for the controllers "
-    << "`pid` (Table 1), `mrhinf` (MRC eq. 8 + published eq. 16), `mrhinf_preshaped` (the same "
-       "with "
-       "the reference pre-shaped, r = p + (2ζ/ωn)ṗ + p̈/ωn²) and `mrhinf_synth` (MRC + our H∞ "
-       "synthesis from eq. 15's weights), each "
+  r << " rad/s (PAPER section 4), the levitation axes z, ψ, φ regulated at 0, for the controllers ";
+  for (std::size_t k = 0; k < e.controllers.size(); ++k) {
+    const manipulator::ControllerKindTraits& kind = controller_kind(e.controllers[k], "report");
+    r << (k == 0                          ? ""
+          : k + 1 == e.controllers.size() ? " and "
+                                          : ", ")
+      << "`" << kind.name << "` (" << kind.description << ")";
+  }
+  r << ", each "
     << (e.disturbance == "both" ? "without and with"
         : e.disturbance == "on" ? "with"
                                 : "without")
@@ -295,8 +295,7 @@ std::string report_markdown(const Configuration& cfg, const MatrixResult& m,
          "the RMS at the slowest and fastest ω; a ✓ in the claims column when the measure meets "
          "both "
          "ratio claims there.\n\n";
-    std::vector<Measure> sm;
-    for (const auto& ms : mrhinf_measures(ExperimentConfig{e.sweep_controllers})) sm.push_back(ms);
+    const std::vector<Measure> sm = compared_measures(e.sweep_controllers);
     r << "The last column is a linear check of the true plant at that point: PID (Table 1) is "
          "stable on the true x and y axes (eq. 2 with the true stiffness, damping and force gain; "
          "the amplifier lag and the cross-coupling left out) only if the true gain "

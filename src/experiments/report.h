@@ -25,9 +25,13 @@ struct Measure {
   bool vs_model = false;
   std::string label;  ///< as printed in the tables
 };
-/// The MR-H∞ measures compared with PID: eq. 16 vs circle, eq. 16 vs q_m, eq. 16 pre-shaped vs
-/// circle, synthesised vs circle, synthesised vs q_m (those whose controller is in the matrix).
-std::vector<Measure> mrhinf_measures(const ExperimentConfig& e);
+/// The baseline's measure (manipulator/controller_kinds.h: the paper's PID against the circle).
+Measure baseline_measure();
+/// The measures compared with the baseline, in the order of `controllers`: each non-baseline
+/// kind against the circle and, when its row says compared_vs_model, against q_m (the
+/// defaults: eq. 16 vs circle, eq. 16 vs q_m, eq. 16 pre-shaped vs circle, synthesised vs
+/// circle, synthesised vs q_m).
+std::vector<Measure> compared_measures(const std::vector<std::string>& controllers);
 
 /// Whether Table 1's PID has a stable loop on the true x and y axes of a sweep point (K_a·K_s on
 /// x, y; true stiffness and damping (1 + d)×, force gain (1 − d)×, as configuration_for): eq. 2

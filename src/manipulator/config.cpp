@@ -145,8 +145,7 @@ class TableReader {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-constexpr std::array<std::string_view, 4> kKindNames = {"pid", "mrhinf", "mrhinf_preshaped",
-                                                        "mrhinf_synth"};
+constexpr auto kKindNames = controller_kind_names();
 constexpr std::array<std::string_view, 3> kDiscNames = {"tustin", "tustin_no_prewarp", "zoh"};
 constexpr std::array<std::string_view, 3> kAntiWindupNames = {"none", "back_calculation",
                                                               "conditional"};
@@ -206,7 +205,6 @@ std::string_view axis_name(int axis) {
 bool is_planar(int axis) { return axis == rt::kX || axis == rt::kY || axis == rt::kTheta; }
 bool is_translation(int axis) { return axis == rt::kX || axis == rt::kY || axis == rt::kZ; }
 
-std::string_view to_string(ControllerKind k) { return kKindNames[static_cast<std::size_t>(k)]; }
 std::string_view to_string(Discretisation d) { return kDiscNames[static_cast<std::size_t>(d)]; }
 std::string_view to_string(AntiWindup a) { return kAntiWindupNames[static_cast<std::size_t>(a)]; }
 std::string_view to_string(DerivativeMethod m) {

@@ -17,6 +17,7 @@
 #include <string>
 #include <string_view>
 
+#include "manipulator/controller_kinds.h"
 #include "realtime/controller.h"
 
 namespace maglev::manipulator {
@@ -64,15 +65,6 @@ struct ManipulatorModel {
 
   static std::array<AxisModel, kAxes> default_axes();
 };
-
-/// Which controller the factory builds (names as in INTERFACES.md's results.json).
-enum class ControllerKind {
-  kPid,              ///< "pid": Table 1 on x, y, θ; designed gains on z, ψ, φ
-  kMrHinf,           ///< "mrhinf": MRC (eq. 8) + published eq. 16 on x, y, θ
-  kMrHinfPreshaped,  ///< "mrhinf_preshaped": the same, reference pre-shaped (SYSTEM.md)
-  kMrHinfSynth,      ///< "mrhinf_synth": MRC + H∞ synthesised from eq. 15's weights
-};
-std::string_view to_string(ControllerKind k);
 
 /// How the continuous controller parts K(s) are discretised (docs/manipulator.md, item 5).
 enum class Discretisation {
@@ -149,8 +141,8 @@ struct PidConfig {
   /// Back-calculation tracking time constant T_t, s; 0 selects √(T_i·T_d) per axis (Åström &
   /// Hägglund, "Advanced PID Control", 2006, §3.5), [0, 10].
   double tracking_time_s = 0.0;
-  /// Model-inverse feedforward u_ff = (p̈ + a1 ṗ + a0 p)·K_s/g from the known reference.
-  /// Off by default: the paper's PID has none.
+  /// The model-inverse feedforward of eq. 2 from the known reference (SixAxisPid,
+  /// controllers.h; the kind "pid_ff" always has it). Off by default: the paper's PID has none.
   bool feedforward = false;
 
   static std::array<PidAxisConfig, kAxes> default_axes();

@@ -63,12 +63,18 @@ double clamp(double v, double limit) noexcept {
 
 // --- PID ------------------------------------------------------------------------------------
 
-void SixAxisPid::configure(const ManipulatorModel& model, const ControllerConfig& config) {
+void SixAxisPid::configure(const ManipulatorModel& model, const ControllerConfig& config,
+                           ControllerKind kind) {
   validate(model, "SixAxisPid::configure");
   validate(config, "SixAxisPid::configure");
+  const ControllerKindTraits& traits = controller_kind_traits(kind);
+  demand(traits.family == ControllerFamily::kPid, "SixAxisPid::configure",
+         "controller kind \"" + std::string(traits.name) + "\" is not a PID");
+  name_ = traits.name;
   ts_ = config.sample_time();
   limit_ = config.output_limit_v;
-  feedforward_ = config.pid.feedforward;
+  feedforward_ = config.pid.feedforward || traits.feedforward;
+  const double tau = 1.5 * ts_;  // the middle of the interval the command acts over
   hold_ = config.internal_delay_samples == 1;
   for (std::size_t i = 0; i < kAxes; ++i) {
     const PidAxisConfig& a = config.pid.axes[i];
@@ -76,8 +82,10 @@ void SixAxisPid::configure(const ManipulatorModel& model, const ControllerConfig
     p.kp = a.kp;
     p.ki = a.ki;
     p.kd = a.kd;
-    p.setpoint_weight_p = a.setpoint_weight_p;
-    p.setpoint_weight_d = a.setpoint_weight_d;
+    // With the feedforward the PID acts on the error alone (b = c = 1): its output vanishes when
+    // q follows p, and the feedforward is the reference's whole path to the command.
+    p.setpoint_weight_p = feedforward_ ? 1.0 : a.setpoint_weight_p;
+    p.setpoint_weight_d = feedforward_ ? 1.0 : a.setpoint_weight_d;
     p.derivative_filter_tf = rt::tf_from_cutoff_hz(a.derivative_filter_hz);
     p.derivative_method = config.pid.derivative_method == DerivativeMethod::kTustin
                               ? rt::DerivativeMethod::kTustin
@@ -90,9 +98,10 @@ void SixAxisPid::configure(const ManipulatorModel& model, const ControllerConfig
     pid_[i].configure(p, ts_);
     const AxisModel& m = model.axes[i];
     ks_[i] = m.k_s;
-    ff_a0_[i] = m.k_m;
-    ff_a1_[i] = m.c_m;
-    ff_inv_gain_[i] = 1.0 / (m.k_f * m.k_a);
+    const double inv_gain = 1.0 / (m.k_f * m.k_a);
+    ff_p_[i] = m.k_m * inv_gain;
+    ff_v_[i] = (m.c_m + m.k_m * tau) * inv_gain;
+    ff_a_[i] = (1.0 + m.c_m * tau + 0.5 * m.k_m * tau * tau) * inv_gain;
   }
   safety_.configure(safety_config(model, config));
   reset();
@@ -114,11 +123,9 @@ rt::StepStatus SixAxisPid::step(const rt::AxisVector& y, const rt::Reference& re
   }
   rt::AxisVector law;
   for (std::size_t i = 0; i < kAxes; ++i) {
-    const double ff =
-        feedforward_
-            ? (ref.acceleration[i] + ff_a1_[i] * ref.velocity[i] + ff_a0_[i] * ref.position[i]) *
-                  ff_inv_gain_[i]
-            : 0.0;
+    const double ff = feedforward_ ? ff_p_[i] * ref.position[i] + ff_v_[i] * ref.velocity[i] +
+                                         ff_a_[i] * ref.acceleration[i]
+                                   : 0.0;
     law[i] = clamp(pid_[i].step(ks_[i] * ref.position[i], y[i], ff), limit_);
     q_m_[i] = ref.position[i];
   }
@@ -246,22 +253,27 @@ std::unique_ptr<ManipulatorController> make_controller(const ControllerConfig& c
                                                        const ManipulatorModel& model) {
   validate(model, "make_controller");
   validate(config, "make_controller");
-  if (config.kind == ControllerKind::kPid) {
-    auto c = std::make_unique<SixAxisPid>();
-    c->configure(model, config);
-    return c;
+  const ControllerKindTraits& kind = controller_kind_traits(config.kind);
+  switch (kind.family) {
+    case ControllerFamily::kPid: {
+      auto c = std::make_unique<SixAxisPid>();
+      c->configure(model, config, kind.kind);
+      return c;
+    }
+    case ControllerFamily::kMrHinf: {
+      std::array<HinfPart, kAxes> parts;
+      for (int i = 0; i < kAxes; ++i) {
+        const bool published =
+            has_published_hinf(i) && kind.hinf == HinfSource::kPublishedWhereGiven;
+        parts[static_cast<std::size_t>(i)] = published ? published_hinf_part(model, config, i)
+                                                       : synthesised_hinf_part(model, config, i);
+      }
+      auto c = std::make_unique<SixAxisMrHinf>();
+      c->configure(model, config, parts, kind.preshape, std::string(kind.name));
+      return c;
+    }
   }
-  const bool synth_all = config.kind == ControllerKind::kMrHinfSynth;
-  std::array<HinfPart, kAxes> parts;
-  for (int i = 0; i < kAxes; ++i) {
-    parts[static_cast<std::size_t>(i)] = (has_published_hinf(i) && !synth_all)
-                                             ? published_hinf_part(model, config, i)
-                                             : synthesised_hinf_part(model, config, i);
-  }
-  auto c = std::make_unique<SixAxisMrHinf>();
-  c->configure(model, config, parts, config.kind == ControllerKind::kMrHinfPreshaped,
-               std::string(to_string(config.kind)));
-  return c;
+  throw InvalidInput("make_controller: unknown controller family");
 }
 
 }  // namespace maglev::manipulator

@@ -1,8 +1,7 @@
 #pragma once
 /// @file The manipulator's six-axis real-time controllers (rt::Controller, realtime/controller.h):
-/// the PID baseline of Table 1 and MR-H∞ (PAPER.md eq. 4–16), and the factory that builds them by
-/// the names of INTERFACES.md's results.json ("pid", "mrhinf", "mrhinf_preshaped",
-/// "mrhinf_synth").
+/// the PID baseline of Table 1 and MR-H∞ (PAPER.md eq. 4–16), and the factory that builds each
+/// kind of controller_kinds.h.
 ///
 /// Units at the boundary (controller.h): measurement y in volts (y = K_s q), reference p in SI
 /// with ṗ, p̈, command u in volts. Inside, every law works in sensor volts (model.h).
@@ -23,6 +22,7 @@
 
 #include "lti/state_space.h"
 #include "manipulator/config.h"
+#include "manipulator/controller_kinds.h"
 #include "manipulator/model.h"
 #include "realtime/controller.h"
 #include "realtime/discrete_filter.h"
@@ -39,19 +39,28 @@ class ManipulatorController : public rt::Controller {
   /// q_m at the last step, per axis in SI (m, rad): the reference model's position for MR-H∞
   /// (eq. 4), the reference p itself for PID. Zero before the first step.
   virtual const rt::AxisVector& model_trajectory() const noexcept = 0;
-  /// The factory name ("pid", "mrhinf", ...).
+  /// The kind's name (controller_kinds.h).
   virtual std::string_view name() const noexcept = 0;
 };
 
 /// Table 1's PID on x, y, θ and the designed PIDs on z, ψ, φ, each a realtime rt::Pid in volts:
 ///   u_i = Pid_i(r = K_s,i·p_i, y_i) [+ u_ff,i],  |u_i| ≤ output_limit_v,
-/// with the optional model-inverse feedforward u_ff = (p̈ + a1 ṗ + a0 p)/(b K_a) (eq. 2 solved
-/// for the input that makes q follow p).
+/// with the optional model-inverse feedforward (eq. 2 solved for the input that makes q follow
+/// p). The command of sample k acts over [t_k + Ts, t_k + 2Ts) (one sample of computation delay
+/// in total, zero-order hold), so the feedforward inverts eq. 2 at the middle of that interval,
+/// τ = 1.5·Ts ahead, with the reference extrapolated from p, ṗ, p̈:
+///   u_ff = (p̈ + a1 (ṗ + τ p̈) + a0 (p + τ ṗ + τ²/2 p̈)) / (b K_a).
+/// The hold's average differs from the middle value by O(Ts²) and the extrapolation misses the
+/// τ·p⃛ of the acceleration: on the design model the feedforward alone tracks p to that order.
+/// With the feedforward the PIDs act on the error alone (setpoint weights b = c = 1), so that
+/// their output vanishes while q follows p.
 class SixAxisPid final : public ManipulatorController {
  public:
   /// Validates both configurations (InvalidInput naming the key) and configures the six PIDs,
-  /// the safety monitor and the internal delay. Clears the state.
-  void configure(const ManipulatorModel& model, const ControllerConfig& config);
+  /// the safety monitor and the internal delay for the PID kind `kind` (its name; feedforward
+  /// when the kind or config.pid.feedforward asks for it). Clears the state.
+  void configure(const ManipulatorModel& model, const ControllerConfig& config,
+                 ControllerKind kind = ControllerKind::kPid);
 
   rt::StepStatus step(const rt::AxisVector& y, const rt::Reference& ref,
                       rt::AxisVector& u) noexcept override;
@@ -60,19 +69,20 @@ class SixAxisPid final : public ManipulatorController {
   rt::TripReason trip_reason() const noexcept override { return safety_.reason(); }
   double sample_time() const noexcept override { return ts_; }
   const rt::AxisVector& model_trajectory() const noexcept override { return q_m_; }
-  std::string_view name() const noexcept override { return "pid"; }
+  std::string_view name() const noexcept override { return name_; }
 
   const rt::Pid& axis_pid(int axis) const { return pid_[static_cast<std::size_t>(axis)]; }
 
  private:
   std::array<rt::Pid, kAxes> pid_{};
   rt::SafetyMonitor safety_;
-  rt::AxisVector ks_{}, ff_a0_{}, ff_a1_{}, ff_inv_gain_{};
+  rt::AxisVector ks_{}, ff_p_{}, ff_v_{}, ff_a_{};  ///< u_ff = ff_p·p + ff_v·ṗ + ff_a·p̈
   rt::AxisVector q_m_{}, u_held_{};
   bool feedforward_ = false;
   bool hold_ = false;
   double limit_ = 10.0;
   double ts_ = 0.0;
+  std::string_view name_ = controller_kind_traits(ControllerKind::kPid).name;
 };
 
 /// The continuous H∞ part of one axis for MR-H∞: u_h = K(s)·(q_p − q_m) in volts (the
@@ -145,11 +155,11 @@ class SixAxisMrHinf final : public ManipulatorController {
   std::string name_ = "mrhinf";
 };
 
-/// Builds the configured controller ("pid", "mrhinf", "mrhinf_preshaped", "mrhinf_synth"),
-/// designed for `model` at the configured sample rate: the published eq. 16 on x, y, θ for the
-/// mrhinf variants, the synthesised H∞ (design.h) where the paper gives none (z, ψ, φ) and on
-/// every axis for "mrhinf_synth". InvalidInput naming the key for a bad configuration;
-/// NoSolution when a synthesis has none.
+/// Builds the controller of config.kind as its row in controller_kinds.h says, designed for
+/// `model` at the configured sample rate: its family's class, for MR-H∞ with the H∞ parts of
+/// its HinfSource (the published eq. 16 where the paper gives it, the synthesised H∞ of design.h
+/// elsewhere). InvalidInput naming the key for a bad configuration; NoSolution when a synthesis
+/// has none.
 std::unique_ptr<ManipulatorController> make_controller(const ControllerConfig& config,
                                                        const ManipulatorModel& model);
 

@@ -211,3 +211,37 @@ TEST(ReusingFactory, ReusedControllersGiveBitwiseTheResultsOfFreshOnes) {
 
 }  // namespace
 }  // namespace maglev::experiments
+
+namespace maglev::experiments {
+namespace {
+
+// A kind added by one row of manipulator/controller_kinds.h (pid_ff) is selectable by name in
+// [experiment].controllers and [simulate].controller, runs in both, and is not in the default
+// matrix (whose results it leaves alone). On the simulated machine (10 % model error, amplifier
+// lag, noise) its feedforward is off by the model error, so it tracks better than PID but not
+// perfectly: at 4π PID's error is the loop's |S|·r, the feedforward's residual a fraction of it.
+TEST(ControllerKinds, AKindAddedToTheTableIsSelectableAndRuns) {
+  for (const auto& name : default_configuration().experiment.controllers) EXPECT_NE(name, "pid_ff");
+  const Configuration c = configuration_from_toml(
+      sim::parse_toml_text("[experiment]\ncontrollers = [\"pid\", \"pid_ff\"]\n"
+                           "omega_over_pi = [4.0]\nperiods = 1\ntransient_s = 0.3\n"
+                           "disturbance = \"off\"\nfigures = false\n"
+                           "[simulate]\ncontroller = \"pid_ff\"\nduration_s = 0.4\n"
+                           "transient_s = 0.3\n",
+                           "t.toml"),
+      "t.toml");
+  const MatrixResult r = run_matrix(c, paper_matrix(c.experiment), make_manipulator_controller);
+  ASSERT_EQ(r.runs.size(), 2u);
+  EXPECT_EQ(r.runs[1].run.controller, "pid_ff");
+  EXPECT_FALSE(r.runs[1].has_model);
+  EXPECT_FALSE(r.runs[1].result.tripped);
+  EXPECT_LT(rms_xy(r.runs[1].result.vs_path), 0.5 * rms_xy(r.runs[0].result.vs_path));
+
+  const std::string dir = ::testing::TempDir() + "maglev_pid_ff_simulate";
+  const SimulateSummary s = simulate(c, dir);
+  EXPECT_EQ(s.summary["controller"], "pid_ff");
+  EXPECT_FALSE(s.summary.contains("rms_um_vs_model"));
+}
+
+}  // namespace
+}  // namespace maglev::experiments

@@ -271,6 +271,53 @@ TEST(Pid, TracksTheCircleOnTheNominalPlant) {
   EXPECT_LT(r.rms_vs_path, 2.0e-6);
 }
 
+// pid_ff (controller_kinds.h) on the design model: its feedforward inverts eq. 2 at the middle of
+// the interval the command acts over, τ = 1.5·Ts ahead, so what is left is the loop's response
+// to the extrapolation's truncation δa, whose leading term is τ·p⃛ (|p⃛| = r ω³ on the circle;
+// the next ones are a1 τ/2 ≈ 5e-4 of it, and the hold's sinc (ωTs)²/24 < 1e-7 of the input).
+// The PID closes e = p − q as ë + a1 ė + a0 e + g C e = −δa, and at s = jω
+// |s² + a1 s + a0 + g C(s)| ≥ its real part g kp + a0 − ω² (the derivative filter adds a positive
+// real part), so the error's amplitude is at most τ r ω³ / (g kp + a0 − ω²). Its RMS is 1/√2 of
+// that: the margin covers the neglected terms and the loop delay's phase (1.5 Ts ω ≤ 2e-3 rad).
+// Without the feedforward the same PID leaves errors of µm (the test above).
+TEST(PidFeedforward, TracksTheCircleOnTheDesignModelToTheExtrapolationError) {
+  const ManipulatorModel m;
+  const AxisModel& x = m.axes[rt::kX];
+  ControllerConfig c;
+  for (double w : {M_PI / 2, 4 * M_PI}) {
+    c.kind = ControllerKind::kPidFeedforward;
+    auto ff = make_controller(c, m);
+    EXPECT_EQ(ff->name(), "pid_ff");
+    c.kind = ControllerKind::kPid;
+    auto pid = make_controller(c, m);
+    const TrackingResult with = track_circle(*ff, m, w);
+    const TrackingResult without = track_circle(*pid, m, w);
+    const double tau = 1.5 * ff->sample_time(), r = 0.3e-3;
+    const double bound = tau * r * w * w * w / (x.gain() * c.pid.axes[rt::kX].kp + x.k_m - w * w);
+    EXPECT_FALSE(with.tripped);
+    EXPECT_LT(with.rms_vs_path, bound) << "ω = " << w;
+    EXPECT_GT(without.rms_vs_path, 1e3 * bound) << "ω = " << w;
+  }
+}
+
+// Every row of the table builds its kind: the name it reports, the family's class, and a
+// reference-model trajectory exactly when the row says so (PID's is the reference itself).
+TEST(ControllerKinds, EveryRowBuildsItsKind) {
+  const ManipulatorModel m;
+  for (const ControllerKindTraits& k : kControllerKinds) {
+    EXPECT_EQ(find_controller_kind(k.name), &k);
+    EXPECT_EQ(k.reference_model, k.family == ControllerFamily::kMrHinf) << k.name;
+    ControllerConfig c;
+    c.kind = k.kind;
+    auto ctl = make_controller(c, m);
+    EXPECT_EQ(ctl->name(), k.name);
+    EXPECT_EQ(dynamic_cast<SixAxisPid*>(ctl.get()) != nullptr, k.family == ControllerFamily::kPid)
+        << k.name;
+  }
+  EXPECT_EQ(find_controller_kind("lqg"), nullptr);
+  EXPECT_TRUE(baseline_controller_kind().baseline);
+}
+
 TEST(Safety, TripsLatchAndReset) {
   const ManipulatorModel m;
   ControllerConfig c;
