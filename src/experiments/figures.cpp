@@ -7,17 +7,11 @@
 
 #include "experiments/plot.h"
 #include "experiments/report.h"
-#include "lti/frequency_response.h"
 #include "manipulator/controller_kinds.h"
-#include "manipulator/design.h"
-#include "manipulator/model.h"
-#include "manipulator/polynomial.h"
 
 namespace maglev::experiments {
 
 namespace {
-
-using cplx = std::complex<double>;
 
 std::string fmt_percent(double fraction) {
   std::ostringstream os;
@@ -136,10 +130,10 @@ void rms_figure(const Configuration& cfg, const MatrixResult& m, const std::stri
   draw_figure(f, stem);
 }
 
-/// |G|, ∠G of a list of frequency functions.
+/// |G|, ∠G of sampled frequency responses (the first two solid, the others dashed).
 void bode_figure(const std::string& title,
-                 const std::vector<std::pair<std::string, std::function<cplx(double)>>>& fns,
-                 const std::string& stem, double wmin, double wmax, const std::string& ylabel) {
+                 const std::vector<std::pair<std::string, const FrequencyResponse*>>& curves,
+                 const std::string& stem, const std::string& ylabel) {
   Figure f;
   f.rows = 2;
   f.cols = 1;
@@ -157,24 +151,23 @@ void bode_figure(const std::string& title,
   ph.legend = false;
   const int colors[] = {2, 3, 1, 4, 6, 5};
   int idx = 0;
-  for (const auto& [label, fn] : fns) {
+  for (const auto& [label, response] : curves) {
     Series a, b;
     a.label = b.label = label;
     a.color = b.color = colors[idx % 6];
     a.style = b.style = idx >= 2 ? LineStyle::kDashed : LineStyle::kSolid;
     double prev = 0;
-    for (int k = 0; k < 400; ++k) {
-      const double w = wmin * std::pow(wmax / wmin, k / 399.0);
-      const cplx g = fn(w);
+    for (std::size_t k = 0; k < response->omega.size(); ++k) {
+      const std::complex<double> g = response->value[k];
       double phase = std::arg(g) * 180.0 / std::numbers::pi;
-      if (k > 0) {
+      if (k > 0) {  // unwrapped: within 180° of the previous point
         while (phase - prev > 180) phase -= 360;
         while (phase - prev < -180) phase += 360;
       }
       prev = phase;
-      a.x.push_back(w);
+      a.x.push_back(response->omega[k]);
       a.y.push_back(20 * std::log10(std::abs(g)));
-      b.x.push_back(w);
+      b.x.push_back(response->omega[k]);
       b.y.push_back(phase);
     }
     mag.series.push_back(std::move(a));
@@ -183,10 +176,6 @@ void bode_figure(const std::string& title,
   }
   f.panels = {mag, ph};
   draw_figure(f, stem);
-}
-
-std::function<cplx(double)> ss_response(const lti::StateSpace& k) {
-  return [k](double w) { return lti::evaluate(k, cplx(0, w))(0, 0); };
 }
 
 /// The measure of the sweep figure: the first compared kind whose error-against-time curve is
@@ -202,8 +191,9 @@ Measure sweep_figure_measure(const std::vector<std::string>& controllers) {
   return {};
 }
 
-void sweep_figure(const Configuration& cfg, const MatrixResult& s, const std::string& stem) {
-  const auto& e = cfg.experiment;
+void sweep_figure(const Reproduction& rep, const std::string& stem) {
+  const auto& e = rep.config.experiment;
+  const MatrixResult& s = *rep.sweep;
   const int nw = static_cast<int>(e.omega_over_pi.size());
   Figure f;  // one panel per K_a·K_s and a cell for the shared legend, two columns
   const int cells = static_cast<int>(e.sweep_ka_ks.size()) + 1;
@@ -220,9 +210,9 @@ void sweep_figure(const Configuration& cfg, const MatrixResult& s, const std::st
     std::ostringstream t;
     t << "K#da#uK#ds#u = " << e.sweep_ka_ks[g];
     std::string unstable;
-    for (double dev : e.sweep_model_error)
-      if (!pid_on_true_plant(cfg, e.sweep_ka_ks[g], dev).stable)
-        unstable += (unstable.empty() ? "" : ", ") + fmt_percent(dev);
+    for (std::size_t d = 0; d < e.sweep_model_error.size(); ++d)
+      if (!rep.sweep_verdicts[g * e.sweep_model_error.size() + d].stable)
+        unstable += (unstable.empty() ? "" : ", ") + fmt_percent(e.sweep_model_error[d]);
     if (!unstable.empty()) t << " (PID unstable at " << unstable << ")";
     p.title = t.str();
     p.xlabel = "ω (rad/s)";
@@ -260,10 +250,11 @@ void sweep_figure(const Configuration& cfg, const MatrixResult& s, const std::st
 
 }  // namespace
 
-std::vector<std::string> draw_reproduction_figures(const Configuration& cfg, const MatrixResult& m,
-                                                   const MatrixResult* sweep,
-                                                   const std::string& dir,
+std::vector<std::string> draw_reproduction_figures(const Reproduction& rep, const std::string& dir,
                                                    const std::atomic<bool>* stop) {
+  const Configuration& cfg = rep.config;
+  const MatrixResult& m = rep.matrix;
+  const MatrixResult* sweep = rep.sweep_runs();
   std::vector<std::string> files;
   auto stopped = [&] { return stop != nullptr && stop->load(); };
   auto add = [&](const std::string& stem) {
@@ -285,59 +276,30 @@ std::vector<std::string> draw_reproduction_figures(const Configuration& cfg, con
     add("rms_vs_omega");
   }
   // Controllers, weights and sensitivities of the x axis (y and θ are alike).
-  const auto& axis = cfg.model.axes[rt::kX];
-  const double wn = cfg.controller.reference_model.omega_n[rt::kX];
-  const double zeta = cfg.controller.reference_model.zeta[rt::kX];
-  const manipulator::HinfPart pub =
-      manipulator::published_hinf_part(cfg.model, cfg.controller, rt::kX);
-  const manipulator::HinfPart syn =
-      manipulator::synthesised_hinf_part(cfg.model, cfg.controller, rt::kX);
-  if (!stopped()) {
+  if (rep.design && !stopped()) {
+    const DesignAnalysis& a = *rep.design;
     bode_figure("H∞ controllers of x: K(jω), u#dh#u = K (q#dp#u − q#dm#u)",
-                {{"eq. 16 (published)", ss_response(pub.k)},
-                 {"synthesised from eq. 15 weights", ss_response(syn.k)}},
-                dir + "/bode_controllers", 0.1, 1e6, "|K| (dB)");
+                {{"eq. 16 (published)", &a.k_published},
+                 {"synthesised from eq. 15 weights", &a.k_synthesised}},
+                dir + "/bode_controllers", "|K| (dB)");
     add("bode_controllers");
-  }
-  if (!stopped()) {
-    const auto& W = cfg.controller.weights;
-    auto w1 = [W](double w) {
-      return W.w1_gain * (cplx(0, w) + W.w1_zero) / (cplx(0, w) + W.w1_pole);
-    };
-    auto w2 = [W](double w) {
-      return W.w2_gain * (cplx(0, w) + W.w2_zero) / (cplx(0, w) + W.w2_pole);
-    };
-    bode_figure("weights of eq. 15: W#d1#u on the error, W#d2#u on the control",
-                {{"W#d1#u(jω)", w1}, {"W#d2#u(jω)", w2}}, dir + "/weights", 1e-3, 1e6, "|W| (dB)");
-    add("weights");
-  }
-  if (!stopped()) {
-    const auto Lp = manipulator::error_loop(axis, wn, zeta, pub.k);
-    const auto Ls = manipulator::error_loop(axis, wn, zeta, syn.k);
-    const manipulator::TransferFunction pid =
-        manipulator::pid_transfer_function(cfg.controller.pid.axes[rt::kX]);
-    const double g = axis.gain();
-    auto Lpid = [pid, g, axis](double w) {
-      const cplx s(0, w);
-      return manipulator::poly_eval(pid.num, s) / manipulator::poly_eval(pid.den, s) * g /
-             (s * s + axis.c_m * s + axis.k_m);
-    };
-    auto S = [](std::function<cplx(double)> L) {
-      return [L](double w) { return 1.0 / (1.0 + L(w)); };
-    };
-    auto T = [](std::function<cplx(double)> L) {
-      return [L](double w) { return L(w) / (1.0 + L(w)); };
-    };
-    bode_figure("sensitivities of x: S = 1/(1+L) (solid), T = L/(1+L) (dashed)",
-                {{"S, MR-H∞ error loop (eq. 9) with eq. 16", S(Lp)},
-                 {"S, error loop with synthesised K", S(Ls)},
-                 {"T, error loop with eq. 16", T(Lp)},
-                 {"S, PID loop (Table 1)", S(Lpid)}},
-                dir + "/sensitivities", 0.1, 1e5, "|S|, |T| (dB)");
-    add("sensitivities");
+    if (!stopped()) {
+      bode_figure("weights of eq. 15: W#d1#u on the error, W#d2#u on the control",
+                  {{"W#d1#u(jω)", &a.w1}, {"W#d2#u(jω)", &a.w2}}, dir + "/weights", "|W| (dB)");
+      add("weights");
+    }
+    if (!stopped()) {
+      bode_figure("sensitivities of x: S = 1/(1+L) (solid), T = L/(1+L) (dashed)",
+                  {{"S, MR-H∞ error loop (eq. 9) with eq. 16", &a.s_published},
+                   {"S, error loop with synthesised K", &a.s_synthesised},
+                   {"T, error loop with eq. 16", &a.t_published},
+                   {"S, PID loop (Table 1)", &a.s_pid}},
+                  dir + "/sensitivities", "|S|, |T| (dB)");
+      add("sensitivities");
+    }
   }
   if (sweep != nullptr && !stopped()) {
-    sweep_figure(cfg, *sweep, dir + "/sweep_ratios");
+    sweep_figure(rep, dir + "/sweep_ratios");
     add("sweep_ratios");
   }
   return files;

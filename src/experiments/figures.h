@@ -7,16 +7,14 @@
 #include <string>
 #include <vector>
 
-#include "experiments/config.h"
-#include "experiments/matrix.h"
+#include "experiments/reproduction.h"
 
 namespace maglev::experiments {
 
-/// Draws every figure into `dir`; returns the file names written (png and svg). Stops between
+/// Draws every figure of the result model into `dir` (renders only: the design analysis and
+/// the verdicts are the model's); returns the file names written (png and svg). Stops between
 /// figures when `stop` is raised.
-std::vector<std::string> draw_reproduction_figures(const Configuration& config,
-                                                   const MatrixResult& matrix,
-                                                   const MatrixResult* sweep,
+std::vector<std::string> draw_reproduction_figures(const Reproduction& reproduction,
                                                    const std::string& dir,
                                                    const std::atomic<bool>* stop);
 

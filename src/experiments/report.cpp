@@ -6,13 +6,11 @@
 #include <sstream>
 
 #include "experiments/reproduce.h"
-#include "manipulator/admissible_range.h"
 #include "manipulator/controller_kinds.h"
 
 namespace maglev::experiments {
 
 namespace {
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 std::string fmt(double v, int prec = 3) {
   if (!std::isfinite(v)) return "—";
@@ -25,35 +23,6 @@ std::string fmt(double v, int prec = 3) {
 
 }  // namespace
 
-PidOnTruePlant pid_on_true_plant(const Configuration& cfg, double ka_ks_xy, double deviation) {
-  // The sweep point's configuration (configuration_for), and its true x, y axes as the
-  // simulator's true plant has them (sim/true_plant.h: K_true = (1 + ε_K) K_M, C_true =
-  // (1 + ε_C) C_M, B_true = (1 + ε_B) K_F).
-  RunCase point;
-  point.ka_ks_xy = ka_ks_xy;
-  point.model_error = deviation;
-  const Configuration c = configuration_for(cfg, point);
-  manipulator::ManipulatorModel truth = c.model;
-  for (int axis : {rt::kX, rt::kY}) {
-    auto& a = truth.axes[static_cast<std::size_t>(axis)];
-    a.k_m *= 1.0 + c.sim.stiffness_error;
-    a.c_m *= 1.0 + c.sim.damping_error;
-    a.k_f *= 1.0 + c.sim.force_gain_error;
-  }
-  const manipulator::AdmissibleRanges ranges =
-      manipulator::admissible_ranges(truth, cfg.controller);
-  PidOnTruePlant out;
-  for (int axis : {rt::kX, rt::kY}) {
-    const double g = truth.axes[static_cast<std::size_t>(axis)].gain();
-    bool stable = false;
-    for (const auto& iv : ranges.axes[static_cast<std::size_t>(axis)].pid_g)
-      stable = stable || iv.contains(g);
-    if (!stable) return {false, axis, g};
-    out.gain = g;
-  }
-  return out;
-}
-
 std::string omega_text(double k) {
   if (std::abs(k - 0.5) < 1e-9) return "π/2";
   if (std::abs(k - 1.0) < 1e-9) return "π";
@@ -62,63 +31,11 @@ std::string omega_text(double k) {
   return os.str();
 }
 
-Measure baseline_measure() {
-  const manipulator::ControllerKindTraits& b = manipulator::baseline_controller_kind();
-  return {std::string(b.name), false, std::string(b.label) + " vs circle"};
-}
-
-std::vector<Measure> compared_measures(const std::vector<std::string>& controllers) {
-  std::vector<Measure> m;
-  for (const std::string& name : controllers) {
-    const manipulator::ControllerKindTraits& k = controller_kind(name, "compared_measures");
-    if (k.baseline) continue;
-    m.push_back({name, false, std::string(k.label) + " vs circle"});
-    if (k.compared_vs_model) m.push_back({name, true, std::string(k.label) + " vs q_m"});
-  }
-  return m;
-}
-
-double measure_rms(const MatrixResult& r, const Measure& m, int w, bool d, int sweep_point) {
-  for (const auto& o : r.runs)
-    if (o.run.controller == m.controller && o.run.omega_index == w && o.run.disturbance == d &&
-        o.run.sweep_point == sweep_point) {
-      if (o.result.tripped) return kNaN;
-      if (m.vs_model) return o.has_model ? rms_xy(o.result.vs_model) : kNaN;
-      return rms_xy(o.result.vs_path);
-    }
-  return kNaN;
-}
-
-ClaimCheck check_claims(const MatrixResult& r, const Measure& m, int nw, int sp) {
-  ClaimCheck c;
-  const Measure pid = baseline_measure();
-  auto ratio = [&](int w, bool d) {
-    return measure_rms(r, m, w, d, sp) / measure_rms(r, pid, w, d, sp);
-  };
-  bool grows = nw > 1;
-  for (bool d : {false, true})
-    for (int w = 1; w < nw; ++w) {
-      const double a = measure_rms(r, m, w - 1, d, sp), b = measure_rms(r, m, w, d, sp);
-      if (std::isfinite(a) && std::isfinite(b)) grows = grows && b > a;
-    }
-  c.grows_with_omega = grows;
-  auto in = [](double v, double lo, double hi) { return std::isfinite(v) && v >= lo && v <= hi; };
-  c.undisturbed_ratio = in(ratio(0, false), 0.8, 1.25) && in(ratio(nw - 1, false), 0.6, 0.95);
-  c.disturbed_ratio = in(ratio(0, true), 0.8, 1.25) && in(ratio(nw - 1, true), 0.4, 0.8);
-  bool growth = true;
-  for (int w = 0; w < nw; ++w) {
-    const double g = measure_rms(r, m, w, true, sp) / measure_rms(r, m, w, false, sp);
-    growth = growth && in(g, 0.95, 1.4);
-  }
-  c.disturbance_growth = growth;
-  c.ratio_falls = ratio(nw - 1, false) < 0.9 * ratio(0, false) &&
-                  (!std::isfinite(ratio(0, true)) || ratio(nw - 1, true) < 0.9 * ratio(0, true));
-  return c;
-}
-
-std::string report_markdown(const Configuration& cfg, const MatrixResult& m,
-                            const MatrixResult* sweep, const std::vector<std::string>& figures,
+std::string report_markdown(const Reproduction& rep, const std::vector<std::string>& figures,
                             const ReportTiming& timing) {
+  const Configuration& cfg = rep.config;
+  const MatrixResult& m = rep.matrix;
+  const MatrixResult* sweep = rep.sweep_runs();
   const ExperimentConfig& e = cfg.experiment;
   const int nw = static_cast<int>(e.omega_over_pi.size());
   const bool both = e.disturbance == "both";
@@ -308,7 +225,7 @@ std::string report_markdown(const Configuration& cfg, const MatrixResult& m,
     int point = 0;
     for (double g : e.sweep_ka_ks)
       for (double d : e.sweep_model_error) {
-        const PidOnTruePlant truth = pid_on_true_plant(cfg, g, d);
+        const PidOnTruePlant& truth = rep.sweep_verdicts[static_cast<std::size_t>(point)];
         const std::string verdict =
             truth.stable ? "PID stable"
                          : std::string("**PID unstable on the true ") +

@@ -6,12 +6,14 @@
 #include <filesystem>
 #include <map>
 #include <numbers>
+#include <optional>
 #include <sstream>
 
 #include "core/atomic_file.h"
 #include "core/errors.h"
 #include "experiments/figures.h"
 #include "experiments/report.h"
+#include "experiments/reproduction.h"
 #include "realtime/safety.h"
 
 namespace maglev::experiments {
@@ -156,7 +158,7 @@ ReproduceSummary reproduce(const Configuration& config, const std::string& out_d
   MatrixControl control{options.stop, on_done, &steps};
   // One construction per distinct controller (and sweep point), not one per run.
   const ReusingFactory reuse = reusing_factory(options.factory);
-  const MatrixResult matrix = run_matrix(config, cases, reuse.factory, control);
+  MatrixResult matrix = run_matrix(config, cases, reuse.factory, control);
   MatrixResult sweep;
   if (!matrix.stopped && options.sweep)
     sweep = run_matrix(config, sweep_cases, reuse.factory, control);
@@ -165,7 +167,7 @@ ReproduceSummary reproduce(const Configuration& config, const std::string& out_d
   // Per core: the steps over the CPU time the runs' threads got (their wall time also counts
   // whatever else the machine ran meanwhile).
   double run_s = 0;
-  for (const MatrixResult* m : {&matrix, static_cast<const MatrixResult*>(&sweep)})
+  for (const MatrixResult* m : {&matrix, &sweep})
     for (const RunOutcome& o : m->runs) run_s += o.result.cpu_s;
   sum.steps_per_s_per_core = run_s > 0 ? static_cast<double>(sum.steps) / run_s : 0;
   sum.runs = total;
@@ -173,6 +175,10 @@ ReproduceSummary reproduce(const Configuration& config, const std::string& out_d
     sum.stopped = true;
     return sum;  // nothing written
   }
+  // The result model, once: what the report and the figures render.
+  const Reproduction result = analyse_reproduction(
+      config, std::move(matrix),
+      options.sweep ? std::optional<MatrixResult>(std::move(sweep)) : std::nullopt);
 
   ensure_directory(out_dir);
   ensure_directory(out_dir + "/runs");
@@ -181,7 +187,7 @@ ReproduceSummary reproduce(const Configuration& config, const std::string& out_d
     sum.files.push_back(rel);
   };
   write("config_used.toml", to_toml_text(config));
-  for (const RunOutcome& o : matrix.runs) {
+  for (const RunOutcome& o : result.matrix.runs) {
     std::ostringstream c;
     c << o.run.controller << ", omega " << o.run.omega_rad_s << " rad/s, "
       << (o.run.disturbance ? "with" : "without") << " the string disturbance, seed " << o.seed
@@ -194,8 +200,7 @@ ReproduceSummary reproduce(const Configuration& config, const std::string& out_d
   if (config.experiment.figures) {
     if (log) std::fprintf(log, "reproduce: figures\n");
     ensure_directory(out_dir + "/figures");
-    figures = draw_reproduction_figures(config, matrix, options.sweep ? &sweep : nullptr,
-                                        out_dir + "/figures", options.stop);
+    figures = draw_reproduction_figures(result, out_dir + "/figures", options.stop);
     if (options.stop != nullptr && options.stop->load()) {
       sum.stopped = true;
       return sum;
@@ -209,15 +214,14 @@ ReproduceSummary reproduce(const Configuration& config, const std::string& out_d
   timing.steps = sum.steps;
   timing.steps_per_s_per_core = sum.steps_per_s_per_core;
   timing.workers = config.experiment.workers;
-  Json results = results_json(config, matrix, options.sweep ? &sweep : nullptr);
+  Json results = results_json(config, result.matrix, result.sweep_runs());
   results["timing"] = {{"wall_s_before_report", timing.wall_s},
                        {"simulation_wall_s", timing.simulation_wall_s},
                        {"controller_steps", timing.steps},
                        {"steps_per_s_per_core", timing.steps_per_s_per_core},
                        {"workers", timing.workers}};
   write("results.json", dump_json(results, 1) + "\n");
-  write("report.md",
-        report_markdown(config, matrix, options.sweep ? &sweep : nullptr, figures, timing));
+  write("report.md", report_markdown(result, figures, timing));
   sum.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return sum;
 }

@@ -33,9 +33,10 @@ std::string line_with(const std::string& text, const std::string& needle) {
 
 TEST(Report, ShapeVerdictAndUnstableSweepPointsComeFromTheData) {
   const Configuration c = tiny();
-  const MatrixResult m = run_matrix(c, paper_matrix(c.experiment), make_manipulator_controller);
-  const MatrixResult s = run_matrix(c, sweep_matrix(c.experiment), make_manipulator_controller);
-  const std::string md = report_markdown(c, m, &s, {}, ReportTiming{});
+  const Reproduction rep = analyse_reproduction(
+      c, run_matrix(c, paper_matrix(c.experiment), make_manipulator_controller),
+      run_matrix(c, sweep_matrix(c.experiment), make_manipulator_controller));
+  const std::string md = report_markdown(rep, {}, ReportTiming{});
 
   // The shape verdict names a measure whose ratio to PID falls with ω, never the circle error
   // without pre-shaping when an error without the reference model's lag is there (its slow-end
