@@ -27,7 +27,7 @@ const RunOutcome* find_run(const MatrixResult& m, const std::string& c, int w, b
   return nullptr;
 }
 
-/// Error series (µm) of a run from the statistics window on, decimated to ≤ 2500 points.
+/// Error series (µm) of a run from the statistics window on, decimated to ≤ kTimeSeriesPoints.
 Series error_series(const RunOutcome& o, int column, const std::string& label, int color,
                     LineStyle style) {
   Series s;
@@ -35,7 +35,8 @@ Series error_series(const RunOutcome& o, int column, const std::string& label, i
   s.color = color;
   s.style = style;
   const auto rows = o.result.rows();
-  const std::size_t step = static_cast<std::size_t>(std::max<std::int64_t>(1, rows / 2500));
+  const std::size_t step =
+      static_cast<std::size_t>(std::max<std::int64_t>(1, rows / kTimeSeriesPoints));
   for (std::int64_t k = 0; k < rows; k += static_cast<std::int64_t>(step)) {
     const double* row = &o.result.trace[static_cast<std::size_t>(k * sim::kTraceColumns)];
     if (row[sim::kTime] < o.measured_from_s) continue;

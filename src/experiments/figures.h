@@ -11,6 +11,9 @@
 
 namespace maglev::experiments {
 
+/// The error-against-time figures decimate each run's trace to at most this many points.
+inline constexpr int kTimeSeriesPoints = 2500;
+
 /// Draws every figure of the result model into `dir` (renders only: the design analysis and
 /// the verdicts are the model's); returns the file names written (png and svg). Stops between
 /// figures when `stop` is raised.

@@ -5,6 +5,8 @@
 #include <numbers>
 #include <sstream>
 
+#include "core/number_text.h"
+#include "experiments/figures.h"
 #include "experiments/reproduce.h"
 #include "manipulator/controller_kinds.h"
 
@@ -21,6 +23,18 @@ std::string fmt(double v, int prec = 3) {
   return os.str();
 }
 
+/// "lo–hi" of a claim's tolerance.
+std::string range_text(const ClaimTolerance& t) {
+  return shortest_text(t.lo) + "–" + shortest_text(t.hi);
+}
+
+/// The gain of a push-pull pair at the displacement δ (sim/true_plant.h's gap dependence):
+/// ½[(1 − δ/g0)^−n + (1 + δ/g0)^−n].
+double gap_gain(const sim::SimConfig& s, double delta) {
+  const double x = delta / s.gap_nominal_m;
+  return 0.5 * (std::pow(1 - x, -s.gap_force_exponent) + std::pow(1 + x, -s.gap_force_exponent));
+}
+
 }  // namespace
 
 std::string omega_text(double k) {
@@ -31,23 +45,107 @@ std::string omega_text(double k) {
   return os.str();
 }
 
-std::string report_markdown(const Reproduction& rep, const std::vector<std::string>& figures,
-                            const ReportTiming& timing) {
-  const Configuration& cfg = rep.config;
-  const MatrixResult& m = rep.matrix;
-  const MatrixResult* sweep = rep.sweep_runs();
-  const ExperimentConfig& e = cfg.experiment;
-  const int nw = static_cast<int>(e.omega_over_pi.size());
-  const bool both = e.disturbance == "both";
-  const std::vector<Measure> measures = compared_measures(e.controllers);
-  const Measure pid = baseline_measure();
+namespace {
+
+/// report.md, one section per step, in the order of the document.
+class ReportWriter {
+ public:
+  ReportWriter(const Reproduction& reproduction, const std::vector<std::string>& figure_files,
+               const ReportTiming& run_timing)
+      : rep(reproduction),
+        figures(figure_files),
+        timing(run_timing),
+        cfg(reproduction.config),
+        e(reproduction.config.experiment),
+        m(reproduction.matrix),
+        sweep(reproduction.sweep_runs()),
+        nw(static_cast<int>(e.omega_over_pi.size())),
+        both(e.disturbance == "both"),
+        measures(reproduction.measures),
+        pid(baseline_measure()) {}
+
+  std::string text() {
+    title();
+    what_was_run();
+    ratios_beside_paper();
+    claim_table();
+    shape_verdict();
+    rms_table();
+    sweep_table();
+    modelling_assumptions();
+    true_plant_table();
+    disturbance_description();
+    discussion();
+    figure_list();
+    timing_section();
+    return r.str();
+  }
+
+ private:
+  void title();
+  void what_was_run();
+  void ratios_beside_paper();
+  void claim_table();
+  void shape_verdict();
+  void rms_table();
+  void sweep_table();
+  void sweep_rows();
+  void modelling_assumptions();
+  void true_plant_table();
+  void disturbance_description();
+  void discussion();
+  void discussion_reading();
+  void figure_list();
+  void timing_section();
+
+  const Reproduction& rep;
+  const std::vector<std::string>& figures;
+  const ReportTiming& timing;
+  const Configuration& cfg;
+  const ExperimentConfig& e;
+  const MatrixResult& m;
+  const MatrixResult* sweep;
+  const int nw;
+  const bool both;
+  const std::vector<Measure>& measures;
+  const Measure pid;
   std::ostringstream r;
+
+  /// The strings' stretch at rest is less than the circle's radius: they slacken in turn.
+  bool strings_slacken() const { return cfg.disturbance.pretension_m < e.radius_m; }
+  /// Every K_a·K_s of the sweep inside the admissible set.
+  bool inside_admissible() const;
+  /// The admissible set of K_a·K_s on x, y, "≈[lo, hi]" to whole numbers.
+  std::string admissible_text() const;
+};
+
+bool ReportWriter::inside_admissible() const {
+  for (double g : e.sweep_ka_ks) {
+    bool inside = false;
+    for (const auto& iv : rep.admissible_ka_ks_xy) inside = inside || iv.contains(g);
+    if (!inside) return false;
+  }
+  return true;
+}
+
+std::string ReportWriter::admissible_text() const {
+  if (rep.admissible_ka_ks_xy.empty()) return "set (empty)";
+  std::string t;
+  for (const auto& iv : rep.admissible_ka_ks_xy)
+    t += (t.empty() ? "≈[" : " ∪ ≈[") + fixed_text(iv.lo, 0) + ", " +
+         (std::isinf(iv.hi) ? std::string("∞") : fixed_text(iv.hi, 0)) + "]";
+  return t;
+}
+
+void ReportWriter::title() {
   r << "# Reproduction of Choi, Kim, Kwak: circle tracking, PID against MR-H∞\n\n"
     << "Produced by `maglev reproduce` from " << cfg.source
     << " (the full configuration used is `config_used.toml`, every number is in `results.json`, "
        "every run's time series in `runs/*.csv`). The same configuration gives the same numbers "
        "on every run: all randomness comes from the seeded streams listed in `results.json`.\n\n";
+}
 
+void ReportWriter::what_was_run() {
   r << "## What was run\n\n"
     << "Circles of radius " << e.radius_m * 1e3 << " mm in x–y at ω = ";
   for (int w = 0; w < nw; ++w)
@@ -70,8 +168,9 @@ std::string report_markdown(const Reproduction& rep, const std::vector<std::stri
     << " whole circle periods. Errors are taken on the true position (without the sensor noise). "
     << "The scalar RMS compared below is √((RMS e_x² + RMS e_y²)/2) (per-axis RMS in "
        "`results.json`).\n\n";
+}
 
-  // --- The comparison with the paper ---
+void ReportWriter::ratios_beside_paper() {
   r << "## Our ratios beside the paper's\n\n"
     << "The paper's claims (read from its text; its plots are lost): RMS error grows with ω for "
        "both controllers; without disturbance MR-H∞'s RMS goes from about equal to PID's (slow) to "
@@ -110,47 +209,42 @@ std::string report_markdown(const Reproduction& rep, const std::vector<std::stri
     }
     r << "\n";
   }
+}
 
-  // --- Which error the claims match ---
+void ReportWriter::claim_table() {
   r << "## Which MR-H∞ error the paper's claims match\n\n"
     << "Each MR-H∞ error measure against the four claims (✓ holds, ✗ does not). Tolerances: "
-       "ratio ≈1 means 0.8–1.25; ≈0.8 means 0.6–0.95; ≈0.6 means 0.4–0.8; MR-H∞ disturbed / "
-       "undisturbed within 0.95–1.4 at every ω.\n\n"
+       "ratio ≈1 means "
+    << range_text(kRatioAboutOne) << "; ≈0.8 means " << range_text(kRatioAboutPoint8)
+    << "; ≈0.6 means " << range_text(kRatioAboutPoint6) << "; MR-H∞ disturbed / undisturbed within "
+    << range_text(kDisturbanceGrowthMrHinf) << " at every ω.\n\n"
     << "| measure | RMS grows with ω | ratio to PID falls with ω | ≈1 → ≈0.8 undisturbed | ≈1 → "
        "≈0.6 disturbed | disturbed/undisturbed 1–1.3 | score |\n"
     << "|---|---|---|---|---|---|---|\n";
-  for (const auto& ms : measures) {
-    const ClaimCheck c = check_claims(m, ms, nw);
+  for (std::size_t k = 0; k < measures.size(); ++k) {
+    const Measure& ms = measures[k];
+    const ClaimCheck& c = rep.claims[k];
     auto mark = [](bool b) { return b ? "✓" : "✗"; };
     r << "| " << ms.label << " | " << mark(c.grows_with_omega) << " | " << mark(c.ratio_falls)
       << " | " << mark(c.undisturbed_ratio) << " | " << mark(c.disturbed_ratio) << " | "
-      << mark(c.disturbance_growth) << " | " << c.score() << "/5 |\n";
+      << mark(c.disturbance_growth) << " | " << c.score() << "/" << ClaimCheck::kCount << " |\n";
   }
   bool pid_growth = both;
   for (int w = 0; w < nw && both; ++w) {
     const double g = measure_rms(m, pid, w, true) / measure_rms(m, pid, w, false);
-    pid_growth = pid_growth && std::isfinite(g) && g >= 0.95 && g <= 1.7;
+    pid_growth = pid_growth && kDisturbanceGrowthPid.contains(g);
   }
-  r << "\nPID's own disturbed/undisturbed ratio within the paper's 1–1.6 (0.95–1.7 allowed) at "
-       "every ω: "
-    << (pid_growth ? "✓" : "✗") << ".\n\n";
-  // Which measure has the paper's shape. The count above weighs the absolute "RMS grows with ω"
-  // as much as the shape of the ratio, and an error dominated by the reference model's lag grows
-  // with ω for the wrong reason; so the choice below is by the shape alone: among the measures
-  // whose ratio to PID falls with ω, the one whose slow-end ratio is nearest the paper's ≈1.
-  const Measure* shaped = nullptr;
-  double shaped_distance = std::numeric_limits<double>::infinity();
+  r << "\nPID's own disturbed/undisturbed ratio within the paper's 1–1.6 ("
+    << range_text(kDisturbanceGrowthPid) << " allowed) at every ω: " << (pid_growth ? "✓" : "✗")
+    << ".\n\n";
+}
+
+void ReportWriter::shape_verdict() {
+  const Measure* shaped =
+      rep.paper_shaped >= 0 ? &measures[static_cast<std::size_t>(rep.paper_shaped)] : nullptr;
   std::vector<std::string> falling;
-  for (const auto& ms : measures) {
-    if (!check_claims(m, ms, nw).ratio_falls) continue;
-    falling.push_back(ms.label);
-    double dist = 0;
-    for (bool d : {false, true}) {
-      const double slow = measure_rms(m, ms, 0, d) / measure_rms(m, pid, 0, d);
-      if (std::isfinite(slow)) dist += std::abs(std::log(slow));
-    }
-    if (dist < shaped_distance) shaped_distance = dist, shaped = &ms;
-  }
+  for (std::size_t k = 0; k < measures.size(); ++k)
+    if (rep.claims[k].ratio_falls) falling.push_back(measures[k].label);
   r << "**Which error has the paper's shape** (ratio ≈1 when slow, falling when fast). Measures "
        "whose ratio to PID falls with ω: ";
   for (std::size_t k = 0; k < falling.size(); ++k) r << (k ? ", " : "") << falling[k];
@@ -173,13 +267,14 @@ std::string report_markdown(const Reproduction& rep, const std::vector<std::stri
        "with ω (a ✓ in the first column for the wrong reason) and stays several times PID's. The "
        "paper's \"about equal to PID when slow\" can only refer to an error that excludes that "
        "lag: the error against q_m, or the circle error with a pre-shaped reference.";
-  if (shaped != nullptr && !check_claims(m, *shaped, nw).grows_with_omega)
+  if (shaped != nullptr && !rep.claims[static_cast<std::size_t>(rep.paper_shaped)].grows_with_omega)
     r << " Unlike the paper's, " << shaped->label
       << " does not grow with ω at every step here: the model following is almost exact at "
          "these frequencies, and what remains is set by noise, quantisation and model error.";
   r << "\n\n";
+}
 
-  // --- RMS tables ---
+void ReportWriter::rms_table() {
   r << "## RMS and maximum errors (µm)\n\n| controller | ω | disturbance | RMS e_x | RMS e_y | max "
        "|e_x| | max |e_y| | RMS e_x vs q_m | RMS e_y vs q_m | tripped |\n"
     << "|---|---|---|---|---|---|---|---|---|---|\n";
@@ -193,8 +288,9 @@ std::string report_markdown(const Reproduction& rep, const std::vector<std::stri
       << (o.result.tripped ? "**yes**" : "no") << " |\n";
   }
   r << "\n";
+}
 
-  // --- Sweep ---
+void ReportWriter::sweep_table() {
   if (sweep != nullptr) {
     r << "## Sensitivity: K_a·K_s and the true plant's deviation\n\n"
       << "The same matrix (controllers ";
@@ -202,7 +298,10 @@ std::string report_markdown(const Reproduction& rep, const std::vector<std::stri
       r << (k ? ", " : "") << "`" << e.sweep_controllers[k] << "`";
     r << ") at K_a·K_s on x, y ∈ {";
     for (std::size_t k = 0; k < e.sweep_ka_ks.size(); ++k) r << (k ? ", " : "") << e.sweep_ka_ks[k];
-    r << "} (inside the admissible ≈[342, 1869] of SYSTEM.md; K_s kept, K_a changed; the "
+    r << "} (" << (inside_admissible() ? "inside" : "against") << " the admissible "
+      << admissible_text()
+      << " on x, y at this configuration's model (manipulator/admissible_range.h); K_s kept, K_a "
+         "changed; the "
          "controllers are redesigned for each value, as a designer who knows K_a·K_s would) × "
          "deviation d ∈ {";
     for (std::size_t k = 0; k < e.sweep_model_error.size(); ++k)
@@ -212,44 +311,46 @@ std::string report_markdown(const Reproduction& rep, const std::vector<std::stri
          "the RMS at the slowest and fastest ω; a ✓ in the claims column when the measure meets "
          "both "
          "ratio claims there.\n\n";
-    const std::vector<Measure> sm = compared_measures(e.sweep_controllers);
     r << "The last column is a linear check of the true plant at that point: PID (Table 1) is "
          "stable on the true x and y axes (eq. 2 with the true stiffness, damping and force gain; "
          "the amplifier lag and the cross-coupling left out) only if the true gain "
          "b_true·K_a·K_s lies in PID's stable set (manipulator/admissible_range.h). A point "
          "where it does not is no evidence for or against the paper: PID has no stable loop "
          "there. A ratio shown as — is a run that tripped (safety range exceeded).\n\n";
-    r << "| K_a·K_s | deviation | measure | undisturbed slow | undisturbed fast | disturbed slow | "
-         "disturbed fast | claims | true plant |\n"
-      << "|---|---|---|---|---|---|---|---|---|\n";
-    int point = 0;
-    for (double g : e.sweep_ka_ks)
-      for (double d : e.sweep_model_error) {
-        const PidOnTruePlant& truth = rep.sweep_verdicts[static_cast<std::size_t>(point)];
-        const std::string verdict =
-            truth.stable ? "PID stable"
-                         : std::string("**PID unstable on the true ") +
-                               std::string(manipulator::axis_name(truth.failing_axis)) +
-                               " axis** (g_true = " + fmt(truth.gain, 0) + ")";
-        for (const auto& ms : sm) {
-          auto ratio = [&](int w, bool dist) {
-            return measure_rms(*sweep, ms, w, dist, point) /
-                   measure_rms(*sweep, pid, w, dist, point);
-          };
-          const ClaimCheck c = check_claims(*sweep, ms, nw, point);
-          r << "| " << g << " | " << 100 * d << " % | " << ms.label << " | "
-            << fmt(ratio(0, false), 2) << " | " << fmt(ratio(nw - 1, false), 2) << " | "
-            << fmt(ratio(0, true), 2) << " | " << fmt(ratio(nw - 1, true), 2) << " | "
-            << (c.undisturbed_ratio && c.disturbed_ratio ? "✓" : "✗") << " | " << verdict << " |\n";
-        }
-        ++point;
-      }
-    r << "\n";
+    sweep_rows();
   }
+}
 
-  // --- Modelling assumptions ---
-  const auto& s = cfg.sim;
-  const auto& dcfg = cfg.disturbance;
+void ReportWriter::sweep_rows() {
+  r << "| K_a·K_s | deviation | measure | undisturbed slow | undisturbed fast | disturbed slow | "
+       "disturbed fast | claims | true plant |\n"
+    << "|---|---|---|---|---|---|---|---|---|\n";
+  const std::vector<Measure> sm = compared_measures(e.sweep_controllers);
+  int point = 0;
+  for (double g : e.sweep_ka_ks)
+    for (double d : e.sweep_model_error) {
+      const PidOnTruePlant& truth = rep.sweep_verdicts[static_cast<std::size_t>(point)];
+      const std::string verdict =
+          truth.stable ? "PID stable"
+                       : std::string("**PID unstable on the true ") +
+                             std::string(manipulator::axis_name(truth.failing_axis)) +
+                             " axis** (g_true = " + fmt(truth.gain, 0) + ")";
+      for (const auto& ms : sm) {
+        auto ratio = [&](int w, bool dist) {
+          return measure_rms(*sweep, ms, w, dist, point) / measure_rms(*sweep, pid, w, dist, point);
+        };
+        const ClaimCheck c = check_claims(*sweep, ms, nw, point);
+        r << "| " << g << " | " << 100 * d << " % | " << ms.label << " | "
+          << fmt(ratio(0, false), 2) << " | " << fmt(ratio(nw - 1, false), 2) << " | "
+          << fmt(ratio(0, true), 2) << " | " << fmt(ratio(nw - 1, true), 2) << " | "
+          << (c.undisturbed_ratio && c.disturbed_ratio ? "✓" : "✗") << " | " << verdict << " |\n";
+      }
+      ++point;
+    }
+  r << "\n";
+}
+
+void ReportWriter::modelling_assumptions() {
   r << "## Modelling assumptions (every one; values from `config_used.toml`)\n\n"
     << "**Design model** (PAPER eq. 1–3, `[model]`): per axis q̈ + a1 q̇ + a0 q = b·i with C_M, K_M, "
        "K_F as "
@@ -266,8 +367,12 @@ std::string report_markdown(const Reproduction& rep, const std::vector<std::stri
     << " rad/s, ζ = " << cfg.controller.reference_model.zeta[0] << ", velocity estimator "
     << manipulator::to_string(cfg.controller.estimator.kind) << ", output limit ±"
     << cfg.controller.output_limit_v
-    << " V, H∞ sign u_h = K(q_p − q_m) (attenuating, SYSTEM.md).\n\n"
-    << "**The true plant** (`[sim]`), what the design model leaves out:\n\n"
+    << " V, H∞ sign u_h = K(q_p − q_m) (attenuating, SYSTEM.md).\n\n";
+}
+
+void ReportWriter::true_plant_table() {
+  const auto& s = cfg.sim;
+  r << "**The true plant** (`[sim]`), what the design model leaves out:\n\n"
     << "| what | value | reasoning |\n|---|---|---|\n"
     << "| stiffness error ε_K | " << s.stiffness_error
     << " | K_true = (1+ε_K)·K_M: identified from step responses (PAPER), ±10 % is the typical "
@@ -285,7 +390,9 @@ std::string report_markdown(const Reproduction& rep, const std::vector<std::stri
     << "| gap dependence | g0 = " << s.gap_nominal_m * 1e3 << " mm, n = " << s.gap_force_exponent
     << ", lever " << s.lever_arm_m * 1e3
     << " mm | force per ampere ∝ gap^−n for each pair of a push-pull couple: gain ½[(1−δ/g0)^−n + "
-       "(1+δ/g0)^−n], +1.1 % at 0.3 mm |\n"
+       "(1+δ/g0)^−n], +"
+    << significant_text(100 * (gap_gain(s, e.radius_m) - 1), 2) << " % at " << e.radius_m * 1e3
+    << " mm |\n"
     << "| sensor noise | σ = " << s.sensor_noise_m * 1e6 << " µm, " << s.sensor_noise_rad * 1e6
     << " µrad | white PSD noise per sample, SYSTEM.md's 0.05–0.5 µm |\n"
     << "| ADC | " << s.adc_bits << " bit over ±" << s.adc_full_scale_v << " V | "
@@ -295,9 +402,13 @@ std::string report_markdown(const Reproduction& rep, const std::vector<std::stri
     << cfg.controller.internal_delay_samples
     << " in the controller | exactly one in total, zero-order hold on the output |\n"
     << "| integration | exact zoh of the linear part; " << s.substeps
-    << " sub-steps for the nonlinear terms | < 1 nm against 32 sub-steps (tested) |\n"
-    << "| seed | " << s.seed << " | every run's stream derived from it and its scenario |\n\n"
-    << "**The disturbance** (`[disturbance]`, PAPER Fig. 6): " << dcfg.strings
+    << " sub-steps for the nonlinear terms | tested against 32 sub-steps (sim/test) |\n"
+    << "| seed | " << s.seed << " | every run's stream derived from it and its scenario |\n\n";
+}
+
+void ReportWriter::disturbance_description() {
+  const auto& dcfg = cfg.disturbance;
+  r << "**The disturbance** (`[disturbance]`, PAPER Fig. 6): " << dcfg.strings
     << " elastic strings from anchors " << dcfg.anchor_height_m * 1e3
     << " mm above the ring plane at radius " << dcfg.anchor_radius_m * 1e3
     << " mm to a ring of radius " << dcfg.ring_radius_m * 1e3
@@ -305,33 +416,29 @@ std::string report_markdown(const Reproduction& rep, const std::vector<std::stri
        "direction with k(L − L0) + c·L̇ when stretched and nothing when slack (it never pushes); k "
        "= "
     << dcfg.stiffness_n_per_m << " N/m, c = " << dcfg.damping_ns_per_m << " N·s/m, stretch at rest "
-    << dcfg.pretension_m * 1e3
-    << " mm (so the 0.3 mm circle slackens the strings in turn: the forces are "
-       "periodic but strongly non-sinusoidal); irregularity: stiffness varies by ±"
-    << 100 * dcfg.stiffness_variation << " % (correlation " << dcfg.stiffness_correlation_s
-    << " s) and rest length by " << dcfg.rest_length_variation_m * 1e6 << " µm (correlation "
-    << dcfg.rest_length_correlation_s << " s), seeded Ornstein–Uhlenbeck processes; mass "
-    << dcfg.mass_kg << " kg, inertia " << dcfg.inertia_kgm2
+    << dcfg.pretension_m * 1e3 << " mm (so the " << e.radius_m * 1e3 << " mm circle "
+    << (strings_slacken() ? "slackens the strings in turn: the forces are periodic but strongly "
+                            "non-sinusoidal"
+                          : "keeps the strings taut")
+    << "); irregularity: stiffness varies by ±" << 100 * dcfg.stiffness_variation
+    << " % (correlation " << dcfg.stiffness_correlation_s << " s) and rest length by "
+    << dcfg.rest_length_variation_m * 1e6 << " µm (correlation " << dcfg.rest_length_correlation_s
+    << " s), seeded Ornstein–Uhlenbeck processes; mass " << dcfg.mass_kg << " kg, inertia "
+    << dcfg.inertia_kgm2
     << " kg·m² turn forces into eq. 1's accelerations. "
        "The paper gives no numbers for its strings: these are a rubber-band-like choice that makes "
        "the disturbance visible (a few percent of the control force), not fitted to the paper's "
        "ratios.\n\n";
+}
 
-  // --- Discussion ---
+void ReportWriter::discussion() {
   r << "## Discussion: what matches and what does not\n\n";
   auto ratio_of = [&](const Measure& ms, int w, bool d) {
     return measure_rms(m, ms, w, d) / measure_rms(m, pid, w, d);
   };
-  bool grows_pid = true;
-  for (bool d : {false, true})
-    for (int w = 1; w < nw; ++w) {
-      const double a = measure_rms(m, pid, w - 1, d), b = measure_rms(m, pid, w, d);
-      if (std::isfinite(a) && std::isfinite(b)) grows_pid = grows_pid && b > a;
-    }
-  r << "- **RMS grows with ω** for PID: " << (grows_pid ? "yes" : "no") << ".";
-  for (const auto& ms : measures)
-    r << " " << ms.label << ": " << (check_claims(m, ms, nw).grows_with_omega ? "yes" : "no")
-      << ".";
+  r << "- **RMS grows with ω** for PID: " << (grows_with_omega(m, pid, nw) ? "yes" : "no") << ".";
+  for (std::size_t k = 0; k < measures.size(); ++k)
+    r << " " << measures[k].label << ": " << (rep.claims[k].grows_with_omega ? "yes" : "no") << ".";
   r << "\n";
   for (const auto& ms : measures) {
     r << "- **" << ms.label << "** / PID: " << fmt(ratio_of(ms, 0, false), 2) << " → "
@@ -341,6 +448,10 @@ std::string report_markdown(const Reproduction& rep, const std::vector<std::stri
         << " with it (paper ≈1 → ≈0.6)";
     r << ".\n";
   }
+  discussion_reading();
+}
+
+void ReportWriter::discussion_reading() {
   r << "- Why the slow end differs from the fast end: eq. 16 has no integrator, so MR-H∞ leaves a "
        "floor set by "
        "the model error at low speed, while PID's integral removes slow errors; at high speed "
@@ -351,9 +462,8 @@ std::string report_markdown(const Reproduction& rep, const std::vector<std::stri
        "sweep "
        "(`--sweep`) before reading one number as the paper's.\n"
     << "- The disturbance here is a position- and velocity-dependent force locked to the circle "
-    << (cfg.disturbance.pretension_m < e.radius_m
-            ? "(the strings slacken in turn once per revolution)"
-            : "(the strings stay taut on this circle)")
+    << (strings_slacken() ? "(the strings slacken in turn once per revolution)"
+                          : "(the strings stay taut on this circle)")
     << " plus a slow random part. Strings are springs as well as forces: stretched little and "
        "stiff, they mostly add stiffness against the planar axes' negative stiffness and can "
        "lower the errors; stretched taut and soft, they mostly pull (docs/experiments.md "
@@ -362,26 +472,26 @@ std::string report_markdown(const Reproduction& rep, const std::vector<std::stri
        "claim beyond them.\n"
     << "- The velocity estimate for eq. 8 matters as much as the controller: SYSTEM.md's small "
        "linear check (10 % model error, no noise) is reproduced with a model-free estimate (the "
-       "filtered difference: MR-H∞ pre-shaped 2.90 → 3.23 µm against its 2.9 → 3.3), while the "
-       "model-based Kalman estimate, which believes the design model, raises the floor to 3.58 → "
-       "4.13 µm (the test `Matrix.SystemMdSmallIndependentCheck`). This report's runs use the "
-       "configured estimator (`"
+       "filtered difference), while the model-based Kalman estimate, which believes the design "
+       "model, raises the floor (both in the test `Matrix.SystemMdSmallIndependentCheck`). This "
+       "report's runs use the configured estimator (`"
     << manipulator::to_string(cfg.controller.estimator.kind) << "`).\n"
     << "- What we cannot reproduce: the paper's plots are missing, its strings, K_a·K_s, sample "
        "rate and "
        "velocity estimator are not given, and eq. 16 is rounded to two digits. Every such choice "
        "is a named "
        "parameter above; the numbers move with them (sweep).\n\n";
+}
 
-  // --- Figures ---
+void ReportWriter::figure_list() {
   if (!figures.empty()) {
     r << "## Figures\n\n"
       << "- `errors_time_undisturbed` / `errors_time_disturbed` — like the paper's Fig. 3/4 and "
          "7/8: e_x, e_y "
          "against time at each ω after the transient, PID and MR-H∞ (pre-shaped, against the "
          "circle) and "
-         "MR-H∞ eq. 16 against q_m. Time series decimated to ≤ 2500 points per curve for "
-         "plotting.\n"
+         "MR-H∞ eq. 16 against q_m. Time series decimated to ≤ "
+      << kTimeSeriesPoints << " points per curve for plotting.\n"
       << "- `rms_vs_omega` — like Fig. 5, 9, 10: RMS against ω without and with disturbance, and "
          "their ratio.\n"
       << "- `bode_controllers` — eq. 16 against the synthesised H∞ controller (x axis).\n"
@@ -396,8 +506,9 @@ std::string report_markdown(const Reproduction& rep, const std::vector<std::stri
       if (f.size() > 4 && f.substr(f.size() - 4) == ".png")
         r << "![" << f << "](figures/" << f << ")\n\n";
   }
+}
 
-  // --- Timing ---
+void ReportWriter::timing_section() {
   r << "## Timing (this machine; varies with load, the numbers above do not)\n\n"
     << "- " << m.runs.size() + (sweep ? sweep->runs.size() : 0) << " runs, " << timing.steps
     << " controller steps on " << timing.workers << " worker threads: simulation "
@@ -409,7 +520,13 @@ std::string report_markdown(const Reproduction& rep, const std::vector<std::stri
     << "- CSV time series: one row every " << e.record_every << " samples ("
     << cfg.controller.sample_rate_hz / e.record_every
     << " Hz), columns in SI units (s, m, rad, V, N).\n";
-  return r.str();
+}
+
+}  // namespace
+
+std::string report_markdown(const Reproduction& rep, const std::vector<std::string>& figures,
+                            const ReportTiming& timing) {
+  return ReportWriter(rep, figures, timing).text();
 }
 
 }  // namespace maglev::experiments

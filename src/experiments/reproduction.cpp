@@ -104,6 +104,22 @@ ClaimCheck check_claims(const MatrixResult& r, const Measure& m, int nw, int sp)
   return c;
 }
 
+int paper_shaped_measure(const MatrixResult& r, const std::vector<Measure>& measures,
+                         const std::vector<ClaimCheck>& claims) {
+  int shaped = -1;
+  double shaped_distance = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < measures.size(); ++k) {
+    if (!claims[k].ratio_falls) continue;
+    double dist = 0;
+    for (bool d : {false, true}) {
+      const double slow = ratio_to_baseline(r, measures[k], 0, d);
+      if (std::isfinite(slow)) dist += std::abs(std::log(slow));
+    }
+    if (dist < shaped_distance) shaped_distance = dist, shaped = static_cast<int>(k);
+  }
+  return shaped;
+}
+
 PidOnTruePlant pid_on_true_plant(const Configuration& cfg, double ka_ks_xy, double deviation) {
   // The sweep point's configuration (configuration_for), and its true x, y axes as the
   // simulator's true plant has them (sim/true_plant.h: K_true = (1 + ε_K) K_M, C_true =
@@ -182,6 +198,10 @@ Reproduction analyse_reproduction(const Configuration& config, MatrixResult matr
   r.config = config;
   r.matrix = std::move(matrix);
   r.sweep = std::move(sweep);
+  const int nw = static_cast<int>(config.experiment.omega_over_pi.size());
+  r.measures = compared_measures(config.experiment.controllers);
+  for (const Measure& m : r.measures) r.claims.push_back(check_claims(r.matrix, m, nw));
+  r.paper_shaped = paper_shaped_measure(r.matrix, r.measures, r.claims);
   if (config.experiment.figures) r.design = design_analysis(config);
   if (r.sweep) {
     r.admissible_ka_ks_xy =

@@ -56,6 +56,7 @@ struct ClaimCheck {
   bool disturbed_ratio = false;     ///< ≈1 slow, ≈0.6 fast
   bool disturbance_growth = false;  ///< disturbed/undisturbed within kDisturbanceGrowthMrHinf
   bool ratio_falls = false;         ///< ratio to PID falls from slowest to fastest ω
+  static constexpr int kCount = 5;  ///< the checks above
   int score() const {
     return grows_with_omega + undisturbed_ratio + disturbed_ratio + disturbance_growth +
            ratio_falls;
@@ -77,6 +78,14 @@ struct PidOnTruePlant {
   double gain = 0;        ///< g_true = b_true·K_a·K_s of that axis (of y when stable)
 };
 PidOnTruePlant pid_on_true_plant(const Configuration& config, double ka_ks_xy, double deviation);
+
+/// Which measure has the paper's shape: among those whose ratio to PID falls with ω, the one
+/// whose slowest-ω ratios are nearest the paper's ≈1 (least Σ|log ratio| over the disturbance
+/// cases). The claim count weighs the absolute "RMS grows with ω" as much as the ratio's shape,
+/// and an error dominated by the reference model's lag grows with ω for the wrong reason: so
+/// this choice is by the shape alone. An index into `measures`; −1 when none falls.
+int paper_shaped_measure(const MatrixResult& r, const std::vector<Measure>& measures,
+                         const std::vector<ClaimCheck>& claims);
 
 /// A frequency response sampled on a logarithmic grid.
 struct FrequencyResponse {
@@ -108,6 +117,12 @@ struct Reproduction {
   std::vector<manipulator::GainInterval> admissible_ka_ks_xy;
   /// Per sweep point (sweep_matrix's order: K_a·K_s outer, deviation inner).
   std::vector<PidOnTruePlant> sweep_verdicts;
+  /// The matrix's compared measures and each one's claim checks, in the same order.
+  std::vector<Measure> measures;
+  std::vector<ClaimCheck> claims;
+  /// The measure with the paper's shape (paper_shaped_measure), an index into `measures`; −1:
+  /// none.
+  int paper_shaped = -1;
 
   const MatrixResult* sweep_runs() const { return sweep ? &*sweep : nullptr; }
 };
