@@ -5,6 +5,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "core/number_text.h"
 #include "experiments/plot.h"
 #include "experiments/report.h"
 #include "manipulator/controller_kinds.h"
@@ -14,9 +15,7 @@ namespace maglev::experiments {
 namespace {
 
 std::string fmt_percent(double fraction) {
-  std::ostringstream os;
-  os << 100 * fraction << " %";
-  return os.str();
+  return significant_text(100 * fraction, 6) + " %";  // an ostream's default form
 }
 
 std::string omega_label(double w) { return "ω = " + omega_text(w / std::numbers::pi) + " rad/s"; }

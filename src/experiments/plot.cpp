@@ -11,6 +11,7 @@
 #include <memory>
 
 #include "core/errors.h"
+#include "core/number_text.h"
 
 namespace maglev::experiments {
 
@@ -58,9 +59,7 @@ std::vector<std::pair<double, std::string>> log_ticks(const Range& r) {
     for (double m : {1.0, 2.0, 5.0}) {
       const double v = m * std::pow(10.0, e);
       if (std::log10(v) < r.lo || std::log10(v) > r.hi) continue;
-      char buf[32];
-      std::snprintf(buf, sizeof buf, "%g", v);
-      t.emplace_back(v, buf);
+      t.emplace_back(v, significant_text(v, 6));  // printf's %g
     }
   return t;
 }

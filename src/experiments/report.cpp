@@ -14,13 +14,9 @@ namespace maglev::experiments {
 
 namespace {
 
-std::string fmt(double v, int prec = 3) {
-  if (!std::isfinite(v)) return "—";
-  std::ostringstream os;
-  os.setf(std::ios::fixed);
-  os.precision(prec);
-  os << v;
-  return os.str();
+/// A table entry with `decimals` digits after the point; — for a missing (non-finite) value.
+std::string fmt(double v, int decimals = 3) {
+  return std::isfinite(v) ? fixed_text(v, decimals) : "—";
 }
 
 /// "lo–hi" of a claim's tolerance.
@@ -40,9 +36,7 @@ double gap_gain(const sim::SimConfig& s, double delta) {
 std::string omega_text(double k) {
   if (std::abs(k - 0.5) < 1e-9) return "π/2";
   if (std::abs(k - 1.0) < 1e-9) return "π";
-  std::ostringstream os;
-  os << k << "π";
-  return os.str();
+  return significant_text(k, 6) + "π";  // an ostream's default form
 }
 
 namespace {

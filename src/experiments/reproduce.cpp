@@ -11,6 +11,7 @@
 
 #include "core/atomic_file.h"
 #include "core/errors.h"
+#include "core/number_text.h"
 #include "experiments/figures.h"
 #include "experiments/report.h"
 #include "experiments/reproduction.h"
@@ -23,11 +24,10 @@ double rms_xy(const sim::ErrorStats& s) {
 }
 
 std::string run_stem(const RunCase& r) {
-  std::ostringstream os;
-  os << r.controller << "_w" << r.omega_rad_s / std::numbers::pi << "pi_"
-     << (r.disturbance ? "disturbed" : "undisturbed");
-  if (r.sweep_point >= 0) os << "_sweep" << r.sweep_point;
-  return os.str();
+  std::string stem = r.controller + "_w" + significant_text(r.omega_rad_s / std::numbers::pi, 6) +
+                     "pi_" + (r.disturbance ? "disturbed" : "undisturbed");
+  if (r.sweep_point >= 0) stem += "_sweep" + std::to_string(r.sweep_point);
+  return stem;
 }
 
 std::string trace_csv(const sim::RunResult& r, const std::string& comment) {
@@ -37,8 +37,9 @@ std::string trace_csv(const sim::RunResult& r, const std::string& comment) {
     out += sim::trace_column_name(c);
   }
   out += '\n';
-  // std::to_chars with a precision is specified as printf's %.6f / %.9g in the "C" locale (the
-  // same text), without printf's format parsing and locale: the CSVs are most of the output.
+  // fixed_text(t, 6) and significant_text(v, 9) of core/number_text.h, written by the same
+  // std::to_chars calls straight into the output without a string per number: the CSVs are
+  // most of the output.
   out.reserve(out.size() + static_cast<std::size_t>(r.rows()) * sim::kTraceColumns * 16);
   char buf[64];
   for (std::int64_t k = 0; k < r.rows(); ++k) {
