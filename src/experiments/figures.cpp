@@ -5,23 +5,17 @@
 #include <numbers>
 #include <sstream>
 
+#include "core/number_text.h"
 #include "experiments/plot.h"
 #include "experiments/report.h"
-#include "lti/frequency_response.h"
-#include "manipulator/design.h"
-#include "manipulator/model.h"
-#include "manipulator/polynomial.h"
+#include "manipulator/controller_kinds.h"
 
 namespace maglev::experiments {
 
 namespace {
 
-using cplx = std::complex<double>;
-
 std::string fmt_percent(double fraction) {
-  std::ostringstream os;
-  os << 100 * fraction << " %";
-  return os.str();
+  return significant_text(100 * fraction, 6) + " %";  // an ostream's default form
 }
 
 std::string omega_label(double w) { return "ω = " + omega_text(w / std::numbers::pi) + " rad/s"; }
@@ -32,7 +26,7 @@ const RunOutcome* find_run(const MatrixResult& m, const std::string& c, int w, b
   return nullptr;
 }
 
-/// Error series (µm) of a run from the statistics window on, decimated to ≤ 2500 points.
+/// Error series (µm) of a run from the statistics window on, decimated to ≤ kTimeSeriesPoints.
 Series error_series(const RunOutcome& o, int column, const std::string& label, int color,
                     LineStyle style) {
   Series s;
@@ -40,7 +34,8 @@ Series error_series(const RunOutcome& o, int column, const std::string& label, i
   s.color = color;
   s.style = style;
   const auto rows = o.result.rows();
-  const std::size_t step = static_cast<std::size_t>(std::max<std::int64_t>(1, rows / 2500));
+  const std::size_t step =
+      static_cast<std::size_t>(std::max<std::int64_t>(1, rows / kTimeSeriesPoints));
   for (std::int64_t k = 0; k < rows; k += static_cast<std::int64_t>(step)) {
     const double* row = &o.result.trace[static_cast<std::size_t>(k * sim::kTraceColumns)];
     if (row[sim::kTime] < o.measured_from_s) continue;
@@ -66,13 +61,18 @@ void error_time_figure(const Configuration& cfg, const MatrixResult& m, bool dis
                 (dist ? ", with disturbance" : ", no disturbance");
       const int col = axis == 0 ? sim::kErrX : sim::kErrY;
       const int mcol = axis == 0 ? sim::kModelErrX : sim::kModelErrY;
-      if (const auto* o = find_run(m, "pid", w, dist))
-        p.series.push_back(error_series(*o, col, "PID vs circle", 1, LineStyle::kSolid));
-      if (const auto* o = find_run(m, "mrhinf_preshaped", w, dist))
-        p.series.push_back(
-            error_series(*o, col, "MR-H∞ eq.16, pre-shaped, vs circle", 3, LineStyle::kSolid));
-      if (const auto* o = find_run(m, "mrhinf", w, dist))
-        p.series.push_back(error_series(*o, mcol, "MR-H∞ eq.16 vs q_m", 2, LineStyle::kSolid));
+      // The errors against the circle first, then those against q_m, each in the configured
+      // order of the controllers.
+      for (const auto error :
+           {manipulator::TrackingError::kPath, manipulator::TrackingError::kModel})
+        for (const std::string& name : e.controllers) {
+          const manipulator::ControllerKindTraits& k = controller_kind(name, "figures");
+          if (k.time_figure != error) continue;
+          if (const auto* o = find_run(m, name, w, dist))
+            p.series.push_back(error_series(
+                *o, error == manipulator::TrackingError::kModel ? mcol : col,
+                std::string(k.time_figure_legend), k.time_figure_color, LineStyle::kSolid));
+        }
       p.legend = (w == 0 && axis == 0);
       f.panels.push_back(std::move(p));
     }
@@ -85,8 +85,8 @@ void rms_figure(const Configuration& cfg, const MatrixResult& m, const std::stri
   const int nw = static_cast<int>(e.omega_over_pi.size());
   std::vector<double> omegas;
   for (double k : e.omega_over_pi) omegas.push_back(k * std::numbers::pi);
-  std::vector<Measure> measures{{"pid", false, "PID vs circle"}};
-  for (const auto& mm : mrhinf_measures(e)) measures.push_back(mm);
+  std::vector<Measure> measures{baseline_measure()};
+  for (const auto& mm : compared_measures(e.controllers)) measures.push_back(mm);
   const int colors[] = {1, 7, 2, 3, 4, 6, 5};
   Figure f;  // 2×2: the three panels and their shared legend in the fourth cell
   f.rows = 2;
@@ -130,10 +130,10 @@ void rms_figure(const Configuration& cfg, const MatrixResult& m, const std::stri
   draw_figure(f, stem);
 }
 
-/// |G|, ∠G of a list of frequency functions.
+/// |G|, ∠G of sampled frequency responses (the first two solid, the others dashed).
 void bode_figure(const std::string& title,
-                 const std::vector<std::pair<std::string, std::function<cplx(double)>>>& fns,
-                 const std::string& stem, double wmin, double wmax, const std::string& ylabel) {
+                 const std::vector<std::pair<std::string, const FrequencyResponse*>>& curves,
+                 const std::string& stem, const std::string& ylabel) {
   Figure f;
   f.rows = 2;
   f.cols = 1;
@@ -151,24 +151,23 @@ void bode_figure(const std::string& title,
   ph.legend = false;
   const int colors[] = {2, 3, 1, 4, 6, 5};
   int idx = 0;
-  for (const auto& [label, fn] : fns) {
+  for (const auto& [label, response] : curves) {
     Series a, b;
     a.label = b.label = label;
     a.color = b.color = colors[idx % 6];
     a.style = b.style = idx >= 2 ? LineStyle::kDashed : LineStyle::kSolid;
     double prev = 0;
-    for (int k = 0; k < 400; ++k) {
-      const double w = wmin * std::pow(wmax / wmin, k / 399.0);
-      const cplx g = fn(w);
+    for (std::size_t k = 0; k < response->omega.size(); ++k) {
+      const std::complex<double> g = response->value[k];
       double phase = std::arg(g) * 180.0 / std::numbers::pi;
-      if (k > 0) {
+      if (k > 0) {  // unwrapped: within 180° of the previous point
         while (phase - prev > 180) phase -= 360;
         while (phase - prev < -180) phase += 360;
       }
       prev = phase;
-      a.x.push_back(w);
+      a.x.push_back(response->omega[k]);
       a.y.push_back(20 * std::log10(std::abs(g)));
-      b.x.push_back(w);
+      b.x.push_back(response->omega[k]);
       b.y.push_back(phase);
     }
     mag.series.push_back(std::move(a));
@@ -179,12 +178,22 @@ void bode_figure(const std::string& title,
   draw_figure(f, stem);
 }
 
-std::function<cplx(double)> ss_response(const lti::StateSpace& k) {
-  return [k](double w) { return lti::evaluate(k, cplx(0, w))(0, 0); };
+/// The measure of the sweep figure: the first compared kind whose error-against-time curve is
+/// against the circle, else the first whose curve is against q_m (labelled by its legend).
+Measure sweep_figure_measure(const std::vector<std::string>& controllers) {
+  for (const auto error : {manipulator::TrackingError::kPath, manipulator::TrackingError::kModel})
+    for (const std::string& name : controllers) {
+      const manipulator::ControllerKindTraits& k = controller_kind(name, "figures");
+      if (!k.baseline && k.time_figure == error)
+        return {name, error == manipulator::TrackingError::kModel,
+                std::string(k.time_figure_legend)};
+    }
+  return {};
 }
 
-void sweep_figure(const Configuration& cfg, const MatrixResult& s, const std::string& stem) {
-  const auto& e = cfg.experiment;
+void sweep_figure(const Reproduction& rep, const std::string& stem) {
+  const auto& e = rep.config.experiment;
+  const MatrixResult& s = *rep.sweep;
   const int nw = static_cast<int>(e.omega_over_pi.size());
   Figure f;  // one panel per K_a·K_s and a cell for the shared legend, two columns
   const int cells = static_cast<int>(e.sweep_ka_ks.size()) + 1;
@@ -192,11 +201,8 @@ void sweep_figure(const Configuration& cfg, const MatrixResult& s, const std::st
   f.rows = (cells + 1) / 2;
   f.width_px = 1400;
   f.height_px = 520 * f.rows;
-  Measure best{"mrhinf_preshaped", false, "pre-shaped"};
-  bool have = false;
-  for (const auto& c : e.sweep_controllers) have = have || c == "mrhinf_preshaped";
-  if (!have) best = {"mrhinf", true, "vs q_m"};
-  const Measure pid{"pid", false, "PID"};
+  const Measure best = sweep_figure_measure(e.sweep_controllers);
+  const Measure pid = baseline_measure();
   const int colors[] = {2, 3, 4, 6, 5, 1};
   int point = 0;
   for (std::size_t g = 0; g < e.sweep_ka_ks.size(); ++g) {
@@ -204,13 +210,13 @@ void sweep_figure(const Configuration& cfg, const MatrixResult& s, const std::st
     std::ostringstream t;
     t << "K#da#uK#ds#u = " << e.sweep_ka_ks[g];
     std::string unstable;
-    for (double dev : e.sweep_model_error)
-      if (!pid_on_true_plant(cfg, e.sweep_ka_ks[g], dev).stable)
-        unstable += (unstable.empty() ? "" : ", ") + fmt_percent(dev);
+    for (std::size_t d = 0; d < e.sweep_model_error.size(); ++d)
+      if (!rep.sweep_verdicts[g * e.sweep_model_error.size() + d].stable)
+        unstable += (unstable.empty() ? "" : ", ") + fmt_percent(e.sweep_model_error[d]);
     if (!unstable.empty()) t << " (PID unstable at " << unstable << ")";
     p.title = t.str();
     p.xlabel = "ω (rad/s)";
-    p.ylabel = "RMS ratio MR-H∞ (" + best.label + ") / PID";
+    p.ylabel = "RMS ratio (" + best.label + ") / PID";
     p.log_x = true;
     for (double k : e.omega_over_pi) p.x_ticks.emplace_back(k * std::numbers::pi, omega_text(k));
     for (std::size_t d = 0; d < e.sweep_model_error.size(); ++d, ++point) {
@@ -244,10 +250,11 @@ void sweep_figure(const Configuration& cfg, const MatrixResult& s, const std::st
 
 }  // namespace
 
-std::vector<std::string> draw_reproduction_figures(const Configuration& cfg, const MatrixResult& m,
-                                                   const MatrixResult* sweep,
-                                                   const std::string& dir,
+std::vector<std::string> draw_reproduction_figures(const Reproduction& rep, const std::string& dir,
                                                    const std::atomic<bool>* stop) {
+  const Configuration& cfg = rep.config;
+  const MatrixResult& m = rep.matrix;
+  const MatrixResult* sweep = rep.sweep_runs();
   std::vector<std::string> files;
   auto stopped = [&] { return stop != nullptr && stop->load(); };
   auto add = [&](const std::string& stem) {
@@ -269,59 +276,30 @@ std::vector<std::string> draw_reproduction_figures(const Configuration& cfg, con
     add("rms_vs_omega");
   }
   // Controllers, weights and sensitivities of the x axis (y and θ are alike).
-  const auto& axis = cfg.model.axes[rt::kX];
-  const double wn = cfg.controller.reference_model.omega_n[rt::kX];
-  const double zeta = cfg.controller.reference_model.zeta[rt::kX];
-  const manipulator::HinfPart pub =
-      manipulator::published_hinf_part(cfg.model, cfg.controller, rt::kX);
-  const manipulator::HinfPart syn =
-      manipulator::synthesised_hinf_part(cfg.model, cfg.controller, rt::kX);
-  if (!stopped()) {
+  if (rep.design && !stopped()) {
+    const DesignAnalysis& a = *rep.design;
     bode_figure("H∞ controllers of x: K(jω), u#dh#u = K (q#dp#u − q#dm#u)",
-                {{"eq. 16 (published)", ss_response(pub.k)},
-                 {"synthesised from eq. 15 weights", ss_response(syn.k)}},
-                dir + "/bode_controllers", 0.1, 1e6, "|K| (dB)");
+                {{"eq. 16 (published)", &a.k_published},
+                 {"synthesised from eq. 15 weights", &a.k_synthesised}},
+                dir + "/bode_controllers", "|K| (dB)");
     add("bode_controllers");
-  }
-  if (!stopped()) {
-    const auto& W = cfg.controller.weights;
-    auto w1 = [W](double w) {
-      return W.w1_gain * (cplx(0, w) + W.w1_zero) / (cplx(0, w) + W.w1_pole);
-    };
-    auto w2 = [W](double w) {
-      return W.w2_gain * (cplx(0, w) + W.w2_zero) / (cplx(0, w) + W.w2_pole);
-    };
-    bode_figure("weights of eq. 15: W#d1#u on the error, W#d2#u on the control",
-                {{"W#d1#u(jω)", w1}, {"W#d2#u(jω)", w2}}, dir + "/weights", 1e-3, 1e6, "|W| (dB)");
-    add("weights");
-  }
-  if (!stopped()) {
-    const auto Lp = manipulator::error_loop(axis, wn, zeta, pub.k);
-    const auto Ls = manipulator::error_loop(axis, wn, zeta, syn.k);
-    const manipulator::TransferFunction pid =
-        manipulator::pid_transfer_function(cfg.controller.pid.axes[rt::kX]);
-    const double g = axis.gain();
-    auto Lpid = [pid, g, axis](double w) {
-      const cplx s(0, w);
-      return manipulator::poly_eval(pid.num, s) / manipulator::poly_eval(pid.den, s) * g /
-             (s * s + axis.c_m * s + axis.k_m);
-    };
-    auto S = [](std::function<cplx(double)> L) {
-      return [L](double w) { return 1.0 / (1.0 + L(w)); };
-    };
-    auto T = [](std::function<cplx(double)> L) {
-      return [L](double w) { return L(w) / (1.0 + L(w)); };
-    };
-    bode_figure("sensitivities of x: S = 1/(1+L) (solid), T = L/(1+L) (dashed)",
-                {{"S, MR-H∞ error loop (eq. 9) with eq. 16", S(Lp)},
-                 {"S, error loop with synthesised K", S(Ls)},
-                 {"T, error loop with eq. 16", T(Lp)},
-                 {"S, PID loop (Table 1)", S(Lpid)}},
-                dir + "/sensitivities", 0.1, 1e5, "|S|, |T| (dB)");
-    add("sensitivities");
+    if (!stopped()) {
+      bode_figure("weights of eq. 15: W#d1#u on the error, W#d2#u on the control",
+                  {{"W#d1#u(jω)", &a.w1}, {"W#d2#u(jω)", &a.w2}}, dir + "/weights", "|W| (dB)");
+      add("weights");
+    }
+    if (!stopped()) {
+      bode_figure("sensitivities of x: S = 1/(1+L) (solid), T = L/(1+L) (dashed)",
+                  {{"S, MR-H∞ error loop (eq. 9) with eq. 16", &a.s_published},
+                   {"S, error loop with synthesised K", &a.s_synthesised},
+                   {"T, error loop with eq. 16", &a.t_published},
+                   {"S, PID loop (Table 1)", &a.s_pid}},
+                  dir + "/sensitivities", "|S|, |T| (dB)");
+      add("sensitivities");
+    }
   }
   if (sweep != nullptr && !stopped()) {
-    sweep_figure(cfg, *sweep, dir + "/sweep_ratios");
+    sweep_figure(rep, dir + "/sweep_ratios");
     add("sweep_ratios");
   }
   return files;
