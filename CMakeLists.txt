@@ -46,7 +46,8 @@ enable_testing()
 include(GoogleTest)
 include(cmake/MaglevLayer.cmake)
 
-# Layers, each linking only downward (README.md, "Layout").
+# Layers, bottom up: each links exactly the layers it includes, all of them defined above it
+# (cmake/MaglevLayer.cmake checks both at build time; README.md, "Layout").
 add_subdirectory(src/core)
 add_subdirectory(src/lti)
 add_subdirectory(src/mateq)
@@ -55,8 +56,12 @@ add_subdirectory(src/synthesis)
 add_subdirectory(src/realtime)
 add_subdirectory(src/manipulator)
 add_subdirectory(src/sim)
+add_subdirectory(src/test_support)  # shared by tests and benchmarks only
 add_subdirectory(src/experiments)
 add_subdirectory(src/app)
+
+# The include check's own tests (a fake tree of layers).
+add_subdirectory(cmake/test/include_check)
 
 if(MAGLEV_BENCH AND NOT MAGLEV_SANITIZE)
   add_subdirectory(bench)

@@ -14,8 +14,8 @@
 #include <string>
 #include <vector>
 
-#include "mateq/blas_threads.h"
 #include "lti/state_space.h"
+#include "mateq/blas_threads.h"
 #include "norms/hinf_norm.h"
 #include "paired_timing.h"
 #include "slicot_ab13dd.h"

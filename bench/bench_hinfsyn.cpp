@@ -14,18 +14,18 @@
 #include <string>
 #include <vector>
 
-#include "hinf_bench_plants.h"
+#include "mateq/blas_threads.h"
 #include "paired_timing.h"
 #include "slicot_hinf.h"
-#include "mateq/blas_threads.h"
 #include "synthesis/hinf_synthesis.h"
+#include "test_support/hinf_plants.h"
 
 namespace {
 
-using maglev::bench::NamedPlant;
+using maglev::test_support::NamedPlant;
 
 std::vector<NamedPlant>& plants() {
-  static std::vector<NamedPlant> p = maglev::bench::benchmark_plants();
+  static std::vector<NamedPlant> p = maglev::test_support::benchmark_plants();
   return p;
 }
 std::map<std::string, double> gamma_maglev, gamma_slicot;
@@ -123,9 +123,7 @@ int main(int argc, char** argv) {
     if (std::isnan(gamma_slicot[p.name]) || gamma_maglev.count(p.name) == 0) continue;
     maglev::bench::SlicotWork w;
     const double g = gamma_maglev[p.name];
-    auto mine = [&] {
-      benchmark::DoNotOptimize(maglev::synthesis::hinf_synthesis(p.plant).gamma);
-    };
+    auto mine = [&] { benchmark::DoNotOptimize(maglev::synthesis::hinf_synthesis(p.plant).gamma); };
     auto theirs = [&] {
       benchmark::DoNotOptimize(maglev::bench::sb10ad(p.plant, 10.0 * g, 1e-4 * g, w).gamma);
     };

@@ -19,13 +19,13 @@
 #include <string>
 #include <vector>
 
-#include "mateq/blas_threads.h"
 #include "core/errors.h"
-#include "hinf_bench_plants.h"
 #include "lti/interconnect.h"
+#include "mateq/blas_threads.h"
 #include "slicot_ab13dd.h"
 #include "slicot_hinf.h"
 #include "synthesis/hinf_synthesis.h"
+#include "test_support/hinf_plants.h"
 
 namespace {
 
@@ -109,10 +109,10 @@ int main() {
   // One BLAS thread for both sides (mateq/blas_threads.h: a threaded OpenBLAS spins on these
   // sizes, SLICOT's routines more than maglev's).
   maglev::mateq::use_single_threaded_blas();
-  auto plants = bench::benchmark_plants();
-  plants.push_back(bench::mass_spring_chain(25));        // 50 states
-  plants.push_back(bench::random_plant(20, 1.0, 21));    // strongly unstable
-  plants.push_back(bench::mixed_sensitivity_chain(10));  // 21
+  auto plants = test_support::benchmark_plants();
+  plants.push_back(test_support::mass_spring_chain(25));        // 50 states
+  plants.push_back(test_support::random_plant(20, 1.0, 21));    // strongly unstable
+  plants.push_back(test_support::mixed_sensitivity_chain(10));  // 21
   int failures = 0, slicot_wrong = 0;
   std::printf("%-10s %6s %16s %16s %10s %16s %10s\n", "plant", "states", "gamma maglev",
               "gamma SB10FD+chk", "rel diff", "maglev lower", "its gap");

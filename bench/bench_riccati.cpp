@@ -30,6 +30,7 @@
 #include "mateq/blas_threads.h"
 #include "mateq/riccati.h"
 #include "paired_timing.h"
+#include "test_support/random_matrix.h"
 
 extern "C" void sb02od_(const char* dico, const char* jobb, const char* fact, const char* uplo,
                         const char* jobl, const char* sort, const int* n, const int* m,
@@ -50,15 +51,6 @@ struct Plant {
   Matrix A, B, Q, R;
 };
 
-Matrix randn(int r, int c, unsigned seed) {
-  std::mt19937 gen(seed);
-  std::normal_distribution<double> d;
-  Matrix M(r, c);
-  for (int j = 0; j < c; ++j)
-    for (int i = 0; i < r; ++i) M(i, j) = d(gen);
-  return M;
-}
-
 // Discrete-time by a truncated Taylor series of exp(A·h) (h small, exact enough for a plant).
 Matrix expm_small(const Matrix& Ah) {
   Matrix E = Matrix::Identity(Ah.rows(), Ah.cols()), term = E;
@@ -73,9 +65,9 @@ Plant make_plant(const std::string& kind, int n, bool discrete) {
   Plant p;
   if (kind == "random") {
     const int m = std::max(1, n / 5);
-    p.A = randn(n, n, 100 + n) / std::sqrt(double(n));
+    p.A = maglev::test_support::random_normal_matrix(n, n, 100 + n) / std::sqrt(double(n));
     if (discrete) p.A *= 1.1;
-    p.B = randn(n, m, 200 + n);
+    p.B = maglev::test_support::random_normal_matrix(n, m, 200 + n);
   } else {  // mass–spring chain, n/2 unit masses, unit springs (ends fixed), damping 0.01·K
     const int k = n / 2;
     Matrix K = Matrix::Zero(k, k);

@@ -16,7 +16,7 @@
 #include "experiments/config.h"
 #include "experiments/matrix.h"
 #include "sim/closed_loop.h"
-#include "sim/test/test_model.h"
+#include "test_support/paper_model.h"
 
 namespace {
 

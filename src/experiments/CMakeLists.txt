@@ -1,1 +1,1 @@
-maglev_layer(experiments DEPS maglev::sim EXTERNAL PkgConfig::PLPLOT)
+maglev_layer(experiments DEPS core lti manipulator realtime sim EXTERNAL PkgConfig::PLPLOT Threads::Threads)

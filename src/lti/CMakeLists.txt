@@ -1,1 +1,1 @@
-maglev_layer(lti DEPS maglev::core)
+maglev_layer(lti DEPS core)

@@ -1,1 +1,1 @@
-maglev_layer(mateq DEPS maglev::lti EXTERNAL LAPACK::LAPACK)
+maglev_layer(mateq DEPS core TEST_DEPS test_support EXTERNAL LAPACK::LAPACK)

@@ -5,7 +5,7 @@
 #include <utility>
 
 #include "core/checks.h"
-#include "mateq/lu_rcond.h"
+#include "mateq/detail/lu_rcond.h"
 
 namespace maglev::mateq {
 

@@ -6,7 +6,8 @@
 #include <vector>
 
 #include "core/checks.h"
-#include "mateq/lapack.h"
+#include "mateq/detail/lapack.h"
+#include "mateq/detail/schur_equations.h"
 #include "mateq/schur.h"
 
 namespace maglev::mateq {

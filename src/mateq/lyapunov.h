@@ -40,16 +40,4 @@ LyapunovResult solve_continuous_lyapunov(const Eigen::Ref<const Matrix>& A,
 LyapunovResult solve_discrete_lyapunov(const Eigen::Ref<const Matrix>& A,
                                        const Eigen::Ref<const Matrix>& Q);
 
-namespace detail {
-
-/// On an upper quasi-triangular T (real Schur form), solves in place
-///   continuous, transpose = false:  T Y + Y Tᵀ = C;   transpose = true: Tᵀ Y + Y T = C;
-///   discrete,   transpose = false:  T Y Tᵀ − Y = C;   transpose = true: Tᵀ Y T − Y = C.
-/// Returns false when a diagonal block equation is singular. O(n³).
-bool solve_schur_continuous(const Eigen::Ref<const Matrix>& T, Eigen::Ref<Matrix> C,
-                            bool transpose);
-bool solve_schur_discrete(const Eigen::Ref<const Matrix>& T, Eigen::Ref<Matrix> C, bool transpose);
-
-}  // namespace detail
-
 }  // namespace maglev::mateq

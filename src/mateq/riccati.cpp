@@ -6,9 +6,9 @@
 #include <vector>
 
 #include "core/checks.h"
-#include "mateq/lapack.h"
-#include "mateq/lu_rcond.h"
-#include "mateq/lyapunov.h"
+#include "mateq/detail/lapack.h"
+#include "mateq/detail/lu_rcond.h"
+#include "mateq/detail/schur_equations.h"
 #include "mateq/schur.h"
 
 namespace maglev::mateq {

@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "core/checks.h"
-#include "mateq/lapack.h"
+#include "mateq/detail/lapack.h"
 
 namespace maglev::mateq {
 

@@ -1,7 +1,7 @@
 #include "norms/eigenvalues.h"
 
 #include "core/checks.h"
-#include "norms/lapack_eigen.h"
+#include "norms/detail/lapack_eigen.h"
 
 namespace maglev::norms {
 

@@ -4,8 +4,8 @@
 #include <limits>
 
 #include "mateq/lyapunov.h"
-#include "norms/lapack_eigen.h"
-#include "norms/state_balancing.h"
+#include "norms/detail/lapack_eigen.h"
+#include "norms/detail/state_balancing.h"
 
 namespace maglev::norms {
 

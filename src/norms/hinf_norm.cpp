@@ -8,10 +8,10 @@
 #include <vector>
 
 #include "core/checks.h"
-#include "norms/frequency_evaluator.h"
-#include "norms/hamiltonian_eigenvalues.h"
-#include "norms/lapack_eigen.h"
-#include "norms/state_balancing.h"
+#include "norms/detail/frequency_evaluator.h"
+#include "norms/detail/lapack_eigen.h"
+#include "norms/detail/state_balancing.h"
+#include "norms/level_set.h"
 
 namespace maglev::norms {
 namespace {
@@ -25,17 +25,9 @@ constexpr double kPi = std::numbers::pi;
 // §7.5.6), so such a pole cannot be told from one on the axis.
 constexpr double kPoleOnAxisFactor = 100.0;
 
-// Eigenvalues of H(γ) (pencil) accepted as lying on the axis (circle): |Re μ| ≤ kAxisRelTol·|μ|
-// + kAxisAbsFactor·ε·‖H‖ (continuous: the same test on ν = μ², |Im ν| ≤ 2·kAxisRelTol·|ν| +
-// kAxisAbsFactor·ε·‖H²‖ with Re ν ≤ 0). A simple imaginary eigenvalue moves off the axis by
-// O(ε‖H‖κ) under the unstructured QR iteration, a nearly double one (two crossings close together,
-// as near a sharp peak) by O(√ε‖H‖) ≈ 1e-8‖H‖. Missing either would stop the iteration below the
-// peak, while accepting a spurious one only costs one σ̄ evaluation (its midpoints cannot lower
-// γ_lb), so the test is deliberately loose.
-constexpr double kAxisRelTol = 1e-5;
-constexpr double kAxisAbsFactor = 1e3;
+// Eigenvalues of H(γ) (pencil) on the axis (circle): norms/level_set.h's on-axis test.
 // Before the iteration stops, σ̄ is also read next to every eigenvalue μ = a + jω of H(γ) near
-// the axis whose distance from it is not negligible (|a| between kAxisRelTol·|μ|, or the
+// the axis whose distance from it is not negligible (|a| between kLevelAxisRelTol·|μ|, or the
 // absolute tolerance, and kNearAxisRel·|μ|; on ν = μ² and for discrete log z likewise; see
 // also kNearAxisSplit): at ω, ω ± |a| and ω ± 2|a|, where the crossing that μ stands for lies
 // if rounding moved it off the axis.
@@ -116,12 +108,6 @@ double matrix_norm1(const Matrix& M) {
   return M.size() == 0 ? 0.0 : M.cwiseAbs().colwise().sum().maxCoeff();
 }
 
-// The static part of the test matrices that does not depend on γ.
-struct LevelSetData {
-  const Matrix *A, *B, *C, *D;
-  Matrix DtD, DDt, DtC;
-};
-
 // Buffers of one hinf_norm call, kept per thread between calls: a 60-state norm touches about
 // 8n² doubles, and glibc gives such blocks back to the kernel at free and page-faults them in
 // again in the next call (measured: a third of a 60-state norm). SLICOT's AB13DD gets the same
@@ -129,26 +115,12 @@ struct LevelSetData {
 struct Workspace {
   detail::BalancedStates bal;
   detail::FrequencyEvaluator eval;
-  detail::SquaredHamiltonianEigenvalues ham_eig;
+  HamiltonianLevelSet level_set;
   detail::GeneralizedEigenvalues gen_eig;
-  Matrix F, G12, G21, Lm, Mm, hess_scratch;
+  Matrix Lm, Mm, hess_scratch;
   std::vector<double> hess_work;
   std::vector<double> axis, near;
 };
-
-// Fills the blocks of H(γ) (continuous) as in the header, F = A − B R⁻¹DᵀC, G12 = −γ B R⁻¹ Bᵀ,
-// G21 = γ Cᵀ S⁻¹ C, with R = DᵀD − γ²I and S = DDᵀ − γ²I both negative definite because
-// γ > σ̄(D) (so −R and −S have Cholesky factors).
-void hamiltonian_blocks(const LevelSetData& d, double gamma, Matrix& F, Matrix& G12, Matrix& G21) {
-  const auto m = d.D->cols(), p = d.D->rows();
-  const Matrix minusR = gamma * gamma * Matrix::Identity(m, m) - d.DtD;
-  const Matrix minusS = gamma * gamma * Matrix::Identity(p, p) - d.DDt;
-  Eigen::LLT<Matrix> llt_r(minusR), llt_s(minusS);
-  F = *d.A;
-  F.noalias() += *d.B * llt_r.solve(d.DtC);
-  G12.noalias() = gamma * *d.B * llt_r.solve(d.B->transpose());
-  G21.noalias() = -gamma * d.C->transpose() * llt_s.solve(*d.C);
-}
 
 }  // namespace
 
@@ -383,18 +355,10 @@ HinfNormResult hinf_norm_pass(const lti::StateSpace& sys, const HinfNormOptions&
     }
   }
 
-  LevelSetData d{&bal.A, &bal.B, &bal.C, &sys.D(), {}, {}, {}};
-  d.DtD = sys.D().transpose() * sys.D();
-  d.DDt = sys.D() * sys.D().transpose();
-  d.DtC = sys.D().transpose() * bal.C;
-
-  detail::SquaredHamiltonianEigenvalues& ham_eig = ws.ham_eig;
+  HamiltonianLevelSet& level_set = ws.level_set;
+  level_set.reset(bal.A, bal.B, bal.C, sys.D());
   detail::GeneralizedEigenvalues& gen_eig = ws.gen_eig;
-  Matrix &F = ws.F, &G12 = ws.G12, &G21 = ws.G21;
   Matrix &Lm = ws.Lm, &Mm = ws.Mm;
-  F.resize(n, n);
-  G12.resize(n, n);
-  G21.resize(n, n);
   if (discrete) {
     Lm.setZero(2 * n, 2 * n);
     Mm.setZero(2 * n, 2 * n);
@@ -420,25 +384,25 @@ HinfNormResult hinf_norm_pass(const lti::StateSpace& sys, const HinfNormOptions&
   r.message = "no convergence within max_iterations";
   for (int it = 0; it < options.max_iterations; ++it) {
     const double gamma = (1.0 + options.tol) * gamma_lb;
-    hamiltonian_blocks(d, gamma, F, G12, G21);
+    level_set.build(gamma);  // the blocks of H(γ), or of the pencil below
+    const Matrix &F = level_set.F(), &G12 = level_set.G12(), &G21 = level_set.G21();
     axis.clear();
     near.clear();
     bool ok = true;
     if (!discrete) {
       // Van Loan's method: jω is an eigenvalue of H(γ) iff ν = −ω² is one of H1 (a real negative
       // ν stays real under the real QR iteration, see hamiltonian_eigenvalues.h).
-      ok = ham_eig.compute(F, G12, G21);
+      ok = level_set.compute_squared_eigenvalues();
       if (ok) {
-        const double abs_tol = kAxisAbsFactor * kEps * ham_eig.w_norm();
+        const double abs_tol = level_set.nu_abs_tol();
         for (Eigen::Index i = 0; i < n; ++i) {
-          const Complex nu = ham_eig.nu(i);
+          const Complex nu = level_set.nu(i);
           if (nu.imag() < 0.0) continue;  // its conjugate gives the same frequency
-          const bool on_axis = nu.real() <= abs_tol &&
-                               std::abs(nu.imag()) <= 2.0 * kAxisRelTol * std::abs(nu) + abs_tol;
+          const bool on_axis = level_set.nu_on_axis(nu);
           if (on_axis) axis.push_back(std::sqrt(std::max(0.0, -nu.real())));
           if (nu.real() < 0.0 && std::abs(nu.imag()) <= 2.0 * kNearAxisRel * std::abs(nu) &&
               std::abs(nu.imag()) <= kNearAxisSplit * std::sqrt(abs_tol * std::abs(nu)) &&
-              (!on_axis || std::abs(nu.imag()) > 2.0 * kAxisRelTol * std::abs(nu))) {
+              (!on_axis || std::abs(nu.imag()) > 2.0 * kLevelAxisRelTol * std::abs(nu))) {
             const Complex mu = std::sqrt(nu);
             add_near(std::abs(mu.imag()), std::abs(mu.real()), kInf);
           }
@@ -454,17 +418,17 @@ HinfNormResult hinf_norm_pass(const lti::StateSpace& sys, const HinfNormOptions&
       const double scale = std::max({1.0, matrix_norm1(Lm), matrix_norm1(Mm)});
       ok = gen_eig.compute(Lm, Mm);
       if (ok) {
-        const double abs_tol = kAxisAbsFactor * kEps * scale;
+        const double abs_tol = kLevelAxisAbsFactor * kEps * scale;
         for (Eigen::Index i = 0; i < 2 * n; ++i) {
           const Complex z = gen_eig.eigenvalue(i);
           if (!std::isfinite(z.real()) || !std::isfinite(z.imag()) || std::abs(z) == 0.0) continue;
           if (z.imag() < 0.0) continue;
           const Complex s = std::log(z);  // Re s = log|z|, Im s = θ ∈ [0, π]
-          const bool on_axis = std::abs(s.real()) <= kAxisRelTol * std::abs(s) + abs_tol;
+          const bool on_axis = on_imaginary_axis(s, abs_tol);
           if (on_axis) axis.push_back(s.imag());
           if (std::abs(s.real()) <= kNearAxisRel * std::abs(s) &&
               std::abs(s.real()) <= kNearAxisSplit * std::sqrt(abs_tol * std::abs(s)) &&
-              (!on_axis || std::abs(s.real()) > kAxisRelTol * std::abs(s))) {
+              (!on_axis || std::abs(s.real()) > kLevelAxisRelTol * std::abs(s))) {
             add_near(s.imag(), std::abs(s.real()), kPi);
           }
         }

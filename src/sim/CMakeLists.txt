@@ -1,1 +1,1 @@
-maglev_layer(sim DEPS maglev::manipulator)
+maglev_layer(sim DEPS core realtime TEST_DEPS lti test_support EXTERNAL tomlplusplus::tomlplusplus)

@@ -1,1 +1,1 @@
-maglev_layer(synthesis DEPS maglev::norms)
+maglev_layer(synthesis DEPS core lti mateq norms TEST_DEPS test_support)

@@ -9,29 +9,20 @@
 #include "core/errors.h"
 #include "lti/interconnect.h"
 #include "norms/eigenvalues.h"
-#include "norms/hamiltonian_eigenvalues.h"
 #include "norms/hinf_norm.h"
+#include "norms/level_set.h"
 #include "synthesis/bilinear.h"
 #include "synthesis/hinf_normalization.h"
 
 namespace maglev::synthesis {
 namespace {
 
-constexpr double kEps = std::numeric_limits<double>::epsilon();
-// Candidate crossings: ν = μ² of H(γ) with Re ν ≤ kAxisAbs·ε·‖H²‖ and |Im ν| ≤ 2·kAxisRel·|ν| +
-// kAxisAbs·ε·‖H²‖. A simple crossing jω gives a real negative ν, which the real QR iteration of
-// Van Loan's method keeps real; two crossings close together (a peak touching γ) give a nearly
-// double ν that rounding may split into a complex pair of relative size √ε. Ten times looser
-// than norms::hinf_norm's search tolerances: a spurious candidate costs one σ̄ evaluation, a
-// missed crossing would void the certificate.
-constexpr double kAxisRel = 1e-4;
-constexpr double kAxisAbs = 1e4;
-// |ν| below this multiple of ν's absolute error: the crossing (if any) is not located by ν.
-constexpr double kResolveFactor = 1e2;
-// The full eigenproblem of H (see certify_level): |Re μ| ≤ kFullAxisRel·|μ| + kFullAxisAbs·ε·‖H‖₁
-// counts as a crossing candidate (a simple imaginary eigenvalue moves by about ε‖H‖·κ).
-constexpr double kFullAxisRel = 1e-6;
-constexpr double kFullAxisAbs = 1e3;
+// Candidate crossings: the eigenvalues of H(γ) on the axis by norms/level_set.h's test, on
+// ν = μ² and, where ν does not resolve them, on the eigenvalues μ of H itself.
+// |ν| at or below kNuResolveFactor times ν's on-axis tolerance (10⁶·ε‖H²‖): a crossing there
+// is not located by ν. Likewise |μ| at or below kMuResolveFactor times μ's (10⁵·ε‖H‖₁).
+constexpr double kNuResolveFactor = 1e3;
+constexpr double kMuResolveFactor = 1e2;
 // Closed loops up to this order also get σ̄ checked at their poles' frequencies and on a log
 // grid of 10 points per decade over at most 8 decades of the poles' range.
 constexpr Eigen::Index kPoleSampleMaxStates = 60;
@@ -90,64 +81,50 @@ LevelCertificate certify_level(const lti::StateSpace& T, double level,
     const Matrix A = t.cwiseInverse().asDiagonal() * T.A() * t.asDiagonal();
     const Matrix B = t.cwiseInverse().asDiagonal() * T.B();
     const Matrix C = T.C() * t.asDiagonal();
-    const double g2 = level * level;
-    Matrix mR = -D.transpose() * D;
-    mR.diagonal().array() += g2;  // −R = γ²I − DᵀD > 0
-    Matrix mS = -D * D.transpose();
-    mS.diagonal().array() += g2;  // −S = γ²I − DDᵀ > 0
-    const Eigen::LLT<Matrix> lr(mR), ls(mS);
-    if (lr.info() != Eigen::Success || ls.info() != Eigen::Success) {
+    norms::HamiltonianLevelSet level_set;
+    level_set.reset(A, B, C, D);
+    if (!level_set.build(level)) {
       c.why = "gamma^2 I - D'D not positive definite to working accuracy";
       return c;
     }
-    const Matrix F = A + B * lr.solve(D.transpose() * C);
-    Matrix G12 = level * B * lr.solve(B.transpose());
-    Matrix G21 = -level * C.transpose() * ls.solve(C);
-    G12 = 0.5 * (G12 + G12.transpose());
-    G21 = 0.5 * (G21 + G21.transpose());
-    norms::detail::SquaredHamiltonianEigenvalues eig(n);
-    if (!F.allFinite() || !G12.allFinite() || !G21.allFinite() || !eig.compute(F, G12, G21)) {
+    if (!level_set.compute_squared_eigenvalues()) {
       c.why = "eigenvalues of the level-set Hamiltonian not computed";
       return c;
     }
-    const double abs_tol = kAxisAbs * kEps * eig.w_norm();
+    const double abs_tol = level_set.nu_abs_tol();
     std::vector<double> w{0.0};
     bool unresolved = false;
     for (Eigen::Index i = 0; i < n; ++i) {
-      const Complex nu = eig.nu(i);
+      const Complex nu = level_set.nu(i);
       if (nu.imag() < 0.0) continue;
-      if (std::abs(nu) <= kResolveFactor * abs_tol) {
+      if (std::abs(nu) <= kNuResolveFactor * abs_tol) {
         // ν = μ² carries an absolute error of ε‖H‖²: a crossing this close to ω = 0 is not
         // located by it; the band below ω_res is sampled instead (below).
         unresolved = true;
         continue;
       }
-      if (nu.real() <= abs_tol && std::abs(nu.imag()) <= 2.0 * kAxisRel * std::abs(nu) + abs_tol)
-        w.push_back(std::sqrt(std::max(0.0, -nu.real())));
+      if (level_set.nu_on_axis(nu)) w.push_back(std::sqrt(std::max(0.0, -nu.real())));
     }
     double w_res = 0.0;  // below it σ̄ is sampled (a check, not a proof)
     if (unresolved) {
-      // ν = μ² cannot locate crossings below √(kResolveFactor·(error of ν)); the eigenvalues of
-      // H itself (error ε‖H‖·κ instead of ε‖H‖²) can, down to a much lower frequency.
-      Matrix Hm(2 * n, 2 * n);
-      Hm << F, G12, G21, -F.transpose();
-      const std::optional<ComplexVector> mu_eig = norms::eigenvalues(Hm);
+      // ν = μ² cannot locate crossings below √(kNuResolveFactor·(tolerance of ν)); the eigenvalues
+      // of H itself (error ε‖H‖·κ instead of ε‖H‖²) can, down to a much lower frequency.
+      double h_tol = 0.0;
+      const std::optional<ComplexVector> mu_eig = level_set.hamiltonian_eigenvalues(h_tol);
       if (!mu_eig) {
         c.why = "eigenvalues of the level-set Hamiltonian not computed";
         return c;
       }
       const ComplexVector& mu = *mu_eig;
-      const double h_tol = kFullAxisAbs * kEps * Hm.cwiseAbs().colwise().sum().maxCoeff();
       w.assign(1, 0.0);
       for (Eigen::Index i = 0; i < mu.size(); ++i) {
         if (mu(i).imag() < 0.0) continue;
-        if (std::abs(mu(i)) <= kResolveFactor * h_tol) continue;  // sampled below
-        if (std::abs(mu(i).real()) <= kFullAxisRel * std::abs(mu(i)) + h_tol)
-          w.push_back(mu(i).imag());
+        if (std::abs(mu(i)) <= kMuResolveFactor * h_tol) continue;  // sampled below
+        if (norms::on_imaginary_axis(mu(i), h_tol)) w.push_back(mu(i).imag());
       }
       // The sampled band: up to where ν resolves crossings (the eigenvalues of H are used
       // above the lower of the two limits as well; sampling the band costs one solve a point).
-      w_res = std::sqrt(kResolveFactor * abs_tol);
+      w_res = std::sqrt(kNuResolveFactor * abs_tol);
     }
     std::sort(w.begin(), w.end());
     c.candidates = static_cast<int>(w.size()) - 1;
@@ -226,10 +203,10 @@ LevelCertificate certify_level(const lti::StateSpace& T, double level,
         if (!(s[k] <= s[top])) top = k;
       const double top_refined = reader.refined(samples[top]);
       if (above(top_refined, samples[top])) return c;
-      const double margin = std::clamp(
-          kScreenSafety * std::abs(s[top] - top_refined) / std::max(top_refined, kTiny) +
-              kScreenFloor,
-          kScreenFloor, kScreenMargin);
+      const double margin =
+          std::clamp(kScreenSafety * std::abs(s[top] - top_refined) / std::max(top_refined, kTiny) +
+                         kScreenFloor,
+                     kScreenFloor, kScreenMargin);
       for (std::size_t k = 0; k < samples.size(); ++k)
         if (k != top && !(s[k] < level * (1.0 - margin)) &&
             above(reader.refined(samples[k]), samples[k]))
@@ -258,8 +235,7 @@ ClosedLoopCertificate certify_closed_loop(const GeneralizedPlant& P, const lti::
     if (!computed) return c;  // stable stays false: poles not computed
     poles = std::move(*computed);
     for (Eigen::Index i = 0; i < poles.size(); ++i) {
-      const double re =
-          P.is_discrete() ? std::log(std::abs(poles(i))) / P.Ts() : poles(i).real();
+      const double re = P.is_discrete() ? std::log(std::abs(poles(i))) / P.Ts() : poles(i).real();
       c.max_pole_real = std::max(c.max_pole_real, re);
     }
   }

@@ -8,10 +8,14 @@
 #include <random>
 
 #include "core/errors.h"
+#include "mateq/detail/schur_equations.h"
 #include "mateq/schur.h"
+#include "test_support/random_matrix.h"
 
 namespace maglev::mateq {
 namespace {
+
+using test_support::random_normal_matrix;
 
 // Bartels–Stewart is backward stable: residual relative to the data's size a modest multiple of
 // n·ε (n ≤ 30 here).
@@ -19,18 +23,9 @@ constexpr double kResidualTol = 1e-13;
 // Agreement with an independent Kronecker solve of a well-conditioned 6×6 equation.
 constexpr double kAgreeTol = 1e-11;
 
-Matrix random_matrix(int r, int c, unsigned seed) {
-  std::mt19937 gen(seed);
-  std::normal_distribution<double> d;
-  Matrix A(r, c);
-  for (int j = 0; j < c; ++j)
-    for (int i = 0; i < r; ++i) A(i, j) = d(gen);
-  return A;
-}
-
 // A with spectrum shifted to abscissa −0.5 (continuous) or radius 0.9 (discrete).
 Matrix stable_matrix(int n, unsigned seed, bool discrete) {
-  Matrix A = random_matrix(n, n, seed);
+  Matrix A = random_normal_matrix(n, n, seed);
   const Eigen::VectorXcd ev = Eigen::EigenSolver<Matrix>(A).eigenvalues();
   if (discrete) return 0.9 * A / ev.cwiseAbs().maxCoeff();
   return A - (ev.real().maxCoeff() + 0.5) * Matrix::Identity(n, n);
@@ -58,7 +53,7 @@ TEST(ContinuousLyapunov, DiagonalClosedForm) {
 
 TEST(ContinuousLyapunov, RandomStableResidualAndGramianPositive) {
   const Matrix A = stable_matrix(30, 7, false);
-  const Matrix B = random_matrix(30, 3, 8);
+  const Matrix B = random_normal_matrix(30, 3, 8);
   const Matrix Q = B * B.transpose();
   const LyapunovResult r = solve_continuous_lyapunov(A, Q);
   ASSERT_EQ(r.status, Status::kSolved) << r.message;
@@ -94,7 +89,7 @@ TEST(DiscreteLyapunov, ScalarClosedForm) {
 
 TEST(DiscreteLyapunov, RandomStableMatchesKronecker) {
   const Matrix A = stable_matrix(6, 3, true);
-  const Matrix Q = random_matrix(6, 6, 4);  // not symmetric: the solver is a Stein solver
+  const Matrix Q = random_normal_matrix(6, 6, 4);  // not symmetric: the solver is a Stein solver
   const LyapunovResult r = solve_discrete_lyapunov(A, Q);
   ASSERT_EQ(r.status, Status::kSolved) << r.message;
   // vec(AXAᵀ) = (A ⊗ A)·vec(X): (A ⊗ A − I)·vec(X) = −vec(Q).
@@ -112,11 +107,11 @@ TEST(DiscreteLyapunov, LargerRandomResidual) {
 }
 
 TEST(SchurFormSolvers, TransposedVariantsMatchKronecker) {
-  const Matrix A = random_matrix(6, 6, 21);
+  const Matrix A = random_normal_matrix(6, 6, 21);
   const OrderedSchur s = ordered_schur(A, [](Complex) { return false; });
   ASSERT_EQ(s.status, Status::kSolved);
   const Matrix& T = s.T;
-  const Matrix C = random_matrix(6, 6, 22);
+  const Matrix C = random_normal_matrix(6, 6, 22);
   const Matrix I = Matrix::Identity(6, 6), I36 = Matrix::Identity(36, 36);
   // vec(MYN) = (Nᵀ ⊗ M)·vec(Y).
   struct Case {

@@ -11,9 +11,12 @@
 
 #include "core/errors.h"
 #include "core/json_io.h"
+#include "test_support/random_matrix.h"
 
 namespace maglev::mateq {
 namespace {
+
+using test_support::random_normal_matrix;
 
 // run-cases and the issue ask for the stabilising X to 1e-8 relative.
 constexpr double kPublishedTol = 1e-8;
@@ -186,8 +189,6 @@ TEST(Care, CrossTermMatchesOctave) {
   }
 }
 
-Matrix random_matrix(int r, int c, unsigned seed);  // N(0, 1) entries, below
-
 TEST(Dare, CrossTermMatchesOctave) {
   const Case c = octave_cross_term(true);
   for (RiccatiMethod m :
@@ -244,8 +245,8 @@ TEST(Dare, SymplecticPathAgreesWithThePencil) {
   for (int n : {4, 12, 40}) {
     SCOPED_TRACE("n " + std::to_string(n));
     const int m = std::max(1, n / 5);
-    const Matrix A = 1.1 / std::sqrt(double(n)) * random_matrix(n, n, 40 + n);
-    const Matrix B = random_matrix(n, m, 80 + n);
+    const Matrix A = 1.1 / std::sqrt(double(n)) * random_normal_matrix(n, n, 40 + n);
+    const Matrix B = random_normal_matrix(n, m, 80 + n);
     const Case c = make_case("random", A, B, Matrix::Identity(n, n), Matrix::Identity(m, m));
     const RiccatiResult ra = solve_dare(c.A, c.B, c.Q, c.R, c.S);
     RiccatiOptions op;
@@ -386,19 +387,10 @@ TEST(Care, IndefiniteRAsInHinf) {
   EXPECT_GT(Eigen::SelfAdjointEigenSolver<Matrix>(rh.X).eigenvalues().minCoeff(), 0.0);
 }
 
-Matrix random_matrix(int r, int c, unsigned seed) {
-  std::mt19937 gen(seed);
-  std::normal_distribution<double> d;
-  Matrix A(r, c);
-  for (int j = 0; j < c; ++j)
-    for (int i = 0; i < r; ++i) A(i, j) = d(gen);
-  return A;
-}
-
 TEST(Riccati, RandomUnstable30StatesBothMethodsAgree) {
   const int n = 30, m = 4;
-  const Matrix A = random_matrix(n, n, 5), B = random_matrix(n, m, 6);
-  const Matrix C = random_matrix(2, n, 7);
+  const Matrix A = random_normal_matrix(n, n, 5), B = random_normal_matrix(n, m, 6);
+  const Matrix C = random_normal_matrix(2, n, 7);
   const Case c = make_case("random", A, B, C.transpose() * C + 1e-3 * Matrix::Identity(n, n),
                            Matrix::Identity(m, m));
   RiccatiOptions oh, op;

@@ -8,21 +8,15 @@
 #include <random>
 
 #include "core/errors.h"
+#include "test_support/random_matrix.h"
 
 namespace maglev::mateq {
 namespace {
 
+using test_support::random_normal_matrix;
+
 // Backward-stable QR/QZ reconstruct their input to a modest multiple of n·ε·‖A‖.
 constexpr double kReconstructionTol = 1e-12;
-
-Matrix random_matrix(int n, unsigned seed) {
-  std::mt19937 gen(seed);
-  std::normal_distribution<double> d;
-  Matrix A(n, n);
-  for (int j = 0; j < n; ++j)
-    for (int i = 0; i < n; ++i) A(i, j) = d(gen);
-  return A;
-}
 
 int count_stable(const Eigen::VectorXcd& ev, TimeDomain domain) {
   return static_cast<int>(std::count_if(
@@ -30,7 +24,7 @@ int count_stable(const Eigen::VectorXcd& ev, TimeDomain domain) {
 }
 
 TEST(OrderedSchur, ContinuousStableEigenvaluesLead) {
-  const Matrix A = random_matrix(9, 1);
+  const Matrix A = random_normal_matrix(9, 9, 1);
   const OrderedSchur s = ordered_schur(A, TimeDomain::kContinuous);
   ASSERT_EQ(s.status, Status::kSolved) << s.message;
   const Eigen::Index n = A.rows();
@@ -45,7 +39,7 @@ TEST(OrderedSchur, ContinuousStableEigenvaluesLead) {
 }
 
 TEST(OrderedSchur, CustomSelectorOutsideUnitCircle) {
-  const Matrix A = 0.5 * random_matrix(8, 2);
+  const Matrix A = 0.5 * random_normal_matrix(8, 8, 2);
   const OrderedSchur s = ordered_schur(A, [](Complex l) { return std::abs(l) > 1.0; });
   ASSERT_EQ(s.status, Status::kSolved);
   const Eigen::VectorXcd ev = Eigen::EigenSolver<Matrix>(A).eigenvalues();
@@ -68,8 +62,8 @@ TEST(OrderedSchur, EmptyAndInvalid) {
 }
 
 TEST(OrderedQz, DiscreteStableEigenvaluesLeadWithInfiniteOnes) {
-  const Matrix A = random_matrix(7, 3);
-  Matrix E = random_matrix(7, 4);
+  const Matrix A = random_normal_matrix(7, 7, 3);
+  Matrix E = random_normal_matrix(7, 7, 4);
   E.col(2).setZero();  // singular E: at least one infinite eigenvalue
   const OrderedQZ s = ordered_qz(A, E, TimeDomain::kDiscrete);
   ASSERT_EQ(s.status, Status::kSolved) << s.message;

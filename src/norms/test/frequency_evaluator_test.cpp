@@ -1,7 +1,7 @@
 // Tests of the Hessenberg frequency evaluator (norms/frequency_evaluator.h): its plain and its
 // refined σ̄ against a dense solve in long double, on a system whose poles span 13 decades, where
 // the plain evaluation in double is visibly off.
-#include "norms/frequency_evaluator.h"
+#include "norms/detail/frequency_evaluator.h"
 
 #include <gtest/gtest.h>
 

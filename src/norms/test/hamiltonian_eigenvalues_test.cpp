@@ -1,5 +1,6 @@
 // Van Loan's square-reduced Hamiltonian eigenvalues against a general eigensolver on H.
-#include "norms/hamiltonian_eigenvalues.h"
+#include "norms/detail/hamiltonian_eigenvalues.h"
+#include "test_support/random_matrix.h"
 
 #include <gtest/gtest.h>
 
@@ -9,18 +10,12 @@
 namespace maglev::norms::detail {
 namespace {
 
+using test_support::random_uniform_matrix;
+
 // Van Loan's method loses up to half the digits of eigenvalues much smaller than ‖H‖
 // (error O(ε‖H‖²/|μ|)); the test matrices have ‖H‖ ~ 10 and |μ| ≳ 0.1, so 1e-9 relative to ‖H‖²
 // is far above the rounding level and far below any eigenvalue gap.
 constexpr double kSquaredTol = 1e-9;
-
-Matrix random_matrix(Eigen::Index r, Eigen::Index c, std::mt19937_64& g) {
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  Matrix M(r, c);
-  for (Eigen::Index j = 0; j < c; ++j)
-    for (Eigen::Index i = 0; i < r; ++i) M(i, j) = u(g);
-  return M;
-}
 
 // Greedy nearest matching of two multisets; the largest distance of a matched pair.
 double max_matching_distance(const std::vector<Complex>& a, std::vector<Complex> b) {
@@ -38,8 +33,8 @@ double max_matching_distance(const std::vector<Complex>& a, std::vector<Complex>
 TEST(SquaredHamiltonianEigenvalues, MatchSquaresOfGeneralEigenvalues) {
   std::mt19937_64 g(7);
   for (Eigen::Index n : {1, 2, 3, 5, 12, 25, 60}) {
-    const Matrix F = random_matrix(n, n, g);
-    const Matrix Bm = random_matrix(n, 2, g), Cm = random_matrix(2, n, g);
+    const Matrix F = random_uniform_matrix(n, n, g);
+    const Matrix Bm = random_uniform_matrix(n, 2, g), Cm = random_uniform_matrix(2, n, g);
     const Matrix G = Bm * Bm.transpose(), Q = -Cm.transpose() * Cm;
     Matrix H(2 * n, 2 * n);
     H << F, G, Q, -F.transpose();

@@ -15,9 +15,12 @@
 #include "core/errors.h"
 #include "core/json_io.h"
 #include "lti/system_json.h"
+#include "test_support/random_matrix.h"
 
 namespace maglev::norms {
 namespace {
+
+using test_support::random_uniform_matrix;
 
 using lti::StateSpace;
 
@@ -106,25 +109,17 @@ StateSpace tustin(const StateSpace& c, double Ts) {
   return StateSpace(Ad, Bd, Cd, Dd, Ts);
 }
 
-Matrix random_matrix(Eigen::Index r, Eigen::Index c, std::mt19937_64& g) {
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  Matrix M(r, c);
-  for (Eigen::Index j = 0; j < c; ++j)
-    for (Eigen::Index i = 0; i < r; ++i) M(i, j) = u(g);
-  return M;
-}
-
 // A random stable system whose poles have damping ≥ ~0.05 (the grid can resolve its peaks).
 StateSpace random_stable(Eigen::Index n, Eigen::Index m, Eigen::Index p, std::mt19937_64& g,
                          bool with_d) {
-  Matrix A = random_matrix(n, n, g);
+  Matrix A = random_uniform_matrix(n, n, g);
   const Eigen::VectorXcd ev = Eigen::EigenSolver<Matrix>(A, false).eigenvalues();
   double shift = -kInf;
   for (Eigen::Index i = 0; i < n; ++i)
     shift = std::max(shift, ev(i).real() + 0.05 * std::abs(ev(i).imag()));
   A -= (shift + 0.1) * Matrix::Identity(n, n);
-  Matrix D = with_d ? Matrix(random_matrix(p, m, g)) : Matrix(Matrix::Zero(p, m));
-  return StateSpace(A, random_matrix(n, m, g), random_matrix(p, n, g), D);
+  Matrix D = with_d ? Matrix(random_uniform_matrix(p, m, g)) : Matrix(Matrix::Zero(p, m));
+  return StateSpace(A, random_uniform_matrix(n, m, g), random_uniform_matrix(p, n, g), D);
 }
 
 TEST(HinfNorm, FirstOrderPeaksAtZero) {
@@ -247,8 +242,8 @@ TEST(HinfNorm, MimoBlockDiagonalTakesTheLargerPeak) {
   C(0, 0) = 1;
   C(1, 1) = wn * wn;
   std::mt19937_64 g(11);
-  const Matrix U = random_matrix(2, 2, g).householderQr().householderQ();
-  const Matrix V = random_matrix(2, 2, g).householderQr().householderQ();
+  const Matrix U = random_uniform_matrix(2, 2, g).householderQr().householderQ();
+  const Matrix V = random_uniform_matrix(2, 2, g).householderQr().householderQ();
   const StateSpace s(A, B * V, U * C, Matrix::Zero(2, 2));
   const auto r = hinf_norm(s);
   ASSERT_EQ(r.status, Status::kSolved) << r.message;
@@ -280,9 +275,10 @@ TEST(HinfNorm, WorkspaceKeptBetweenCallsLeaksNoState) {
   std::mt19937_64 g(5);
   const StateSpace a = random_stable(9, 2, 2, g, true);
   const StateSpace b = random_stable(4, 1, 3, g, false);
-  Matrix Ad = random_matrix(6, 6, g);
+  Matrix Ad = random_uniform_matrix(6, 6, g);
   Ad *= 0.9 / Eigen::EigenSolver<Matrix>(Ad, false).eigenvalues().cwiseAbs().maxCoeff();
-  const StateSpace c(Ad, random_matrix(6, 2, g), random_matrix(2, 6, g), Matrix::Zero(2, 2), 0.1);
+  const StateSpace c(Ad, random_uniform_matrix(6, 2, g), random_uniform_matrix(2, 6, g),
+                     Matrix::Zero(2, 2), 0.1);
   const auto first = hinf_norm(a);
   const auto rb = hinf_norm(b), rc = hinf_norm(c);
   const auto again = hinf_norm(a);
@@ -301,12 +297,12 @@ TEST(HinfNorm, DiscreteRandomSystemsBoundTheGrid) {
   const double Ts = 0.01;
   for (int trial = 0; trial < 8; ++trial) {
     const Eigen::Index n = 1 + trial % 6, m = 1 + trial % 2, p = 1 + (trial / 2) % 2;
-    Matrix A = random_matrix(n, n, g);
+    Matrix A = random_uniform_matrix(n, n, g);
     const double rho = Eigen::EigenSolver<Matrix>(A, false).eigenvalues().cwiseAbs().maxCoeff();
     A *= 0.95 / rho;
-    const StateSpace s(A, random_matrix(n, m, g), random_matrix(p, n, g),
-                       trial % 2 == 0 ? Matrix(random_matrix(p, m, g)) : Matrix(Matrix::Zero(p, m)),
-                       Ts);
+    const StateSpace s(
+        A, random_uniform_matrix(n, m, g), random_uniform_matrix(p, n, g),
+        trial % 2 == 0 ? Matrix(random_uniform_matrix(p, m, g)) : Matrix(Matrix::Zero(p, m)), Ts);
     const auto r = hinf_norm(s);
     ASSERT_EQ(r.status, Status::kSolved) << r.message;
     EXPECT_TRUE(r.stable);
@@ -367,7 +363,7 @@ TEST(HinfNorm, InvariantUnderStateTransformationAndBilinearMap) {
     const auto r = hinf_norm(s);
     ASSERT_EQ(r.status, Status::kSolved);
     // Badly scaled coordinates: T = diag(10^k), k from −6 to 6, times a random orthogonal Q.
-    Matrix T = random_matrix(6, 6, g).householderQr().householderQ();
+    Matrix T = random_uniform_matrix(6, 6, g).householderQr().householderQ();
     for (int i = 0; i < 6; ++i) T.col(i) *= std::pow(10.0, -6.0 + 2.4 * i);
     const Matrix Ti = T.inverse();
     const auto rt = hinf_norm(StateSpace(Ti * s.A() * T, Ti * s.B(), s.C() * T, s.D()));

@@ -7,7 +7,7 @@
 #include <numbers>
 
 #include "core/errors.h"
-#include "sim/test/test_model.h"
+#include "test_support/paper_model.h"
 
 namespace maglev::sim {
 namespace {

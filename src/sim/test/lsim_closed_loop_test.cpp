@@ -25,7 +25,7 @@
 #include "lti/simulate.h"
 #include "realtime/discrete_filter.h"
 #include "sim/closed_loop.h"
-#include "sim/test/test_model.h"
+#include "test_support/paper_model.h"
 
 namespace maglev::sim {
 namespace {

@@ -7,11 +7,11 @@
 
 #include <cmath>
 
-#include "../../../bench/hinf_bench_plants.h"
 #include "synthesis/closed_loop_certificate.h"
 #include "synthesis/hinf_gamma_test.h"
 #include "synthesis/hinf_normalization.h"
 #include "synthesis/test/hinf_certificate_support.h"
+#include "test_support/hinf_plants.h"
 
 namespace maglev::synthesis::test {
 namespace {
@@ -94,7 +94,7 @@ TEST(CentralController, ExplicitFormAgreesWithDescriptorForm) {
 // descriptor controller's closed loop is unstable even at γ = 1e7 (ρ(XY)/γ² = 1e-3), the explicit
 // one's is stable; the synthesis returns a certified controller above gamma_infeasible.
 TEST(CentralController, StronglyUnstablePlantNeedsTheExplicitForm) {
-  const GeneralizedPlant P = bench::random_plant(20, 1.0, 21).plant;
+  const GeneralizedPlant P = test_support::random_plant(20, 1.0, 21).plant;
   const NormalizedPlant N = normalize_plant(P);
   const GammaTest t = test_gamma(N.plant, 1e7);
   ASSERT_TRUE(t.feasible()) << t.message;

@@ -69,8 +69,8 @@ TEST_P(HinfCase, OptimumAndIndependentCertificate) {
       << "closed-loop norm above gamma: " << c.norm << " at " << c.norm_frequency
       << " rad/s (extended precision there: " << c.norm_extended << ")";
   EXPECT_LE(std::min(c.grid_peak, c.grid_peak_extended), bound * (1.0 + kGridSlack))
-      << c.grid_peak << " at " << c.grid_peak_frequency << " rad/s (extended precision there: "
-      << c.grid_peak_extended << ")";
+      << c.grid_peak << " at " << c.grid_peak_frequency
+      << " rad/s (extended precision there: " << c.grid_peak_extended << ")";
   // The result's own certificate agrees with the independent one.
   EXPECT_TRUE(r.closed_loop_stable);
   EXPECT_NEAR(r.closed_loop_norm, c.norm, 1e-6 * std::max(c.norm, 1e-12));

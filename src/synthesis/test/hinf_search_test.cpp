@@ -7,13 +7,13 @@
 #include <cmath>
 #include <vector>
 
-#include "../../../bench/hinf_bench_plants.h"
 #include "core/errors.h"
 #include "norms/eigenvalues.h"
 #include "norms/hinf_norm.h"
 #include "synthesis/hinf_gamma_test.h"
 #include "synthesis/hinf_normalization.h"
 #include "synthesis/hinf_synthesis.h"
+#include "test_support/hinf_plants.h"
 
 namespace maglev::synthesis::test {
 namespace {
@@ -21,7 +21,7 @@ namespace {
 TEST(GammaSearch, CouplingIndicatorIsNearlyLinearNextToTheOptimum) {
   // random4s of the benchmark (4 states, stable): its optimum is set by ρ(XY) = γ², the
   // tests below it fail by coupling (kCoupling).
-  const GeneralizedPlant P = bench::random_plant(4, -0.5, 11).plant;
+  const GeneralizedPlant P = test_support::random_plant(4, -0.5, 11).plant;
   const HinfResult r = hinf_synthesis(P);
   ASSERT_EQ(r.status, Status::kSolved) << r.message;
   const NormalizedPlant N = normalize_plant(P);
@@ -54,14 +54,14 @@ TEST(NormsHelpers, EigenvaluesOfAKnownMatrix) {
   std::vector<Complex> want{{-1.0, 0.0}, {-2.0, 0.0}, {-1.0, 2.0}, {-1.0, -2.0}};
   for (const Complex w : want) {
     double best = 1e300;
-    for (Eigen::Index i = 0; i < ev->size(); ++i) best = std::min(best, std::abs((*ev)(i) - w));
+    for (Eigen::Index i = 0; i < ev->size(); ++i) best = std::min(best, std::abs((*ev)(i)-w));
     EXPECT_LT(best, 1e-12) << w;  // a companion matrix of a well-separated quartic: ~10ε
   }
   EXPECT_THROW(norms::eigenvalues(Matrix::Zero(2, 3)), InvalidInput);
 }
 
 TEST(NormsHelpers, BatchReadingsMatchTheSingleFrequencyOnes) {
-  const GeneralizedPlant P = bench::mass_spring_chain(5).plant;  // 10 states, lightly damped
+  const GeneralizedPlant P = test_support::mass_spring_chain(5).plant;  // 10 states, lightly damped
   const lti::StateSpace& G = P.system();
   const std::vector<double> w{0.0, 0.1, 0.5, 1.0, 1.3, 2.0, 10.0};
   const std::vector<double> plain = norms::sigma_max_at(G, w);

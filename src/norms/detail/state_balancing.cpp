@@ -1,4 +1,4 @@
-#include "norms/state_balancing.h"
+#include "norms/detail/state_balancing.h"
 
 #include <cmath>
 

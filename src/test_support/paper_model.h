@@ -1,10 +1,11 @@
 #pragma once
 /// @file The design model of PAPER eq. 1 with the amplifier and sensor split of the project's
 /// defaults (K_a = 0.08 A/V; K_s = 1e4 V/m on x, y, z and 525 V/rad on ψ, φ, θ, so that
-/// K_a·K_s = 800 on x, y — SYSTEM.md's geometric middle — and 42 on θ), for the sim tests.
+/// K_a·K_s = 800 on x, y — SYSTEM.md's geometric middle — and 42 on θ), for the sim tests and
+/// bench_sim.
 /// C_M's lost φ entry is taken as 2.5 (ψ's), as manipulator/config.h does.
-#include "sim/test/local_pid.h"
 #include "sim/true_plant.h"
+#include "test_support/local_pid.h"
 
 namespace maglev::sim::testing {
 

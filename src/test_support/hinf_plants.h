@@ -1,8 +1,8 @@
 #pragma once
-// Generalised plants for the H∞ synthesis benchmark and its SLICOT cross-check (bench_hinfsyn,
-// bench_hinfsyn_crosscheck). Deterministic (fixed seeds), 4 to 60 states, of the kinds the issue
-// names: mass–spring chains, random (stable and unstable) plants with D11, D22 ≠ 0 and
-// unnormalised D12/D21, and SISO mixed-sensitivity designs (W_S·S, W_KS·K·S).
+/// @file Generalised plants for the H∞ synthesis benchmark and its SLICOT cross-check
+/// (bench_hinfsyn, bench_hinfsyn_crosscheck) and the synthesis tests. Deterministic (fixed seeds),
+/// 4 to 60 states: mass–spring chains, random (stable and unstable) plants with D11, D22 ≠ 0 and
+/// unnormalised D12/D21, and SISO mixed-sensitivity designs (W_S·S, W_KS·K·S).
 #include <cmath>
 #include <random>
 #include <string>
@@ -11,7 +11,7 @@
 #include "core/types.h"
 #include "synthesis/generalized_plant.h"
 
-namespace maglev::bench {
+namespace maglev::test_support {
 
 struct NamedPlant {
   std::string name;
@@ -121,4 +121,4 @@ inline std::vector<NamedPlant> benchmark_plants() {
   return v;
 }
 
-}  // namespace maglev::bench
+}  // namespace maglev::test_support

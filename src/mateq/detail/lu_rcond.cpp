@@ -1,9 +1,9 @@
-#include "mateq/lu_rcond.h"
+#include "mateq/detail/lu_rcond.h"
 
 #include <cmath>
 #include <vector>
 
-#include "mateq/lapack.h"
+#include "mateq/detail/lapack.h"
 
 namespace maglev::mateq::detail {
 

@@ -1,4 +1,4 @@
-#include "norms/hamiltonian_eigenvalues.h"
+#include "norms/detail/hamiltonian_eigenvalues.h"
 
 #include <algorithm>
 #include <cmath>

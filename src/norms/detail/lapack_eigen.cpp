@@ -1,4 +1,4 @@
-#include "norms/lapack_eigen.h"
+#include "norms/detail/lapack_eigen.h"
 
 #include <algorithm>
 #include <limits>

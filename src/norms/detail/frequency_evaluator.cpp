@@ -1,4 +1,4 @@
-#include "norms/frequency_evaluator.h"
+#include "norms/detail/frequency_evaluator.h"
 
 #include <cmath>
 #include <complex>

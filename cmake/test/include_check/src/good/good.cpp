@@ -1,0 +1,6 @@
+#include "good/good.h"
+
+#include <vector>
+
+#include "low/low.h"
+#include "vendor/thing.h"

@@ -1,0 +1,3 @@
+#include "good/good.h"
+#include "low/low.h"
+#include "test_support/plants.h"

@@ -1,0 +1,2 @@
+#pragma once
+// A public header of the layer low.

@@ -1,0 +1,2 @@
+#pragma once
+// A test header of the layer low.

@@ -1,0 +1,2 @@
+#include "low/low.h"
+#include "test_support/plants.h"

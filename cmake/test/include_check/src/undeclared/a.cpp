@@ -1,0 +1,3 @@
+// A layer that includes low without declaring it.
+
+#include "low/low.h"

@@ -1,0 +1,1 @@
+// Declares low but includes nothing of it.

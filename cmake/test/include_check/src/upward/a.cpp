@@ -1,0 +1,2 @@
+#include "low/low.h"
+#include "good/good.h"
