@@ -1,5 +1,6 @@
 #include "lti/analysis.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -10,45 +11,6 @@ namespace maglev::lti {
 namespace {
 
 constexpr double kEps = std::numeric_limits<double>::epsilon();
-
-// Power-of-2 diagonal scaling of the states (x = diag(t) x̃) balancing, for each state i, the
-// 2-norm of column i of [A; C] against that of row i of [A B], diagonal excluded. Powers of 2 make
-// the scaling exact; the exponent is clamped so that no entry can overflow.
-Vector balancing_scaling(const Matrix& A, const Matrix& B, const Matrix& C) {
-  const Eigen::Index n = A.rows();
-  Vector t = Vector::Ones(n);
-  Matrix As = A, Bs = B, Cs = C;
-  constexpr int kMaxSweeps = 100;
-  constexpr int kMaxExponent = 256;  // |log2 t_i| bound: keeps every scaled entry finite
-  for (int sweep = 0; sweep < kMaxSweeps; ++sweep) {
-    bool changed = false;
-    for (Eigen::Index i = 0; i < n; ++i) {
-      const double c = std::sqrt(As.col(i).squaredNorm() - As(i, i) * As(i, i) +
-                                 (Cs.cols() ? Cs.col(i).squaredNorm() : 0.0));
-      const double r = std::sqrt(As.row(i).squaredNorm() - As(i, i) * As(i, i) +
-                                 (Bs.rows() ? Bs.row(i).squaredNorm() : 0.0));
-      if (!(c > 0.0) || !(r > 0.0)) continue;
-      // after x_i = f x̃_i: column i scales by f, row i by 1/f; equal norms at f = sqrt(r/c)
-      const int e = static_cast<int>(std::lround(0.5 * std::log2(r / c)));
-      if (e == 0) continue;
-      const int current = static_cast<int>(std::lround(std::log2(t(i))));
-      const int target = std::clamp(current + e, -kMaxExponent, kMaxExponent);
-      const int step = target - current;
-      if (step == 0) continue;
-      const double f = std::ldexp(1.0, step);
-      // accept only a clear improvement (as DGEBAL's 0.95 factor), so that sweeps terminate
-      if (c * f + r / f >= 0.95 * (c + r)) continue;
-      As.col(i) *= f;
-      As.row(i) /= f;
-      if (Cs.cols()) Cs.col(i) *= f;
-      if (Bs.rows()) Bs.row(i) /= f;
-      t(i) *= f;
-      changed = true;
-    }
-    if (!changed) break;
-  }
-  return t;
-}
 
 double default_tolerance(const Matrix& A, const Matrix& B) {
   return kDefaultRankTolerance * std::max({A.norm(), B.norm(), std::numeric_limits<double>::min()});
@@ -86,20 +48,63 @@ StaircaseForm staircase(const Matrix& A0, const Matrix& B0, const Matrix& C0, do
 
 }  // namespace
 
+void balance_states(const Matrix& A, const Matrix& B, const Matrix& C, BalancedStates& r) {
+  r.A = A;
+  r.B = B;
+  r.C = C;
+  const Eigen::Index n = A.rows();
+  r.scaling.setOnes(n);
+  // A sweep that improves c + w by less than 5 % for every state ends the iteration (dgebal's
+  // 0.95 factor); the sweep limit only guards against cycling.
+  constexpr double kImprovement = 0.95;
+  constexpr int kMaxSweeps = 100;
+  constexpr int kMaxExponent = 256;  // |log2 t_i| bound: keeps every scaled entry finite
+  for (int sweep = 0; sweep < kMaxSweeps; ++sweep) {
+    bool changed = false;
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const double c = r.A.col(i).lpNorm<1>() - std::abs(r.A(i, i)) + r.C.col(i).lpNorm<1>();
+      const double w = r.A.row(i).lpNorm<1>() - std::abs(r.A(i, i)) + r.B.row(i).lpNorm<1>();
+      if (!(c > 0.0) || !(w > 0.0) || !std::isfinite(c) || !std::isfinite(w)) continue;
+      // After x_i = f x̃_i column i scales by f and row i by 1/f: f = 2^k nearest to √(w/c)
+      // balances c·f against w/f.
+      const int k = static_cast<int>(std::lround(0.5 * std::log2(w / c)));
+      if (k == 0) continue;
+      const int current = std::ilogb(r.scaling(i));
+      const int step = std::clamp(current + k, -kMaxExponent, kMaxExponent) - current;
+      if (step == 0) continue;
+      const double f = std::ldexp(1.0, step);
+      if (c * f + w / f >= kImprovement * (c + w)) continue;
+      r.A.col(i) *= f;
+      r.C.col(i) *= f;
+      r.A.row(i) /= f;
+      r.B.row(i) /= f;
+      r.scaling(i) *= f;
+      changed = true;
+    }
+    if (!changed) break;
+  }
+}
+
+BalancedStates balance_states(const Matrix& A, const Matrix& B, const Matrix& C) {
+  BalancedStates r;
+  balance_states(A, B, C, r);
+  return r;
+}
+
+Vector balancing_scaling(const Matrix& A, const Matrix& B, const Matrix& C) {
+  return balance_states(A, B, C).scaling;
+}
+
 BalancedSystem balance(const StateSpace& sys) {
-  const Vector t = balancing_scaling(sys.A(), sys.B(), sys.C());
-  const Vector ti = t.cwiseInverse();
-  Matrix A = ti.asDiagonal() * sys.A() * t.asDiagonal();
-  Matrix B = ti.asDiagonal() * sys.B();
-  Matrix C = sys.C() * t.asDiagonal();
-  return {StateSpace(std::move(A), std::move(B), std::move(C), sys.D(), sys.Ts()), t};
+  BalancedStates b = balance_states(sys.A(), sys.B(), sys.C());
+  return {StateSpace(std::move(b.A), std::move(b.B), std::move(b.C), sys.D(), sys.Ts()),
+          std::move(b.scaling)};
 }
 
 ComplexVector poles(const StateSpace& sys) {
   if (sys.nx() == 0) return ComplexVector(0);
-  const Vector t = balancing_scaling(sys.A(), Matrix(sys.nx(), 0), Matrix(0, sys.nx()));
-  const Matrix Ab = t.cwiseInverse().asDiagonal() * sys.A() * t.asDiagonal();
-  Eigen::EigenSolver<Matrix> es(Ab, /*computeEigenvectors=*/false);
+  const BalancedStates b = balance_states(sys.A(), Matrix(sys.nx(), 0), Matrix(0, sys.nx()));
+  Eigen::EigenSolver<Matrix> es(b.A, /*computeEigenvectors=*/false);
   demand(es.info() == Eigen::Success, "poles", "the QR algorithm did not converge");
   return es.eigenvalues();
 }

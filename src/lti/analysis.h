@@ -34,9 +34,25 @@ double spectral_abscissa(const StateSpace& sys);
 /// not make the gain infinite.
 Matrix dc_gain(const StateSpace& sys);
 
-/// Diagonal similarity scaling x = T x̃ with T = diag(t), t_i powers of 2 (exact arithmetic), that
-/// makes the row and column norms of [A B; C 0] restricted to each state comparable (the idea of
-/// LAPACK DGEBAL and SLICOT TB01ID). Returns the scaled system T⁻¹AT, T⁻¹B, CT, D.
+/// The one state balancing of the project: a diagonal similarity x = T x̃, T = diag(t) with t_i
+/// powers of 2 (exact in floating point, so the transfer function and the eigenvalues are
+/// unchanged), that makes, for every state i, the 1-norms of column i of [A; C] and row i of
+/// [A B] (diagonal excluded) about equal, so that the eigenvalue problems and solves built from
+/// the system are better conditioned. Osborne's iteration with radix 2 as in LAPACK's dgebal and
+/// SLICOT's TB01ID (Parlett & Reinsch, Numer. Math. 13 (1969) 293–304): a step is taken only
+/// when it lowers the two norms' sum by 5 %, at most 100 sweeps, |log2 t_i| ≤ 256.
+/// Ã = T⁻¹AT, B̃ = T⁻¹B, C̃ = CT.
+struct BalancedStates {
+  Matrix A, B, C;
+  Vector scaling;  ///< t: original x = diag(t) · balanced x
+};
+BalancedStates balance_states(const Matrix& A, const Matrix& B, const Matrix& C);
+/// The same into `out`, whose storage is reused when the shapes repeat.
+void balance_states(const Matrix& A, const Matrix& B, const Matrix& C, BalancedStates& out);
+/// t alone.
+Vector balancing_scaling(const Matrix& A, const Matrix& B, const Matrix& C);
+
+/// balance_states of the system's (A, B, C), with D and Ts kept.
 struct BalancedSystem {
   StateSpace sys;
   Vector scaling;  ///< t: original x = diag(t) · balanced x

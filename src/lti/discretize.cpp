@@ -7,6 +7,7 @@
 #include <unsupported/Eigen/MatrixFunctions>
 
 #include "core/checks.h"
+#include "core/number_text.h"
 #include "lti/analysis.h"
 #include "lti/signal_csv.h"
 
@@ -115,8 +116,8 @@ StateSpace c2d(const StateSpace& sys, double Ts, DiscretizationMethod method,
       const Eigen::PartialPivLU<Matrix> lu(I - h * sys.A());
       demand(lu.rcond() > static_cast<double>(n) * kEps, where,
              "tustin: I - A*h is singular to working precision (rcond " +
-                 format_number(lu.rcond()) + "; a pole at or near s = 1/h = " +
-                 format_number(1.0 / h) + ", h = Ts/2 or tan(w*Ts/2)/w)");
+                 shortest_text(lu.rcond()) + "; a pole at or near s = 1/h = " +
+                 shortest_text(1.0 / h) + ", h = Ts/2 or tan(w*Ts/2)/w)");
       Matrix Ad = lu.solve(I + h * sys.A());
       const Matrix MB = lu.solve(sys.B());
       Matrix Bd = 2.0 * h * MB;

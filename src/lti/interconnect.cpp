@@ -5,6 +5,7 @@
 #include <string>
 
 #include "core/checks.h"
+#include "core/number_text.h"
 
 namespace maglev::lti {
 
@@ -14,8 +15,8 @@ constexpr double kEps = std::numeric_limits<double>::epsilon();
 
 void demand_same_domain(const StateSpace& G1, const StateSpace& G2, std::string_view where) {
   demand(G1.Ts() == G2.Ts(), where,
-         "systems have different time domains (Ts " + std::to_string(G1.Ts()) + " and " +
-             std::to_string(G2.Ts()) + ")");
+         "systems have different time domains (Ts " + fixed_text(G1.Ts(), 6) + " and " +
+             fixed_text(G2.Ts(), 6) + ")");
 }
 
 Matrix block_diagonal(const Matrix& X, const Matrix& Y) {

@@ -1,4 +1,5 @@
 #include "lti/signal_csv.h"
+#include "core/number_text.h"
 #include "core/text_file.h"
 
 #include <charconv>
@@ -59,12 +60,6 @@ double parse_cell(std::string_view cell, std::string_view where, std::size_t lin
 }
 
 }  // namespace
-
-std::string format_number(double x) {
-  char buf[64];
-  const auto r = std::to_chars(buf, buf + sizeof buf, x);
-  return std::string(buf, r.ptr);
-}
 
 SampledSignal parse_signal_csv(std::string_view text, std::string_view where,
                                std::string_view prefix, Eigen::Index columns,
@@ -143,9 +138,9 @@ std::string signal_csv(const Vector& t, const Matrix& values, std::string_view p
     out.append(",").append(prefix).append(std::to_string(k));
   out.push_back('\n');
   for (Eigen::Index r = 0; r < t.size(); ++r) {
-    out.append(format_number(t(r)));
+    out.append(shortest_text(t(r)));
     for (Eigen::Index c = 0; c < values.cols(); ++c)
-      out.append(",").append(format_number(values(r, c)));
+      out.append(",").append(shortest_text(values(r, c)));
     out.push_back('\n');
   }
   return out;

@@ -38,7 +38,4 @@ SampledSignal read_signal_csv(const std::string& path, std::string_view prefix,
 /// back exactly (std::to_chars). InvalidInput if a value is not finite (CSV has no Inf).
 std::string signal_csv(const Vector& t, const Matrix& values, std::string_view prefix);
 
-/// A number as its shortest exact round-trip decimal text (std::to_chars).
-std::string format_number(double x);
-
 }  // namespace maglev::lti

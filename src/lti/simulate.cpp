@@ -4,6 +4,7 @@
 #include <string>
 
 #include "core/checks.h"
+#include "core/number_text.h"
 #include "lti/discretize.h"
 #include "lti/signal_csv.h"
 
@@ -52,8 +53,8 @@ SimulationResult lsim(const StateSpace& sys, const Vector& t, const Matrix& U, c
         "t is not strictly increasing and uniform at sample " + std::to_string(k) + " (0-based)");
     if (sys.is_discrete())
       demand(std::abs(dt - sys.Ts()) <= kUniformTolerance * sys.Ts(), where,
-             "the time step " + format_number(dt) + " differs from the system's Ts " +
-                 format_number(sys.Ts()));
+             "the time step " + shortest_text(dt) + " differs from the system's Ts " +
+                 shortest_text(sys.Ts()));
   }
   SimulationResult r{t, Matrix(N, p), Matrix(N, n)};
   Vector x = x0.size() == n ? x0 : Vector::Zero(n);

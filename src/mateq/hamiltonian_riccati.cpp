@@ -5,17 +5,12 @@
 #include <utility>
 
 #include "core/checks.h"
+#include "core/number_text.h"
 #include "mateq/detail/lu_rcond.h"
 
 namespace maglev::mateq {
 
 namespace {
-
-std::string format_double(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.3g", x);
-  return buf;
-}
 
 // Distance of each eigenvalue to the stability boundary, relative to `scale` in continuous time.
 double boundary_margin(const ComplexVector& ev, TimeDomain domain, double scale) {
@@ -38,8 +33,8 @@ void graph_solution(const Eigen::Ref<const Matrix>& basis, Eigen::Index n_select
   if (r.stability_margin <= options.axis_tolerance) {
     r.status = Status::kNoStabilizingSolution;
     r.message = std::string("eigenvalue on the ") + boundary + " (relative distance " +
-                format_double(r.stability_margin) + " <= " + format_double(options.axis_tolerance) +
-                "): no stabilising solution";
+                significant_text(r.stability_margin, 3) +
+                " <= " + significant_text(options.axis_tolerance, 3) + "): no stabilising solution";
     return;
   }
   if (n_selected != n) {
@@ -56,7 +51,7 @@ void graph_solution(const Eigen::Ref<const Matrix>& basis, Eigen::Index n_select
   r.cond_u11 = rcond > 0.0 ? 1.0 / rcond : std::numeric_limits<double>::infinity();
   if (!(rcond > options.min_rcond_u11 * static_cast<double>(std::max<Eigen::Index>(n, 1)))) {
     r.status = Status::kNoStabilizingSolution;
-    r.message = "U11 of the stable subspace is singular (rcond " + format_double(rcond) +
+    r.message = "U11 of the stable subspace is singular (rcond " + significant_text(rcond, 3) +
                 "): no stabilising solution (a mode on the " + boundary +
                 " or an unstable mode that the input cannot reach)";
     return;

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "core/checks.h"
+#include "core/number_text.h"
 #include "mateq/detail/lapack.h"
 #include "mateq/detail/schur_equations.h"
 #include "mateq/schur.h"
@@ -120,9 +121,9 @@ bool solve_schur_discrete(const Eigen::Ref<const Matrix>& T, Eigen::Ref<Matrix> 
 namespace {
 
 std::string eig_string(Complex l) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.6g%+.6gi", l.real(), l.imag());
-  return buf;
+  // "%.6g%+.6gi": the imaginary part always signed
+  return significant_text(l.real(), 6) + (std::signbit(l.imag()) ? "" : "+") +
+         significant_text(l.imag(), 6) + "i";
 }
 
 LyapunovResult solve_lyapunov(const Eigen::Ref<const Matrix>& A, const Eigen::Ref<const Matrix>& Q,

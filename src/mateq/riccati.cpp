@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "core/checks.h"
+#include "core/number_text.h"
 #include "mateq/detail/lapack.h"
 #include "mateq/detail/lu_rcond.h"
 #include "mateq/detail/schur_equations.h"
@@ -21,12 +22,6 @@ double norm1(const Eigen::Ref<const Matrix>& M) {
   return M.size() == 0 ? 0.0 : M.cwiseAbs().colwise().sum().maxCoeff();
 }
 
-std::string format_double(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.3g", x);
-  return buf;
-}
-
 struct Problem {
   Matrix A, B, Q, R, S;
 };
@@ -36,7 +31,7 @@ void demand_symmetric(const Matrix& M, const char* where, const char* name) {
   const double asym = (M - M.transpose()).norm();
   demand(asym <= kSymmetryTolerance * n, where,
          std::string(name) + " is not symmetric (‖" + name + " − " + name + "ᵀ‖/‖" + name +
-             "‖ = " + format_double(n > 0 ? asym / n : 0.0) + ")");
+             "‖ = " + significant_text(n > 0 ? asym / n : 0.0, 3) + ")");
 }
 
 Problem validated(const Eigen::Ref<const Matrix>& A, const Eigen::Ref<const Matrix>& B,
@@ -279,10 +274,10 @@ void finish(const Problem& p, bool discrete, const RiccatiOptions& options, Ricc
     r.message = "the residual is not finite";
   } else if (r.relative_residual > options.residual_tolerance) {
     r.status = Status::kSolvedInaccurately;
-    r.message = "relative residual " + format_double(r.relative_residual) + " above " +
-                format_double(options.residual_tolerance) +
+    r.message = "relative residual " + significant_text(r.relative_residual, 3) + " above " +
+                significant_text(options.residual_tolerance, 3) +
                 (std::isfinite(r.condition_estimate)
-                     ? " (condition estimate " + format_double(r.condition_estimate) + ")"
+                     ? " (condition estimate " + significant_text(r.condition_estimate, 3) + ")"
                      : std::string());
   } else {
     r.status = Status::kSolved;
@@ -300,15 +295,17 @@ void certify_margin(bool discrete, const RiccatiOptions& options, RiccatiResult&
   const double uncertainty = r.condition_estimate * kEps;
   if (std::isfinite(r.condition_estimate) && uncertainty >= r.stability_margin) {
     r.status = Status::kNoStabilizingSolution;
-    r.message = std::string("closed-loop eigenvalue within ") + format_double(r.stability_margin) +
-                " (relative) of the " + boundary + ", below what the conditioning (estimate " +
-                format_double(r.condition_estimate) +
+    r.message = std::string("closed-loop eigenvalue within ") +
+                significant_text(r.stability_margin, 3) + " (relative) of the " + boundary +
+                ", below what the conditioning (estimate " +
+                significant_text(r.condition_estimate, 3) +
                 ") resolves: no stabilising solution can be certified (e.g. a mode on the " +
                 boundary + " that Q does not see)";
   } else if (!std::isfinite(r.condition_estimate) && options.estimate_condition == false) {
     r.status = Status::kSolvedInaccurately;
-    r.message = std::string("closed-loop eigenvalue within ") + format_double(r.stability_margin) +
-                " (relative) of the " + boundary + ": stability is not certified";
+    r.message = std::string("closed-loop eigenvalue within ") +
+                significant_text(r.stability_margin, 3) + " (relative) of the " + boundary +
+                ": stability is not certified";
   }
 }
 
@@ -378,7 +375,7 @@ bool dare_symplectic(const Problem& p, const Eigen::PartialPivLU<Matrix>& rlu,
   const double rc = detail::rcond_1(lu, norm1(Rb));
   if (!(rc > kEps)) {
     r.status = Status::kNumericalFailure;
-    r.message = "R + BᵀXB is singular (rcond " + format_double(rc) + ")";
+    r.message = "R + BᵀXB is singular (rcond " + significant_text(rc, 3) + ")";
     return true;
   }
   r.K = lu.solve(XB.transpose() * p.A + p.S.transpose());
@@ -444,7 +441,7 @@ void extended_pencil(const Problem& p, bool discrete, const RiccatiOptions& opti
     const double rc = detail::rcond_1(lu, norm1(Rb));
     if (!(rc > kEps)) {
       r.status = Status::kNumericalFailure;
-      r.message = "R + BᵀXB is singular (rcond " + format_double(rc) + ")";
+      r.message = "R + BᵀXB is singular (rcond " + significant_text(rc, 3) + ")";
       return;
     }
     r.K = lu.solve(XB.transpose() * p.A + p.S.transpose());
@@ -483,7 +480,7 @@ RiccatiResult solve_riccati(const Problem& p, bool discrete, Eigen::Index m_user
     if (method == RiccatiMethod::kSymplectic) {
       if (!(rcond_r > kEps)) {
         r.status = Status::kNumericalFailure;
-        r.message = "R is singular (rcond " + format_double(rcond_r) +
+        r.message = "R is singular (rcond " + significant_text(rcond_r, 3) +
                     "): the symplectic matrix needs R⁻¹; use the extended pencil";
         return r;
       }
@@ -497,7 +494,7 @@ RiccatiResult solve_riccati(const Problem& p, bool discrete, Eigen::Index m_user
   }
   if (method == RiccatiMethod::kHamiltonian && !(rcond_r > kEps)) {
     r.status = Status::kNumericalFailure;
-    r.message = "R is singular (rcond " + format_double(rcond_r) +
+    r.message = "R is singular (rcond " + significant_text(rcond_r, 3) +
                 "): the Hamiltonian method needs R⁻¹; use the extended pencil";
     return r;
   }

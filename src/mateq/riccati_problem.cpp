@@ -4,6 +4,7 @@
 
 #include "core/checks.h"
 #include "core/errors.h"
+#include "core/number_text.h"
 #include "mateq/riccati.h"
 
 namespace maglev::mateq {
@@ -24,10 +25,8 @@ void demand_shape_named(const Matrix& M, Eigen::Index r, Eigen::Index c, std::st
 void demand_symmetric_named(const Matrix& M, std::string_view where, const char* key) {
   const double n = M.norm(), a = (M - M.transpose()).norm();
   if (a > kSymmetryTolerance * n) {
-    char buf[48];
-    std::snprintf(buf, sizeof buf, "%.3g", a / n);
-    throw InvalidInput(std::string(key) + " is not symmetric (relative asymmetry " + buf +
-                       " > 1e-10), " + key_where(where, key));
+    throw InvalidInput(std::string(key) + " is not symmetric (relative asymmetry " +
+                       significant_text(a / n, 3) + " > 1e-10), " + key_where(where, key));
   }
 }
 

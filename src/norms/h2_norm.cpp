@@ -3,9 +3,9 @@
 #include <cmath>
 #include <limits>
 
+#include "lti/analysis.h"
 #include "mateq/lyapunov.h"
 #include "norms/detail/lapack_eigen.h"
-#include "norms/detail/state_balancing.h"
 
 namespace maglev::norms {
 
@@ -34,7 +34,7 @@ H2NormResult h2_norm(const lti::StateSpace& sys) {
     return r;
   }
 
-  const detail::BalancedStates bal = detail::balance_states(sys.A(), sys.B(), sys.C());
+  const lti::BalancedStates bal = lti::balance_states(sys.A(), sys.B(), sys.C());
   const Eigen::HessenbergDecomposition<Matrix> hd(bal.A);
   const ComplexVector poles = detail::hessenberg_eigenvalues(hd.matrixH());
   if (poles.size() != n) {

@@ -8,9 +8,10 @@
 #include <vector>
 
 #include "core/checks.h"
+#include "core/number_text.h"
+#include "lti/analysis.h"
 #include "norms/detail/frequency_evaluator.h"
 #include "norms/detail/lapack_eigen.h"
-#include "norms/detail/state_balancing.h"
 #include "norms/level_set.h"
 
 namespace maglev::norms {
@@ -113,7 +114,7 @@ double matrix_norm1(const Matrix& M) {
 // again in the next call (measured: a third of a 60-state norm). SLICOT's AB13DD gets the same
 // from its caller's DWORK.
 struct Workspace {
-  detail::BalancedStates bal;
+  lti::BalancedStates bal;
   detail::FrequencyEvaluator eval;
   HamiltonianLevelSet level_set;
   detail::GeneralizedEigenvalues gen_eig;
@@ -208,7 +209,7 @@ HinfNormResult hinf_norm_pass(const lti::StateSpace& sys, const HinfNormOptions&
                               bool refined, bool* disagrees, const double* seed = nullptr) {
   constexpr std::string_view where = "hinf_norm";
   demand(options.tol > 0.0 && options.tol <= 0.1, where,
-         "tol must lie in (0, 0.1], got " + std::to_string(options.tol));
+         "tol must lie in (0, 0.1], got " + fixed_text(options.tol, 6));
   demand(options.max_iterations >= 1, where, "max_iterations must be >= 1");
 
   HinfNormResult r;
@@ -235,8 +236,8 @@ HinfNormResult hinf_norm_pass(const lti::StateSpace& sys, const HinfNormOptions&
 
   // Balance the state coordinates (does not change G), then reduce A to Hessenberg form once.
   thread_local Workspace ws;
-  detail::balance_states(sys.A(), sys.B(), sys.C(), ws.bal);
-  const detail::BalancedStates& bal = ws.bal;
+  lti::balance_states(sys.A(), sys.B(), sys.C(), ws.bal);
+  const lti::BalancedStates& bal = ws.bal;
   ws.eval.reset(bal.A, bal.B, bal.C, sys.D(), discrete);
   ws.eval.set_refined(refined);
   detail::FrequencyEvaluator& eval = ws.eval;

@@ -1,1 +1,1 @@
-maglev_layer(realtime DEPS core lti EXTERNAL Threads::Threads)
+maglev_layer(realtime DEPS core lti mateq EXTERNAL Threads::Threads)

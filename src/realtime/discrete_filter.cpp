@@ -7,6 +7,9 @@
 #include <utility>
 
 #include "core/checks.h"
+#include "core/number_text.h"
+#include "lti/analysis.h"
+#include "mateq/lyapunov.h"
 
 namespace maglev::rt {
 
@@ -17,70 +20,6 @@ constexpr const char* kWhere = "DiscreteFilter::configure";
 /// Below this reciprocal condition number of (I − A) the steady state (I − A)⁻¹B is treated as
 /// nonexistent: a pole within ~1e-12 of z = 1 makes the DC gain meaningless in double precision.
 constexpr double kSteadyStateMinRcond = 1e-12;
-
-/// Smith doubling for the discrete Lyapunov equation X = F X Fᵀ + W (ρ(F) < 1):
-/// X_{j+1} = X_j + F_j X_j F_jᵀ, F_{j+1} = F_j², so X_j sums 2^j terms of Σ F^k W F^kᵀ.
-/// Returns false if F_j does not vanish (ρ(F) ≥ 1, or too close to 1 for 64 doublings).
-bool lyapunov_doubling(const Matrix& f, const Matrix& w, Matrix& x) {
-  Matrix fj = f;
-  x = w;
-  for (int j = 0; j < 64; ++j) {
-    x += fj * x * fj.transpose();
-    fj = fj * fj;
-    const double fn = fj.norm();
-    if (!std::isfinite(fn) || !x.allFinite()) return false;
-    if (fn < std::numeric_limits<double>::epsilon()) {
-      x = 0.5 * (x + x.transpose());
-      return true;
-    }
-  }
-  return false;
-}
-
-/// Parlett–Reinsch diagonal balancing of [A B; C 0] by powers of 2 (LAPACK dgebal's scaling
-/// step, applied with B and C as ssbal does). Returns t with A ← T⁻¹AT, B ← T⁻¹B, C ← CT.
-Vector diagonal_scaling(const Matrix& a, const Matrix& b, const Matrix& c) {
-  const Eigen::Index n = a.rows();
-  Vector t = Vector::Ones(n);
-  Matrix as = a, bs = b, cs = c;
-  constexpr double kRadix = 2.0;
-  bool changed = true;
-  for (int sweep = 0; changed && sweep < 200; ++sweep) {
-    changed = false;
-    for (Eigen::Index i = 0; i < n; ++i) {
-      double col = cs.col(i).lpNorm<1>();
-      double row = bs.row(i).lpNorm<1>();
-      for (Eigen::Index j = 0; j < n; ++j) {
-        if (j == i) continue;
-        col += std::fabs(as(j, i));
-        row += std::fabs(as(i, j));
-      }
-      if (col == 0.0 || row == 0.0) continue;
-      double f = 1.0;
-      const double sum = col + row;
-      // scale state i by f so that col·f ≈ row/f
-      while (col < row / kRadix) {
-        col *= kRadix;
-        row /= kRadix;
-        f *= kRadix;
-      }
-      while (col >= row * kRadix) {
-        col /= kRadix;
-        row *= kRadix;
-        f /= kRadix;
-      }
-      if (col + row < 0.95 * sum) {
-        changed = true;
-        t(i) *= f;
-        as.col(i) *= f;
-        cs.col(i) *= f;
-        as.row(i) /= f;
-        bs.row(i) /= f;
-      }
-    }
-  }
-  return t;
-}
 
 std::vector<double> row_major(const Matrix& m) {
   std::vector<double> v(static_cast<std::size_t>(m.size()));
@@ -112,7 +51,7 @@ void DiscreteFilter::configure(const lti::StateSpace& sys, const DiscreteFilterO
       break;
     case Realisation::kScaled: {
       if (n == 0) break;
-      const Vector t = diagonal_scaling(a, b, c);
+      const Vector t = lti::balancing_scaling(a, b, c);
       a = t.cwiseInverse().asDiagonal() * a * t.asDiagonal();
       b = t.cwiseInverse().asDiagonal() * b;
       c = c * t.asDiagonal();
@@ -120,12 +59,25 @@ void DiscreteFilter::configure(const lti::StateSpace& sys, const DiscreteFilterO
     }
     case Realisation::kBalanced: {
       if (n == 0) break;
-      // Gramians: P = A P Aᵀ + B Bᵀ (controllability), Q = Aᵀ Q A + Cᵀ C (observability).
-      Matrix p, q;
-      demand(lyapunov_doubling(a, b * b.transpose(), p), kWhere,
+      // Gramians: P = A P Aᵀ + B Bᵀ (controllability), Q = Aᵀ Q A + Cᵀ C (observability), by
+      // mateq's Stein solver (Bartels–Stewart); they are the Gramians only for a stable A.
+      demand(lti::is_stable(sys), kWhere,
              "kBalanced needs a stable system (|eigenvalues of A| < 1)");
-      demand(lyapunov_doubling(a.transpose(), c.transpose() * c, q), kWhere,
-             "kBalanced needs a stable system (|eigenvalues of A| < 1)");
+      // The state balancing first (exact, powers of 2): the Schur-form solver's error grows
+      // with the conditioning of A's eigenvectors, which a badly scaled realisation inflates.
+      {
+        lti::BalancedStates scaled = lti::balance_states(a, b, c);
+        a = std::move(scaled.A);
+        b = std::move(scaled.B);
+        c = std::move(scaled.C);
+      }
+      const mateq::LyapunovResult gp = mateq::solve_discrete_lyapunov(a, b * b.transpose());
+      const mateq::LyapunovResult gq =
+          mateq::solve_discrete_lyapunov(a.transpose(), c.transpose() * c);
+      demand(gp.status == Status::kSolved && gq.status == Status::kSolved, kWhere,
+             "kBalanced: the Gramians were not computed (" + gp.message + gq.message + ")");
+      const Matrix p = 0.5 * (gp.X + gp.X.transpose());
+      const Matrix q = 0.5 * (gq.X + gq.X.transpose());
       // Square-root balancing (Laub, Heath, Paige, Ward 1987): P = R Rᵀ, Q = L Lᵀ,
       // Lᵀ R = U Σ Vᵀ, T = R V Σ^{-1/2}, T⁻¹ = Σ^{-1/2} Uᵀ Lᵀ; then both Gramians equal Σ.
       Eigen::LLT<Matrix> pc(p), qc(q);
@@ -140,7 +92,7 @@ void DiscreteFilter::configure(const lti::StateSpace& sys, const DiscreteFilterO
       demand(hsv(n - 1) > static_cast<double>(n) * std::numeric_limits<double>::epsilon() * hsv(0),
              kWhere,
              "kBalanced needs a minimal system (Hankel singular value ratio " +
-                 std::to_string(hsv(n - 1) / hsv(0)) + ")");
+                 fixed_text(hsv(n - 1) / hsv(0), 6) + ")");
       const Vector s_inv_sqrt = hsv.cwiseSqrt().cwiseInverse();
       const Matrix t = r * svd.matrixV() * s_inv_sqrt.asDiagonal();
       const Matrix t_inv = s_inv_sqrt.asDiagonal() * svd.matrixU().transpose() * l.transpose();

@@ -15,6 +15,7 @@
 #include <string>
 
 #include "core/checks.h"
+#include "core/number_text.h"
 #include "realtime/safety.h"
 
 namespace maglev::rt {
@@ -245,8 +246,8 @@ LoopReport LoopRunner::run(Controller& controller, IoPort& io) {
   const double ts = controller.sample_time();
   if (!(std::fabs(ts - report.period_s) <= 1e-9 * report.period_s))
     warn(report, cfg_.print_warnings,
-         "the controller was discretised for Ts = " + std::to_string(ts) +
-             " s but the loop runs at " + std::to_string(report.period_s) + " s");
+         "the controller was discretised for Ts = " + fixed_text(ts, 6) +
+             " s but the loop runs at " + fixed_text(report.period_s, 6) + " s");
 
   // Locked memory: no page faults in the loop. Skipped under sanitizers, whose shadow memory
   // is terabytes of reserved address space.

@@ -8,6 +8,7 @@
 #include <unsupported/Eigen/MatrixFunctions>
 
 #include "core/checks.h"
+#include "core/number_text.h"
 
 namespace maglev::rt {
 
@@ -142,7 +143,7 @@ void SteadyStateKalman::configure_observer(const AxisModel& model, double l_q, d
   const double rho = spectral_radius_2x2(ilc * phi);
   demand(rho < 1.0, kWhere,
          "the estimation-error dynamics (I - L C) Phi are not stable (spectral radius " +
-             std::to_string(rho) + ")");
+             fixed_text(rho, 6) + ")");
   h_ = Ts;
   for (int i = 0; i < 2; ++i)
     for (int j = 0; j < 2; ++j) phi_[i][j] = phi(i, j);

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "core/checks.h"
+#include "core/number_text.h"
 
 namespace maglev::synthesis {
 namespace {
@@ -29,8 +30,8 @@ std::optional<StateSpace> fit_weight(const std::optional<StateSpace>& W, Eigen::
                                      double Ts, const char* name, const char* signal) {
   if (!W) return std::nullopt;
   demand(W->Ts() == Ts, "augw",
-         std::string(name) + " has Ts = " + std::to_string(W->Ts()) +
-             ", G has Ts = " + std::to_string(Ts));
+         std::string(name) + " has Ts = " + fixed_text(W->Ts(), 6) +
+             ", G has Ts = " + fixed_text(Ts, 6));
   demand(W->ny() > 0, "augw", std::string(name) + " has no outputs (omit it instead)");
   if (W->nu() == 1 && W->ny() == 1 && width != 1) return replicate(*W, width);
   demand(W->nu() == width, "augw",

@@ -7,12 +7,13 @@
 #include <vector>
 
 #include "core/errors.h"
+#include "core/number_text.h"
+#include "lti/analysis.h"
 #include "lti/interconnect.h"
 #include "norms/eigenvalues.h"
 #include "norms/hinf_norm.h"
 #include "norms/level_set.h"
 #include "synthesis/bilinear.h"
-#include "synthesis/hinf_normalization.h"
 
 namespace maglev::synthesis {
 namespace {
@@ -48,13 +49,6 @@ constexpr double kScreenSafety = 10.0;
 constexpr double kScreenFloor = 1e-9;
 constexpr double kTiny = 1e-300;
 
-std::string number(double x) {
-  std::ostringstream os;
-  os.precision(10);
-  os << x;
-  return os.str();
-}
-
 }  // namespace
 
 LevelCertificate certify_level(const lti::StateSpace& T, double level,
@@ -72,15 +66,13 @@ LevelCertificate certify_level(const lti::StateSpace& T, double level,
   const Matrix& D = T.D();
   const double sd = D.size() > 0 ? Eigen::JacobiSVD<Matrix>(D).singularValues()(0) : 0.0;
   if (!(sd < level)) {
-    c.why = "sigma_max(D) = " + number(sd) + " >= " + number(level);
+    c.why = "sigma_max(D) = " + significant_text(sd, 10) + " >= " + significant_text(level, 10);
     return c;
   }
   if (n > 0) {
     // Balanced states (exact, powers of two) for the eigenvalue problem.
-    const Vector t = balancing_scaling(T.A(), T.B(), T.C());
-    const Matrix A = t.cwiseInverse().asDiagonal() * T.A() * t.asDiagonal();
-    const Matrix B = t.cwiseInverse().asDiagonal() * T.B();
-    const Matrix C = T.C() * t.asDiagonal();
+    const lti::BalancedStates bal = lti::balance_states(T.A(), T.B(), T.C());
+    const Matrix &A = bal.A, &B = bal.B, &C = bal.C;
     norms::HamiltonianLevelSet level_set;
     level_set.reset(A, B, C, D);
     if (!level_set.build(level)) {
@@ -180,7 +172,8 @@ LevelCertificate certify_level(const lti::StateSpace& T, double level,
     }
     auto above = [&c, level](double s, double wt) {
       if (s < level) return false;
-      c.why = "sigma_max = " + number(s) + " >= " + number(level) + " at " + number(wt) + " rad/s";
+      c.why = "sigma_max = " + significant_text(s, 10) + " >= " + significant_text(level, 10) +
+              " at " + significant_text(wt, 10) + " rad/s";
       c.sigma_found = s;
       return true;
     };

@@ -1,5 +1,7 @@
 #include "synthesis/hinf_assumptions.h"
 
+#include "core/number_text.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -30,10 +32,8 @@ double smallest_singular_value(const ComplexMatrix& M) {
 }
 
 std::string complex_string(Complex z) {
-  std::ostringstream os;
-  os.precision(6);
-  os << z.real() << (z.imag() < 0 ? " - " : " + ") << std::abs(z.imag()) << "j";
-  return os.str();
+  return significant_text(z.real(), 6) + (z.imag() < 0 ? " - " : " + ") +
+         significant_text(std::abs(z.imag()), 6) + "j";
 }
 
 }  // namespace
@@ -167,12 +167,12 @@ AssumptionReport check_hinf_assumptions(const GeneralizedPlant& P) {
   double omega = 0.0;
   if (has_imaginary_axis_zero(P.A(), P.B2(), P.C1(), P.D12(), &omega))
     return fail(HinfAssumption::kP12ImaginaryZero,
-                "[A - jwI, B2; C1, D12] loses column rank at w = " + std::to_string(omega));
+                "[A - jwI, B2; C1, D12] loses column rank at w = " + fixed_text(omega, 6));
   const Matrix B1t = P.B1().transpose();
   const Matrix D21t = P.D21().transpose();
   if (has_imaginary_axis_zero(At, C2t, B1t, D21t, &omega))
     return fail(HinfAssumption::kP21ImaginaryZero,
-                "[A - jwI, B1; C2, D21] loses row rank at w = " + std::to_string(omega));
+                "[A - jwI, B1; C2, D21] loses row rank at w = " + fixed_text(omega, 6));
   return r;
 }
 

@@ -5,6 +5,7 @@
 #include <limits>
 #include <sstream>
 
+#include "core/number_text.h"
 #include "synthesis/hinf_riccati.h"
 
 namespace maglev::synthesis {
@@ -21,13 +22,6 @@ struct Partition {
 };
 
 Partition partition(const GeneralizedPlant& P) { return {P.nx(), P.nw(), P.nu(), P.nz(), P.ny()}; }
-
-std::string number(double x) {
-  std::ostringstream os;
-  os.precision(6);
-  os << x;
-  return os.str();
-}
 
 // Smallest and largest eigenvalue of the symmetric part of X, and a factor S with SᵀS = X⁺ (X
 // with its negative eigenvalues dropped), used for ρ(XY) = λ_max(S Y Sᵀ).
@@ -177,8 +171,9 @@ GammaTest test_gamma(const GeneralizedPlant& P, double gamma) {
       is_psd(fx, std::max(xs.noise_floor, kPsdRelative * natural_scale(C1tC1, Ax, Gx)));
   t.x_psd = reciprocal_extreme(fx, x_psd);
   if (!x_psd)
-    return fail(GammaFailure::kXIndefinite, "lambda_min(X) = " + number(fx.lambda_min) +
-                                                ", lambda_max(X) = " + number(fx.lambda_max));
+    return fail(GammaFailure::kXIndefinite,
+                "lambda_min(X) = " + significant_text(fx.lambda_min, 6) +
+                    ", lambda_max(X) = " + significant_text(fx.lambda_max, 6));
 
   // Y: R̃ = D•1D•1ᵀ − diag(γ²I, 0); dual data Ā = Aᵀ − CᵀR̃⁻¹D•1B1ᵀ, G = CᵀR̃⁻¹C,
   // Q̄ = B1(I − D•1ᵀR̃⁻¹D•1)B1ᵀ.
@@ -201,8 +196,9 @@ GammaTest test_gamma(const GeneralizedPlant& P, double gamma) {
       is_psd(fy, std::max(ys.noise_floor, kPsdRelative * natural_scale(B1B1t, Ay, Gy)));
   t.y_psd = reciprocal_extreme(fy, y_psd);
   if (!y_psd)
-    return fail(GammaFailure::kYIndefinite, "lambda_min(Y) = " + number(fy.lambda_min) +
-                                                ", lambda_max(Y) = " + number(fy.lambda_max));
+    return fail(GammaFailure::kYIndefinite,
+                "lambda_min(Y) = " + significant_text(fy.lambda_min, 6) +
+                    ", lambda_max(Y) = " + significant_text(fy.lambda_max, 6));
 
   t.X = std::move(xs.X);
   t.Y = std::move(ys.X);
@@ -225,7 +221,7 @@ GammaTest test_gamma(const GeneralizedPlant& P, double gamma) {
   t.Ft = -(RiDC * t.X1 + RiBt * t.X2);
   t.Lt = -(RtiDB * t.Y1 + RtiC * t.Y2).transpose();
   if (!(t.coupling < 1.0))
-    return fail(GammaFailure::kCoupling, "rho(XY)/gamma^2 = " + number(t.coupling));
+    return fail(GammaFailure::kCoupling, "rho(XY)/gamma^2 = " + significant_text(t.coupling, 6));
   return t;
 }
 

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <limits>
 
+#include "lti/analysis.h"
+
 namespace maglev::synthesis {
 namespace {
 
@@ -11,45 +13,6 @@ namespace {
 constexpr double kIllPosedRcond = 1e3 * std::numeric_limits<double>::epsilon();
 
 }  // namespace
-
-Vector balancing_scaling(const Matrix& A, const Matrix& B, const Matrix& C) {
-  const auto n = A.rows();
-  Vector t = Vector::Ones(n);
-  if (n == 0) return t;
-  // Work on a copy: scaled(i,j) = A(i,j) t_j / t_i, B rows / t_i, C columns · t_j.
-  Matrix As = A, Bs = B, Cs = C;
-  constexpr double kRadix = 2.0;
-  bool changed = true;
-  for (int sweep = 0; changed && sweep < 100; ++sweep) {
-    changed = false;
-    for (Eigen::Index i = 0; i < n; ++i) {
-      const double c = As.col(i).lpNorm<1>() - std::abs(As(i, i)) + Cs.col(i).lpNorm<1>();
-      const double r = As.row(i).lpNorm<1>() - std::abs(As(i, i)) + Bs.row(i).lpNorm<1>();
-      if (c == 0.0 || r == 0.0) continue;
-      double f = 1.0, cc = c, rr = r;
-      const double target = c + r;
-      while (cc < rr / kRadix) {
-        cc *= kRadix;
-        rr /= kRadix;
-        f *= kRadix;
-      }
-      while (cc >= rr * kRadix) {
-        cc /= kRadix;
-        rr *= kRadix;
-        f /= kRadix;
-      }
-      if (cc + rr < 0.95 * target) {
-        changed = true;
-        t(i) *= f;
-        As.col(i) *= f;
-        Cs.col(i) *= f;
-        As.row(i) /= f;
-        Bs.row(i) /= f;
-      }
-    }
-  }
-  return t;
-}
 
 NormalizedPlant normalize_plant(const GeneralizedPlant& P, bool balance) {
   const auto n = P.nx(), nw = P.nw(), nu = P.nu(), nz = P.nz(), ny = P.ny();
@@ -65,7 +28,7 @@ NormalizedPlant normalize_plant(const GeneralizedPlant& P, bool balance) {
   const Matrix y_to = s21.singularValues().cwiseInverse().asDiagonal() * s21.matrixU().transpose();
 
   Vector t = Vector::Ones(n);
-  if (balance) t = balancing_scaling(P.A(), P.system().B(), P.system().C());
+  if (balance) t = lti::balancing_scaling(P.A(), P.system().B(), P.system().C());
   const Vector tinv = t.cwiseInverse();
   const Matrix A = tinv.asDiagonal() * P.A() * t.asDiagonal();
   const Matrix B1 = tinv.asDiagonal() * P.B1() * V21;

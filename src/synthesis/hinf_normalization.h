@@ -4,9 +4,9 @@
 ///   D12 = [0; I],  D21 = [0  I],  D22 = 0,
 ///
 /// by orthogonal changes of z and w (which keep every closed-loop H∞ norm), non-singular changes
-/// of u and y (undone on the controller), a diagonal power-of-two state scaling (balancing of
-/// [A B; C 0], cf. SLICOT TB01ID) and the loop shift that removes D22: the controller K0 designed
-/// for D22 = 0 gives K = K0 (I + D22 K0)⁻¹ for the true plant.
+/// of u and y (undone on the controller), a diagonal power-of-two state scaling
+/// (lti::balance_states, cf. SLICOT TB01ID) and the loop shift that removes D22: the controller K0
+/// designed for D22 = 0 gives K = K0 (I + D22 K0)⁻¹ for the true plant.
 ///
 /// With the SVDs D12 = U12 [0; Σ12] V12ᵀ and D21 = U21 [0 Σ21] V21ᵀ (singular blocks placed last):
 ///   ũ = Σ12 V12ᵀ u,  z̃ = U12ᵀ z,  w = V21 w̃,  ỹ = Σ21⁻¹ U21ᵀ y.
@@ -42,9 +42,5 @@ std::optional<lti::StateSpace> recover_controller(const NormalizedPlant& N,
 Matrix unscale_x(const NormalizedPlant& N, const Matrix& Xs);
 /// Y of the original coordinates (Y = T Ỹ Tᵀ).
 Matrix unscale_y(const NormalizedPlant& N, const Matrix& Ys);
-
-/// Diagonal power-of-two scaling t that balances the rows and columns of [A B; C 0] over the
-/// states (Parlett & Reinsch, Numer. Math. 13 (1969); the system version of SLICOT TB01ID).
-Vector balancing_scaling(const Matrix& A, const Matrix& B, const Matrix& C);
 
 }  // namespace maglev::synthesis

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <vector>
 
+#include "core/number_text.h"
 #include "mateq/hamiltonian_riccati.h"
 #include "mateq/schur.h"
 
@@ -24,12 +25,6 @@ constexpr double kAxisTolerance = 1e2 * std::numeric_limits<double>::epsilon();
 // The absolute accuracy of the orthonormal basis, relative to 1: a few hundred roundings per
 // dimension.
 constexpr double kBasisNoise = 1e3 * std::numeric_limits<double>::epsilon();
-
-std::string format(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.3g", x);
-  return buf;
-}
 
 }  // namespace
 
@@ -88,7 +83,8 @@ HamiltonianSolution stabilizing_riccati(const Matrix& A, const Matrix& G, const 
     if (!on_axis.empty()) gap = std::min(gap, 2.0 * on_axis.front());
     r.signed_axis_measure =
         std::isfinite(gap) ? -0.25 * gap * gap : std::numeric_limits<double>::quiet_NaN();
-    r.why = "eigenvalue on the imaginary axis (relative distance " + format(margin) + ")";
+    r.why =
+        "eigenvalue on the imaginary axis (relative distance " + significant_text(margin, 3) + ")";
     return r;
   }
   if (s.selected != n) {
@@ -100,14 +96,14 @@ HamiltonianSolution stabilizing_riccati(const Matrix& A, const Matrix& G, const 
   const Matrix W = U11.transpose() * U21;
   const double defect = (W - W.transpose()).norm();
   if (!(defect <= kMaxLagrangianDefect)) {
-    r.why = "stable subspace not Lagrangian (defect " + format(defect) +
+    r.why = "stable subspace not Lagrangian (defect " + significant_text(defect, 3) +
             "): eigenvalues on the imaginary axis";
     return r;
   }
   Eigen::PartialPivLU<Matrix> lu(U11.transpose());
   const double rcond = lu.rcond();
   if (!(rcond > mateq::kDefaultMinRcondU11 * static_cast<double>(n))) {
-    r.why = "U11 singular (rcond " + format(rcond) + ")";
+    r.why = "U11 singular (rcond " + significant_text(rcond, 3) + ")";
     return r;
   }
   const Matrix X = lu.solve(U21.transpose()).transpose();

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/checks.h"
+#include "core/number_text.h"
 #include "synthesis/bilinear.h"
 #include "synthesis/closed_loop_certificate.h"
 #include "synthesis/hinf_gamma_test.h"
@@ -35,13 +36,6 @@ constexpr double kReportedNormTol = 1e-6;
 // upper end (σ̄ evaluations differ by rounding amplified by the closed loop's conditioning: the
 // refined readings of chain60's closed loops next to the optimum agree to ~1e-7).
 constexpr double kOwnNormMargin = 1e-6;
-
-std::string number(double x) {
-  std::ostringstream os;
-  os.precision(10);
-  os << x;
-  return os.str();
-}
 
 // The search state: the largest γ known infeasible (lo), with the condition it failed, and the
 // smallest known feasible (hi); the scalar indicators of every test so far (matrices dropped)
@@ -188,7 +182,8 @@ HinfResult hinf_synthesis(const GeneralizedPlant& P, const HinfOptions& opt) {
     GammaTest t = search.test(opt.gmax);
     if (!t.feasible())
       return fail(Status::kInfeasible,
-                  "no gamma <= gmax = " + number(opt.gmax) + " is feasible: at gmax, " + t.message,
+                  "no gamma <= gmax = " + significant_text(opt.gmax, 10) +
+                      " is feasible: at gmax, " + t.message,
                   search.iterations());
     GammaSearch::record(b, std::move(t));
   } else {
@@ -196,7 +191,7 @@ HinfResult hinf_synthesis(const GeneralizedPlant& P, const HinfOptions& opt) {
     for (double g = first; !b.hi; g *= 10.0) {
       if (g > first * kUpperSearchRatio || !search.budget_left())
         return fail(Status::kInfeasible,
-                    "no feasible gamma found up to " + number(g / 10.0) +
+                    "no feasible gamma found up to " + significant_text(g / 10.0, 10) +
                         " although the assumptions hold (numerically unresolved problem)",
                     search.iterations());
       GammaSearch::record(b, search.test(g));
@@ -239,14 +234,14 @@ HinfResult hinf_synthesis(const GeneralizedPlant& P, const HinfOptions& opt) {
   // two in a row on that account: a bisection halves it up to rounding).
   bool bisect = false;
   double width_back[2] = {std::numeric_limits<double>::infinity(),
-                         std::numeric_limits<double>::infinity()};
+                          std::numeric_limits<double>::infinity()};
   for (;;) {
     while (!degenerate_candidate && b.lo < b.hi->gamma &&
            std::log(b.hi->gamma) - std::log(b.lo) > tol_log) {
       if (!search.budget_left())
         return fail(Status::kNumericalFailure,
-                    "iteration limit reached with gamma in [" + number(b.lo) + ", " +
-                        number(b.hi->gamma) + "]",
+                    "iteration limit reached with gamma in [" + significant_text(b.lo, 10) + ", " +
+                        significant_text(b.hi->gamma, 10) + "]",
                     search.iterations());
       const double before = std::log(b.hi->gamma) - std::log(b.lo);
       GammaSearch::record(b, search.test(search.next(b, bisect)));
@@ -297,13 +292,14 @@ HinfResult hinf_synthesis(const GeneralizedPlant& P, const HinfOptions& opt) {
       if (!c.well_posed)
         w = "closed loop not well-posed";
       else if (!c.stable)
-        w = "closed loop unstable (max pole real part " + number(c.max_pole_real) + ")";
+        w = "closed loop unstable (max pole real part " + significant_text(c.max_pole_real, 10) +
+            ")";
       else if (!c.below_level)
-        w = "closed-loop norm not certified below gamma " + number(best.gamma) + ": " +
-            c.level_message;
+        w = "closed-loop norm not certified below gamma " + significant_text(best.gamma, 10) +
+            ": " + c.level_message;
       else if (!(c.hinf_norm < best.gamma))
-        w = "closed-loop norm " + number(c.hinf_norm) + " not below gamma " +
-            number(best.gamma) + " (the level test did not see the peak)";
+        w = "closed-loop norm " + significant_text(c.hinf_norm, 10) + " not below gamma " +
+            significant_text(best.gamma, 10) + " (the level test did not see the peak)";
       if (!cert || w.empty() || !cert->stable) {
         why = w;
         K = std::move(Kf);
@@ -318,8 +314,7 @@ HinfResult hinf_synthesis(const GeneralizedPlant& P, const HinfOptions& opt) {
     // norm bound would not be smaller, up to rounding.)
     // Whether a failure of this controller ends the search (certificate failures exhausted, or
     // no feasible γ above it left to resume from).
-    const bool last_try =
-        certificate_failures + 1 > kMaxCertificateFailures || b.displaced.empty();
+    const bool last_try = certificate_failures + 1 > kMaxCertificateFailures || b.displaced.empty();
     if (!why.empty() && cert && cert->well_posed && cert->stable &&
         !(alternative && alternative->gamma <= best.gamma)) {
       // The norm not computed above: now, if this is the last controller the search will try.
@@ -338,9 +333,9 @@ HinfResult hinf_synthesis(const GeneralizedPlant& P, const HinfOptions& opt) {
         r.closed_loop_norm = c.hinf_norm;
         r.closed_loop_max_pole_real = c.max_pole_real;
         r.closed_loop_stable = true;
-        r.message = "solved: gamma = " + number(r.gamma) +
+        r.message = "solved: gamma = " + significant_text(r.gamma, 10) +
                     " (the certified closed-loop norm of the controller designed at gamma = " +
-                    number(best.gamma) + ")";
+                    significant_text(best.gamma, 10) + ")";
         alternative = std::move(r);
       }
     }
@@ -349,8 +344,9 @@ HinfResult hinf_synthesis(const GeneralizedPlant& P, const HinfOptions& opt) {
     auto finish = [&b, &opt](HinfResult r) {
       r.gamma_infeasible = r.degenerate ? 0.0 : b.infeasible;
       if (!r.degenerate && b.infeasible > 0.0 && r.gamma > b.infeasible * (1.0 + opt.tol))
-        r.message += "; the Riccati conditions fail at gamma = " + number(b.infeasible) +
-                     " (controllers in between failed the certificate)";
+        r.message +=
+            "; the Riccati conditions fail at gamma = " + significant_text(b.infeasible, 10) +
+            " (controllers in between failed the certificate)";
       return r;
     };
     if (why.empty() && alternative && alternative->gamma < best.gamma) {
@@ -369,8 +365,8 @@ HinfResult hinf_synthesis(const GeneralizedPlant& P, const HinfOptions& opt) {
       r.closed_loop_max_pole_real = cert->max_pole_real;
       r.closed_loop_stable = true;
       r.iterations = search.iterations();
-      r.message =
-          "solved: gamma = " + number(r.gamma) + ", closed-loop norm " + number(r.closed_loop_norm);
+      r.message = "solved: gamma = " + significant_text(r.gamma, 10) + ", closed-loop norm " +
+                  significant_text(r.closed_loop_norm, 10);
       if (degenerate_candidate) {
         const double scale =
             P.system().D().norm() + P.system().C().norm() + P.system().B().norm() + P.A().norm();
@@ -378,9 +374,10 @@ HinfResult hinf_synthesis(const GeneralizedPlant& P, const HinfOptions& opt) {
           r.degenerate = true;
           r.gamma = 0.0;
           r.message = "solved: degenerate optimum gamma = 0 (closed loop numerically zero, norm " +
-                      number(r.closed_loop_norm) + ")";
+                      significant_text(r.closed_loop_norm, 10) + ")";
         } else {
-          r.message += " (optimum below " + number(best.gamma) + ", not resolved further)";
+          r.message +=
+              " (optimum below " + significant_text(best.gamma, 10) + ", not resolved further)";
         }
       }
       return finish(std::move(r));
@@ -398,9 +395,10 @@ HinfResult hinf_synthesis(const GeneralizedPlant& P, const HinfOptions& opt) {
       return finish(*alternative);
     }
     if (last_try)
-      return fail(Status::kNumericalFailure,
-                  "no certified controller: at gamma = " + number(best.gamma) + ", " + why,
-                  search.iterations());
+      return fail(
+          Status::kNumericalFailure,
+          "no certified controller: at gamma = " + significant_text(best.gamma, 10) + ", " + why,
+          search.iterations());
     // Resume above the failed γ: the next controller is the one a step above it, the step
     // (in log γ) 0.9·tol_log after the first failure and doubling with each further one, so that
     // a band of failing controllers (random30u: 3e-4 wide) costs a few certificates, not one per

@@ -5,6 +5,7 @@
 
 #include "app/test/lti_cli_support.h"
 #include "core/json_io.h"
+#include "core/number_text.h"
 #include "lti/signal_csv.h"
 #include "lti/system_json.h"
 
@@ -60,7 +61,7 @@ TEST(LsimCli, MatchesOctaveOnTwentyStates) {
   { std::ofstream(ufile) << lti::signal_csv(t, U, "u"); }
   std::string x0list;
   for (Eigen::Index k = 0; k < x0.size(); ++k)
-    x0list.append(k ? "," : "").append(lti::format_number(x0(k)));
+    x0list.append(k ? "," : "").append(shortest_text(x0(k)));
   for (const std::string method : {"zoh", "foh"}) {
     const ProgramRun r =
         run_maglev({"lsim", sysfile, "--input", ufile, "--x0", x0list, "--method", method});

@@ -72,8 +72,6 @@ TEST(SignalCsv, WritesShortestRoundTripNumbers) {
   EXPECT_EQ(back.values, v);  // bit-exact
   v(0, 0) = std::numeric_limits<double>::infinity();
   EXPECT_THROW(signal_csv(t, v, "y"), InvalidInput);
-  EXPECT_EQ(format_number(0.1), "0.1");
-  EXPECT_EQ(format_number(1e21), "1e+21");
 }
 
 TEST(SignalCsv, MissingFile) {

@@ -8,6 +8,7 @@
 #include <random>
 
 #include "core/errors.h"
+#include "lti/analysis.h"
 #include "synthesis/bilinear.h"
 #include "synthesis/hinf_assumptions.h"
 #include "synthesis/hinf_gamma_test.h"
@@ -198,7 +199,7 @@ TEST(Normalization, BalancingEqualisesBadlyScaledStates) {
   A << -1, 1e6, 1e-6, -2;
   B << 1e3, 1e-3;
   C << 1e-3, 1e3;
-  const Vector t = balancing_scaling(A, B, C);
+  const Vector t = lti::balancing_scaling(A, B, C);
   const Matrix As = t.cwiseInverse().asDiagonal() * A * t.asDiagonal();
   EXPECT_LT(std::abs(As(0, 1)), 1e3);   // was 1e6
   EXPECT_GT(std::abs(As(1, 0)), 1e-3);  // was 1e-6
