@@ -1,5 +1,5 @@
 // H∞ synthesis: maglev's hinf_synthesis beside SLICOT's SB10AD, same run, same plants (4 to 60
-// states, bench/hinf_bench_plants.h), same γ tolerance: maglev relative 1e-4 (default), SB10AD
+// states, test_support/hinf_plants.h), same γ tolerance: maglev relative 1e-4 (default), SB10AD
 // GTOL = 1e-4·γ (its tolerance is absolute). SB10AD starts its bisection at 10·γ_opt, a
 // feasible start handed to it for free (maglev finds its own bracket). After the runs the
 // program prints, per plant, both γ's and the time ratio maglev/SB10AD, and the geometric mean;

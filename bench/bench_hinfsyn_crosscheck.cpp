@@ -1,5 +1,5 @@
-// Cross-check of maglev's optimal γ against SLICOT (issue 3, "Done when"): on generated plants
-// (bench/hinf_bench_plants.h: mass–spring chains up to 60 states, random stable and unstable
+// Cross-check of maglev's optimal γ against SLICOT: on generated plants
+// (test_support/hinf_plants.h: mass–spring chains up to 60 states, random stable and unstable
 // plants with D11, D22 ≠ 0 and unnormalised D12/D21, mixed-sensitivity designs), a careful
 // bisection on log γ whose feasibility test is SB10FD at fixed γ AND an independent closed-loop
 // check: lti::lft, poles by Eigen, and the H∞ norm by SLICOT's AB13DD (not maglev's norms, so

@@ -1,4 +1,4 @@
-// One step() of the six-axis controllers (issue 4, "Speed": ≤ 1 µs per step, estimator
+// One step() of the six-axis controllers (the goal: ≤ 1 µs per step, estimator
 // included, against the 100 µs budget of a 10 kHz loop). The measurement follows a 0.3 mm
 // circle so that no safety trip short-cuts the work. No SLICOT peer: nothing comparable exists.
 #include <benchmark/benchmark.h>

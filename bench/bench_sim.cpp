@@ -1,4 +1,4 @@
-// Closed-loop simulation speed: controller-steps per second on one core (issue 5, "Speed").
+// Closed-loop simulation speed: controller-steps per second on one core.
 // Each iteration is one sample: sensor (noise, ADC) → controller.step → actuator (delay,
 // saturation) → plant (sub-steps of the exact zoh map, gap nonlinearity, strings when on).
 //

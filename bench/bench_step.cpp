@@ -1,4 +1,4 @@
-// One real-time step of each piece of the realtime layer (issue 4, "Speed": ≤ 1 µs per six-axis
+// One real-time step of each piece of the realtime layer (the goal: ≤ 1 µs per six-axis
 // step), and the loop runner's wake-up jitter at 10 kHz.
 //
 // Peers measured in the same run: the discrete filter against a fixed-size Eigen recurrence

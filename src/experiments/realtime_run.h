@@ -1,7 +1,7 @@
 #pragma once
 /// @file `maglev run`: one controller of the configuration against the simulated machine, in real
 /// time, through the fixed-rate loop (realtime/loop_runner.h) — the way it would run on the
-/// machine, with the loop's own timing statistics (issue 4 item 7).
+/// machine, with the loop's own timing statistics.
 ///
 /// The loop's IoPort is the simulated manipulator (sim/simulated_manipulator.h): read(k) gives
 /// the sensor and the reference of sample k, write(k) advances the plant to k + 1 (the simulator

@@ -34,14 +34,14 @@ double spectral_abscissa(const StateSpace& sys);
 /// not make the gain infinite.
 Matrix dc_gain(const StateSpace& sys);
 
-/// The one state balancing of the project: a diagonal similarity x = T x̃, T = diag(t) with t_i
-/// powers of 2 (exact in floating point, so the transfer function and the eigenvalues are
-/// unchanged), that makes, for every state i, the 1-norms of column i of [A; C] and row i of
-/// [A B] (diagonal excluded) about equal, so that the eigenvalue problems and solves built from
-/// the system are better conditioned. Osborne's iteration with radix 2 as in LAPACK's dgebal and
-/// SLICOT's TB01ID (Parlett & Reinsch, Numer. Math. 13 (1969) 293–304): a step is taken only
-/// when it lowers the two norms' sum by 5 %, at most 100 sweeps, |log2 t_i| ≤ 256.
-/// Ã = T⁻¹AT, B̃ = T⁻¹B, C̃ = CT.
+/// The state balancing of every layer (mateq's Hamiltonian-structured scaling aside): a diagonal
+/// similarity x = T x̃, T = diag(t) with t_i powers of 2 (exact in floating point, so the transfer
+/// function and the eigenvalues are unchanged), that makes, for every state i, the 1-norms of
+/// column i of [A; C] and row i of [A B] (diagonal excluded) about equal, so that the eigenvalue
+/// problems and solves built from the system are better conditioned. Osborne's iteration with radix
+/// 2 as in LAPACK's dgebal and SLICOT's TB01ID (Parlett & Reinsch, Numer. Math. 13 (1969) 293–304):
+/// a step is taken only when it lowers the two norms' sum by 5 %, at most 100 sweeps, |log2 t_i| ≤
+/// 256. Ã = T⁻¹AT, B̃ = T⁻¹B, C̃ = CT.
 struct BalancedStates {
   Matrix A, B, C;
   Vector scaling;  ///< t: original x = diag(t) · balanced x

@@ -28,7 +28,7 @@ DiscretizationMethod discretization_method_from_string(std::string_view name) {
   if (name == "zoh") return DiscretizationMethod::kZoh;
   if (name == "foh") return DiscretizationMethod::kFoh;
   if (name == "tustin") return DiscretizationMethod::kTustin;
-  throw InvalidInput("unknown discretisation method \"" + std::string(name) +
+  throw InvalidInput("unknown discretization method \"" + std::string(name) +
                      "\" (zoh, foh or tustin)");
 }
 

@@ -1,5 +1,5 @@
 #pragma once
-/// @file Discretisation of a continuous system with sample time Ts (MATLAB/Octave `c2d`).
+/// @file Discretization of a continuous system with sample time Ts (MATLAB/Octave `c2d`).
 #include <string_view>
 
 #include "lti/state_space.h"

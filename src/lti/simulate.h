@@ -25,7 +25,7 @@ struct SimulationResult {
 /// Simulates from x(t_0) = x0 (empty: zero) with input samples U (N×m, row k at t_k).
 /// - t must be strictly increasing and uniform: |t_{k+1} − t_k − (t_1 − t_0)| ≤
 ///   kUniformTolerance·(t_1 − t_0); the step used is Δ = (t_{N−1} − t_0)/(N − 1).
-/// - continuous: exact discretisation over one step Δ (the hold matrices of discretize.h), then
+/// - continuous: exact discretization over one step Δ (the hold matrices of discretize.h), then
 ///     zoh: x_{k+1} = Φ x_k + Γ1 u_k;
 ///     foh: x_{k+1} = Φ x_k + (Γ1 − Γ2) u_k + Γ2 u_{k+1}
 ///   (Franklin, Powell & Workman 1998, §6.3; Octave's `lsim` uses foh).

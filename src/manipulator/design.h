@@ -1,5 +1,5 @@
 #pragma once
-/// @file Design of every controller of the manipulator from the model (issue 4 items 2–5): the
+/// @file Design of every controller of the manipulator from the model: the
 /// generalised plant of the H∞ part (eq. 10–15, the natural reading of SYSTEM.md), the
 /// synthesised and published H∞ parts, their comparison (γ on the same plant, closed-loop
 /// poles, Bode data, gain/phase/disk margins, continuous and discrete), the designed levitation

@@ -1,5 +1,5 @@
 #pragma once
-/// @file Discretisation of the controllers at the sample rate (issue 4 item 5), and the few
+/// @file Discretisation of the controllers at the sample rate, and the few
 /// conversions the design needs between transfer functions, state space and frequency response.
 ///
 /// Method (docs/manipulator.md, "Discretisation"):

@@ -51,7 +51,7 @@ class Controller {
   /// The loop runner reports a missed deadline; the controller trips and latches.
   virtual void report_overrun() noexcept = 0;
   virtual TripReason trip_reason() const noexcept = 0;
-  /// Sample time the controller was discretised for, s.
+  /// Sample time the controller was discretized for, s.
   virtual double sample_time() const noexcept = 0;
 };
 

@@ -8,7 +8,7 @@
 ///   - the simulated plant (sim) models it, with a DelayLine on the command it receives through
 ///     rt::IoPort::write() — it is a property of the machine's timing, not of the control law;
 ///   - the real-time controllers (realtime, manipulator) do NOT delay their output in the loop;
-///   - design and analysis code that closes a loop without the simulator (e.g. discretised
+///   - design and analysis code that closes a loop without the simulator (e.g. discretized
 ///     closed-loop poles, lsim of controller + plant) appends the delay explicitly, either with
 ///     DiscreteFilterOptions::one_sample_delay or with the z⁻¹ in the interconnection.
 #include <cstddef>

@@ -40,7 +40,7 @@ Matrix from_row_major(const std::vector<double>& v, std::size_t rows, std::size_
 }  // namespace
 
 void DiscreteFilter::configure(const lti::StateSpace& sys, const DiscreteFilterOptions& options) {
-  demand(sys.is_discrete(), kWhere, "the system is continuous (Ts = 0); discretise it first");
+  demand(sys.is_discrete(), kWhere, "the system is continuous (Ts = 0); discretize it first");
   demand(sys.nu() >= 1 && sys.ny() >= 1, kWhere, "the system needs at least one input and output");
   Matrix a = sys.A(), b = sys.B(), c = sys.C();
   const Matrix& d = sys.D();

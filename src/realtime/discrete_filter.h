@@ -1,5 +1,5 @@
 #pragma once
-/// @file Allocation-free runner of a discrete LTI system (a discretised controller or filter):
+/// @file Allocation-free runner of a discrete LTI system (a discretized controller or filter):
 ///
 ///     x[k+1] = A x[k] + B u[k],    y[k] = C x[k] + D u[k]          (lti/state_space.h, Ts > 0)
 ///
@@ -9,7 +9,7 @@
 /// allocation, no exception, bounded work O(n² + n·m + p·n + p·m).
 ///
 /// Why a change of coordinates: a controller such as PAPER eq. 16 written in companion form has
-/// coefficients from 1e2 to 5e10; its discretised state matrix is badly scaled and rounding in the
+/// coefficients from 1e2 to 5e10; its discretized state matrix is badly scaled and rounding in the
 /// recurrence then costs digits. Diagonal scaling (Parlett–Reinsch, as LAPACK dgebal/MATLAB ssbal,
 /// by powers of 2 so that the scaling itself is exact) equalises the row and column norms of
 /// [A B; C 0]; Gramian balancing (Moore 1981, IEEE TAC 26(1); Laub et al. 1987, IEEE TAC 32(2))

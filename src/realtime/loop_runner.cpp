@@ -246,7 +246,7 @@ LoopReport LoopRunner::run(Controller& controller, IoPort& io) {
   const double ts = controller.sample_time();
   if (!(std::fabs(ts - report.period_s) <= 1e-9 * report.period_s))
     warn(report, cfg_.print_warnings,
-         "the controller was discretised for Ts = " + fixed_text(ts, 6) +
+         "the controller was discretized for Ts = " + fixed_text(ts, 6) +
              " s but the loop runs at " + fixed_text(report.period_s, 6) + " s");
 
   // Locked memory: no page faults in the loop. Skipped under sanitizers, whose shadow memory

@@ -1,5 +1,5 @@
 #pragma once
-/// @file A fixed-rate control loop (issue 4 item 7): a thread that wakes at absolute deadlines
+/// @file A fixed-rate control loop: a thread that wakes at absolute deadlines
 /// t_k = t_0 + k·Ts (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME): no drift from accumulated
 /// relative sleeps), runs sensor → controller.step → actuator through an IoPort, and measures its
 /// own timing as ros2_control's and LinuxCNC's latency tests do: per-cycle compute time, wake-up

@@ -12,7 +12,7 @@
 ///
 /// c = 0 (the default) is "derivative on measurement": a set-point step gives no derivative kick.
 ///
-/// Discretisation at the fixed sample time h = Ts (Åström–Hägglund §3.7):
+/// Discretization at the fixed sample time h = Ts (Åström–Hägglund §3.7):
 ///   - integral: forward Euler, I[k+1] = I[k] + Ki·h·(r[k] − y[k]) (+ anti-windup term below), so
 ///     the command u[k] uses I[k] and never waits on the current sample (no algebraic loop with the
 ///     saturation, and the integral's state is in output units: a change of Ki does not jump u);
@@ -45,7 +45,7 @@ enum class AntiWindup : std::uint8_t {
                             ///< integration")
 };
 
-/// Discretisation of the derivative filter (see the file comment for the reason of the default).
+/// Discretization of the derivative filter (see the file comment for the reason of the default).
 enum class DerivativeMethod : std::uint8_t { kBackwardDifference, kTustin };
 
 /// Plain configuration: gains in output units per input unit (e.g. V/V for the machine's I/O).

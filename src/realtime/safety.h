@@ -1,6 +1,6 @@
 #pragma once
-/// @file The safety monitor every real-time controller runs before its law (issue 4 item 6;
-/// SYSTEM.md "Run"): a measurement outside its range, a NaN/Inf in the measurement or the
+/// @file The safety monitor every real-time controller runs before its law (SYSTEM.md
+/// "Run"): a measurement outside its range, a NaN/Inf in the measurement or the
 /// reference, or a missed deadline trips to the safe command (zero current: zero amplifier input)
 /// and latches until reset(). Trips latch because an unstable planar axis (PAPER eq. 1: x, y, θ)
 /// left alone diverges: the operator must see why and re-arm deliberately, as with the e-stop

@@ -28,7 +28,7 @@ double spectral_radius_2x2(const Eigen::Matrix2d& m) {
 
 /// Exact ZOH of ẋ = [0 1; −a0 −a1] x + [0; 1] w over h: exp([A b; 0 0]·h) = [Φ G; 0 1]
 /// (Van Loan 1978, IEEE TAC 23(3)).
-void discretise_axis(const AxisModel& m, double h, Eigen::Matrix2d& phi, Eigen::Vector2d& g_unit) {
+void discretize_axis(const AxisModel& m, double h, Eigen::Matrix2d& phi, Eigen::Vector2d& g_unit) {
   Eigen::Matrix3d aug = Eigen::Matrix3d::Zero();
   aug(0, 1) = 1.0;
   aug(1, 0) = -m.a0;
@@ -87,7 +87,7 @@ void SteadyStateKalman::configure(const KalmanConfig& config, double Ts) {
 
   Eigen::Matrix2d phi;
   Eigen::Vector2d g_unit;
-  discretise_axis(config.model, Ts, phi, g_unit);
+  discretize_axis(config.model, Ts, phi, g_unit);
   // Piecewise-constant white acceleration w[k] (variance σ_a²) enters like the input: Q = σ_a² G
   // Gᵀ. Scale the states so that the recursion is well conditioned for positions of µm and
   // velocities of mm/s: work in units where σ_y = 1 (P scales by 1/σ_y², L is scale-free).
@@ -135,7 +135,7 @@ void SteadyStateKalman::configure_observer(const AxisModel& model, double l_q, d
   demand(std::isfinite(l_q) && std::isfinite(l_v), kWhere, "the gain L is not finite");
   Eigen::Matrix2d phi;
   Eigen::Vector2d g_unit;
-  discretise_axis(model, Ts, phi, g_unit);
+  discretize_axis(model, Ts, phi, g_unit);
   // Error of the filtered estimate: e[k|k] = (I − L C) Φ e[k−1|k−1].
   Eigen::Matrix2d ilc = Eigen::Matrix2d::Identity();
   ilc(0, 0) -= l_q;

@@ -7,7 +7,7 @@
 ///      its exact (ZOH-matched) pole a = exp(−2π f_c h):  v[k] = a·v[k−1] + (1 − a)·v_raw[k].
 ///      No model needed; its lag is that of the continuous filter, atan(ω/ω_c)/ω ≈ 1/(2π f_c) at
 ///      low frequency, to within one sample (tested).
-///  (b) SteadyStateKalman: the axis model of PAPER eq. 3, q̈ = −a0·q − a1·q̇ + g·u, discretised
+///  (b) SteadyStateKalman: the axis model of PAPER eq. 3, q̈ = −a0·q − a1·q̇ + g·u, discretized
 ///      exactly (ZOH) at h, with white acceleration noise (σ_a) and measurement noise (σ_y); the
 ///      steady-state gain L is computed at configure time by iterating the discrete Riccati
 ///      recursion P⁻ ← Φ (P⁻ − P⁻Cᵀ(C P⁻ Cᵀ + R)⁻¹ C P⁻) Φᵀ + Q to convergence (Anderson & Moore,
@@ -71,7 +71,7 @@ struct KalmanConfig {
 /// (b) Steady-state Kalman filter (or Luenberger observer with a given gain) on [q; q̇].
 class SteadyStateKalman {
  public:
-  /// Discretises the model (exact ZOH), iterates the Riccati recursion to convergence and stores
+  /// Discretizes the model (exact ZOH), iterates the Riccati recursion to convergence and stores
   /// the gain. Throws InvalidInput on non-finite/negative noise levels, Ts ≤ 0, or when the
   /// recursion does not converge within max_riccati_iterations (names the cause).
   void configure(const KalmanConfig& config, double Ts);

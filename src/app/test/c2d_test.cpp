@@ -58,7 +58,7 @@ TEST(C2dCli, MatchesOctaveOnTwentyStates) {
   const lti::StateSpace octave = lti::system_from_json(j["results"][0]["system"], "octave zoh");
   const Vector w = lti::log_frequency_grid(0.05, 150, 40);
   const auto h1 = lti::frequency_response(ours, w), h2 = lti::frequency_response(octave, w);
-  for (std::size_t k = 0; k < h1.size(); ++k)  // issue 2: 1e-8 relative
+  for (std::size_t k = 0; k < h1.size(); ++k)  // 1e-8 relative
     EXPECT_LT((h1[k] - h2[k]).cwiseAbs().maxCoeff(), 1e-8 * h2[k].cwiseAbs().maxCoeff());
   std::remove(sysfile.c_str());
 }

@@ -57,7 +57,7 @@ TEST(FreqrespCli, MatchesOctaveOnTwentyStates) {
                                          out["H"][k][i][c][1].get<double>() - im));
         size = std::max(size, std::hypot(re, im));
       }
-    EXPECT_LT(diff, 1e-8 * size) << "frequency " << k;  // issue 2: 1e-8 relative
+    EXPECT_LT(diff, 1e-8 * size) << "frequency " << k;  // 1e-8 relative
   }
   std::remove(sysfile.c_str());
 }

@@ -69,7 +69,7 @@ TEST(LsimCli, MatchesOctaveOnTwentyStates) {
     const lti::SampledSignal y = parse_output(r.out, 2);
     const Matrix expected = matrix_from_json(j["y_" + method], "y");
     ASSERT_EQ(y.values.rows(), expected.rows());
-    for (Eigen::Index i = 0; i < 2; ++i)  // issue 2: 1e-8 relative
+    for (Eigen::Index i = 0; i < 2; ++i)  // 1e-8 relative
       EXPECT_LT((y.values.col(i) - expected.col(i)).cwiseAbs().maxCoeff(),
                 1e-8 * expected.col(i).cwiseAbs().maxCoeff())
           << method << " output " << i;

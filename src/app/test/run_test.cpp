@@ -1,4 +1,4 @@
-// maglev run (INTERFACES.md "The manipulator"; issue 4 item 7): the configured controller against
+// maglev run (INTERFACES.md "The manipulator"): the configured controller against
 // the simulated plant in real time. Short runs with normal scheduling so the test does not take
 // the CPU from others; assertions on structure, not on jitter (CI machines are loaded).
 #include <gtest/gtest.h>

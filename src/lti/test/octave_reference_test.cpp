@@ -17,7 +17,7 @@
 namespace maglev::lti {
 namespace {
 
-// issue 2: "agree with Octave's control package to 1e-8 relative on systems up to 20 states"
+// The goal: agree with Octave's control package to 1e-8 relative on systems up to 20 states.
 constexpr double kOctaveTol = 1e-8;
 
 std::string data(const std::string& name) {

@@ -58,7 +58,7 @@ TEST(Lsim, DirectFeedthroughAndDiscreteRecursion) {
   for (int k = 0; k < 4; ++k) EXPECT_EQ(r.y(k, 0), expected[k]);
 }
 
-TEST(Lsim, ContinuousZohEqualsTheZohDiscretisedSystem) {
+TEST(Lsim, ContinuousZohEqualsTheZohDiscretizedSystem) {
   // invariant: lsim of a continuous system with zoh = the recursion of c2d(sys, Δ, zoh)
   const StateSpace sys = test::random_stable_system(12, 2, 3, 8, 0.5);
   const double dt = 0.01;
@@ -70,7 +70,7 @@ TEST(Lsim, ContinuousZohEqualsTheZohDiscretisedSystem) {
   EXPECT_LT((c.y - d.y).cwiseAbs().maxCoeff(), 1e-12 * d.y.cwiseAbs().maxCoeff());
 }
 
-TEST(Lsim, FohEqualsTheFohDiscretisedSystemExceptForTheStateCoordinates) {
+TEST(Lsim, FohEqualsTheFohDiscretizedSystemExceptForTheStateCoordinates) {
   // c2d foh uses ξ = x − Γ2 u; its outputs are the same as lsim's with foh
   const StateSpace sys = test::random_stable_system(6, 2, 2, 9, 0.5);
   const double dt = 0.02;

@@ -214,7 +214,7 @@ std::array<HinfPart, kAxes> published_parts_everywhere(const ManipulatorModel& m
   return parts;
 }
 
-// The estimator's cost in tracking (issue 4 item 2): the same MR-H∞ (eq. 16, pre-shaped) on the
+// The estimator's cost in tracking: the same MR-H∞ (eq. 16, pre-shaped) on the
 // nominal plant with the Kalman estimate against the exact velocity. SYSTEM.md's perfect-model
 // number for MR-H∞ pre-shaped is ≈ 0.004 µm; one sample of delay and the discretisation make
 // ours larger, but both must stay far below PID's ≈ 1.4–13 µm.

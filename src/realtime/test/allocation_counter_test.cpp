@@ -1,6 +1,6 @@
 // Replaces the global allocation functions of the realtime test program with counting ones, and
-// proves with them that the real-time steps allocate nothing (issue 4 item 6: zero allocations
-// over 10^6 steps). All tests of the layer share this binary: count only inside a scope.
+// proves with them that the real-time steps allocate nothing (zero allocations over 10^6
+// steps). All tests of the layer share this binary: count only inside a scope.
 #include <gtest/gtest.h>
 
 #include <atomic>

@@ -1,5 +1,5 @@
 // DiscreteFilter (realtime/discrete_filter.h) against a direct recurrence on the same system, in
-// long double (the oracle), on PAPER eq. 16's K_x discretised at 10 kHz: a badly scaled
+// long double (the oracle), on PAPER eq. 16's K_x discretized at 10 kHz: a badly scaled
 // companion form (coefficients 1e2…5e10), the case the change of coordinates is for.
 #include "realtime/discrete_filter.h"
 
@@ -104,7 +104,7 @@ TEST(DiscreteFilter, Eq16ControllerMatchesTheLongDoubleRecurrenceInEveryRealisat
   }
 }
 
-TEST(DiscreteFilter, MatchesLtiLsimOnEq16DiscretisedByTustin) {
+TEST(DiscreteFilter, MatchesLtiLsimOnEq16DiscretizedByTustin) {
   // The same controller built from its transfer function by lti (tf → ss, c2d tustin prewarped
   // at 100 rad/s as a design would) and simulated by lti::lsim: the runner must reproduce
   // lsim's output. Both run the same recurrence in double on the same matrices; the balanced
@@ -136,7 +136,7 @@ TEST(DiscreteFilter, MatchesLtiLsimOnEq16DiscretisedByTustin) {
 }
 
 TEST(DiscreteFilter, SteadyStateIsTheDcGainOfEq16) {
-  // ZOH keeps the DC gain: K_x(0) = 50e9/21e9 = 2.380952380952381. The discretised matrices
+  // ZOH keeps the DC gain: K_x(0) = 50e9/21e9 = 2.380952380952381. The discretized matrices
   // themselves (Eigen's exp of a companion form with entries up to 2.1e10) carry a relative
   // error of 1.9e-8 in the DC gain (measured), hence kZohTol. Against the DC gain of the
   // computed discrete system, C (I − A)⁻¹ B in long double, the realisations agree to within

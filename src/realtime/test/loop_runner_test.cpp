@@ -292,7 +292,7 @@ TEST(LoopRunner, RealTimeRequestsFallBackOrSucceedAndSayWhich) {
   }
 }
 
-TEST(LoopRunner, WarnsWhenTheControllerWasDiscretisedForAnotherRate) {
+TEST(LoopRunner, WarnsWhenTheControllerWasDiscretizedForAnotherRate) {
   LoopConfig c;
   c.rate_hz = 1000.0;
   c.duration_s = 0.005;

@@ -54,7 +54,7 @@ TEST(FilteredDifference, SinusoidLagMatchesTheTransferFunction) {
   const std::complex<double> hv = (1.0 - a) * (1.0 - zi) / kH / (1.0 - a * zi);
   // The lag against the true velocity ω cos(ωt) is within one sample of the continuous
   // filter's atan(ω/ω_c)/ω: the difference's half-sample lag is offset by the filter's
-  // delay-free discretisation.
+  // delay-free discretization.
   const double lag_s = -std::arg(hv / std::complex<double>(0, w)) / w;
   EXPECT_NEAR(lag_s, std::atan(w / (2 * std::numbers::pi * 500.0)) / w, kH);
   // transient a^k < 1e-14 after 1000 steps (a ≈ 0.73); amplitude ω ≈ 314: tolerance ~1e-12·ω

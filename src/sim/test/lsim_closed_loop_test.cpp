@@ -1,5 +1,5 @@
 // The simulator against a closed loop built independently from lti pieces and run by lti::lsim
-// (issue 5, "a closed loop built with lsim against the simulator").
+// (a closed loop built with lsim against the simulator).
 //
 // Everything linear that the simulator models is switched on: the stiffness, damping and
 // force-gain errors, the cross-coupling between all six axes, the current amplifier's lag and

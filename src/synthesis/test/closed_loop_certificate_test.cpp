@@ -90,7 +90,7 @@ TEST(CentralController, ExplicitFormAgreesWithDescriptorForm) {
   }
 }
 
-// bench/hinf_bench_plants.h's random20u (A's rightmost eigenvalue at +1, γ_opt ≈ 3.4e5): the
+// test_support/hinf_plants.h's random20u (A's rightmost eigenvalue at +1, γ_opt ≈ 3.4e5): the
 // descriptor controller's closed loop is unstable even at γ = 1e7 (ρ(XY)/γ² = 1e-3), the explicit
 // one's is stable; the synthesis returns a certified controller above gamma_infeasible.
 TEST(CentralController, StronglyUnstablePlantNeedsTheExplicitForm) {

@@ -201,8 +201,8 @@ TEST(Normalization, BalancingEqualisesBadlyScaledStates) {
   C << 1e-3, 1e3;
   const Vector t = lti::balancing_scaling(A, B, C);
   const Matrix As = t.cwiseInverse().asDiagonal() * A * t.asDiagonal();
-  EXPECT_LT(std::abs(As(0, 1)), 1e3);   // was 1e6
-  EXPECT_GT(std::abs(As(1, 0)), 1e-3);  // was 1e-6
+  EXPECT_LT(std::abs(As(0, 1)), 1e3);   // 1e6 before balancing
+  EXPECT_GT(std::abs(As(1, 0)), 1e-3);  // 1e-6 before balancing
 }
 
 TEST(GammaTest, ParrottBoundAndFeasibilityAroundTheOptimum) {
