@@ -5,6 +5,7 @@
 
 #include "app/test/lti_cli_support.h"
 #include "core/json_io.h"
+#include "core/number_text.h"
 #include "lti/signal_csv.h"
 #include "lti/system_json.h"
 
@@ -60,7 +61,7 @@ TEST(LsimCli, MatchesOctaveOnTwentyStates) {
   { std::ofstream(ufile) << lti::signal_csv(t, U, "u"); }
   std::string x0list;
   for (Eigen::Index k = 0; k < x0.size(); ++k)
-    x0list.append(k ? "," : "").append(lti::format_number(x0(k)));
+    x0list.append(k ? "," : "").append(shortest_text(x0(k)));
   for (const std::string method : {"zoh", "foh"}) {
     const ProgramRun r =
         run_maglev({"lsim", sysfile, "--input", ufile, "--x0", x0list, "--method", method});
@@ -68,7 +69,7 @@ TEST(LsimCli, MatchesOctaveOnTwentyStates) {
     const lti::SampledSignal y = parse_output(r.out, 2);
     const Matrix expected = matrix_from_json(j["y_" + method], "y");
     ASSERT_EQ(y.values.rows(), expected.rows());
-    for (Eigen::Index i = 0; i < 2; ++i)  // issue 2: 1e-8 relative
+    for (Eigen::Index i = 0; i < 2; ++i)  // 1e-8 relative
       EXPECT_LT((y.values.col(i) - expected.col(i)).cwiseAbs().maxCoeff(),
                 1e-8 * expected.col(i).cwiseAbs().maxCoeff())
           << method << " output " << i;
