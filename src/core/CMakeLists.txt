@@ -1,1 +1,1 @@
-maglev_layer(core EXTERNAL Eigen3::Eigen nlohmann_json::nlohmann_json)
+maglev_layer(core EXTERNAL Eigen3::Eigen nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus)

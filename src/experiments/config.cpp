@@ -1,86 +1,135 @@
 #include "experiments/config.h"
 
-#include <sstream>
-
 #include "core/errors.h"
-#include "sim/toml_section.h"
 
 namespace maglev::experiments {
 
 namespace {
-#define MAGLEV_CONTROLLER_NAMES \
-  { "pid", "mrhinf", "mrhinf_preshaped", "mrhinf_synth" }
 
-ExperimentConfig read_experiment(const toml::table* t, const std::string& where) {
-  ExperimentConfig c;
-  sim::TomlSection s(t, "experiment", where);
-  s.text_list("controllers", c.controllers, MAGLEV_CONTROLLER_NAMES);
-  s.number_list("omega_over_pi", c.omega_over_pi, 0.01, 100.0, 32);
-  s.number("radius_m", c.radius_m, 1e-6, 0.9e-3);
-  s.text("disturbance", c.disturbance, {"off", "on", "both"});
-  s.number("ramp_s", c.ramp_s, 0.0, 10.0);
-  s.number("transient_s", c.transient_s, 0.0, 100.0);
-  s.integer("periods", c.periods, 1, 1000);
-  s.integer("record_every", c.record_every, 1, 100000);
-  s.integer("workers", c.workers, 1, 64);
-  s.boolean("figures", c.figures);
-  s.number_list("sweep_ka_ks", c.sweep_ka_ks, 1.0, 1e6, 16);
-  s.number_list("sweep_model_error", c.sweep_model_error, 0.0, 0.5, 16);
-  s.text_list("sweep_controllers", c.sweep_controllers, MAGLEV_CONTROLLER_NAMES);
-  s.finish();
+using config::KeyTable;
+using config::Range;
+
+constexpr std::array<manipulator::ControllerKind, 4> kKinds = {
+    manipulator::ControllerKind::kPid, manipulator::ControllerKind::kMrHinf,
+    manipulator::ControllerKind::kMrHinfPreshaped, manipulator::ControllerKind::kMrHinfSynth};
+
+std::vector<std::string> controller_names() {
+  std::vector<std::string> names;
+  for (manipulator::ControllerKind k : kKinds) names.emplace_back(manipulator::to_string(k));
+  return names;
+}
+
+std::vector<std::string> axis_names() {
+  std::vector<std::string> names;
+  for (int i = 0; i < rt::kAxes; ++i) names.emplace_back(manipulator::axis_name(i));
+  return names;
+}
+
+void check_experiment(const ExperimentConfig& c, const config::Place& at) {
   if (c.transient_s < c.ramp_s)
-    throw InvalidInput("transient shorter than the radius ramp, " + s.where("transient_s"));
-  return c;
+    config::fail("transient shorter than the radius ramp", at.child("transient_s"));
 }
 
-SimulateConfig read_simulate(const toml::table* t, const std::string& where) {
-  SimulateConfig c;
-  sim::TomlSection s(t, "simulate", where);
-  s.text("controller", c.controller, MAGLEV_CONTROLLER_NAMES);
-  s.text("path", c.path, {"circle", "step", "hold"});
-  s.number("omega_rad_s", c.omega_rad_s, 0.0, 1000.0);
-  s.number("radius_m", c.radius_m, 0.0, 0.9e-3);
-  s.number("ramp_s", c.ramp_s, 0.0, 10.0);
-  s.text("step_axis", c.step_axis, {"x", "y", "z", "psi", "phi", "theta"});
-  s.number("step_m", c.step_m, -0.9e-3, 0.9e-3);
-  s.number("duration_s", c.duration_s, 1e-3, 3600.0);
-  s.number("transient_s", c.transient_s, 0.0, 3600.0);
-  s.boolean("disturbance", c.disturbance);
-  s.integer("record_every", c.record_every, 1, 100000);
-  s.finish();
+void check_simulate(const SimulateConfig& c, const config::Place& at) {
   if (c.transient_s >= c.duration_s)
-    throw InvalidInput("transient not shorter than the run, " + s.where("transient_s"));
-  return c;
+    config::fail("transient not shorter than the run", at.child("transient_s"));
 }
 
-toml::array string_array(const std::vector<std::string>& v) {
-  toml::array a;
-  for (const auto& s : v) a.push_back(s);
-  return a;
+const KeyTable<ExperimentConfig>& experiment_keys() {
+  static const KeyTable<ExperimentConfig> keys =
+      KeyTable<ExperimentConfig>(
+          "[experiment]: the paper's matrix (PAPER section 4), circles at omega = omega_over_pi "
+          "* pi rad/s without and with the disturbance, and the sensitivity sweep of `maglev "
+          "reproduce --sweep`.")
+          .choice_list("controllers", &ExperimentConfig::controllers, controller_names(),
+                       "the controllers of the matrix")
+          .number_list("omega_over_pi", &ExperimentConfig::omega_over_pi,
+                       Range::closed(0.01, 100.0), 32, "pi rad/s",
+                       "circle speeds: pi/2, pi, 2 pi, 4 pi as in PAPER section 4")
+          .number("radius_m", &ExperimentConfig::radius_m, Range::closed(1e-6, 0.9e-3), "m",
+                  "circle radius (PAPER section 4)")
+          .choice("disturbance", &ExperimentConfig::disturbance, {"off", "on", "both"},
+                  "runs without and/or with the string disturbance")
+          .number("ramp_s", &ExperimentConfig::ramp_s, Range::closed(0.0, 10.0), "s",
+                  "radius blend-in at the start (sim/path.h)")
+          .number("transient_s", &ExperimentConfig::transient_s, Range::closed(0.0, 100.0), "s",
+                  "start-up transient left out of the statistics, at least ramp_s")
+          .integer("periods", &ExperimentConfig::periods, 1, 1000, "",
+                   "whole circle periods measured after the transient")
+          .integer("record_every", &ExperimentConfig::record_every, 1, 100000, "",
+                   "CSV rows every N-th sample (1 kHz at the 10 kHz rate)")
+          .integer("workers", &ExperimentConfig::workers, 1, 64, "",
+                   "threads for the runs (the results do not depend on it)")
+          .boolean("figures", &ExperimentConfig::figures, "draw the figures")
+          .number_list("sweep_ka_ks", &ExperimentConfig::sweep_ka_ks, Range::closed(1.0, 1e6), 16,
+                       "",
+                       "sweep: K_a*K_s on x and y (K_a changed, K_s kept), inside the "
+                       "admissible range of `maglev design`")
+          .number_list("sweep_model_error", &ExperimentConfig::sweep_model_error,
+                       Range::closed(0.0, 0.5), 16, "",
+                       "sweep: the true plant's deviation d (stiffness and damping (1 + d)x, force "
+                       "gain (1 - d)x)")
+          .choice_list("sweep_controllers", &ExperimentConfig::sweep_controllers,
+                       controller_names(), "sweep: the controllers compared")
+          .check(check_experiment);
+  return keys;
 }
-toml::array number_array(const std::vector<double>& v) {
-  toml::array a;
-  for (double x : v) a.push_back(x);
-  return a;
+
+const KeyTable<SimulateConfig>& simulate_keys() {
+  static const KeyTable<SimulateConfig> keys =
+      KeyTable<SimulateConfig>("[simulate]: the one run of `maglev simulate` and `maglev run`.")
+          .choice("controller", &SimulateConfig::controller, controller_names(),
+                  "the controller of the run")
+          .choice("path", &SimulateConfig::path, {"circle", "step", "hold"},
+                  "the reference path (sim/path.h)")
+          .number("omega_rad_s", &SimulateConfig::omega_rad_s, Range::closed(0.0, 1000.0), "rad/s",
+                  "circle: angular speed")
+          .number("radius_m", &SimulateConfig::radius_m, Range::closed(0.0, 0.9e-3), "m",
+                  "circle: radius")
+          .number("ramp_s", &SimulateConfig::ramp_s, Range::closed(0.0, 10.0), "s",
+                  "circle: radius blend-in at the start")
+          .choice("step_axis", &SimulateConfig::step_axis, axis_names(), "step: the axis")
+          .number("step_m", &SimulateConfig::step_m, Range::closed(-0.9e-3, 0.9e-3), "m or rad",
+                  "step: its size")
+          .number("duration_s", &SimulateConfig::duration_s, Range::closed(1e-3, 3600.0), "s",
+                  "length of the run")
+          .number("transient_s", &SimulateConfig::transient_s, Range::closed(0.0, 3600.0), "s",
+                  "start-up transient left out of the statistics, shorter than the run")
+          .boolean("disturbance", &SimulateConfig::disturbance, "with the string disturbance")
+          .integer("record_every", &SimulateConfig::record_every, 1, 100000, "",
+                   "CSV rows every N-th sample")
+          .check(check_simulate);
+  return keys;
 }
+
 }  // namespace
+
+const KeyTable<Configuration>& configuration_keys() {
+  static const KeyTable<Configuration> keys =
+      KeyTable<Configuration>(
+          "maglev: the shipped default configuration, what every verb uses without --config. "
+          "Each key is listed with its default, its unit, the values it accepts and the reason "
+          "for its default; units are SI unless the key says otherwise. Copy the file and edit "
+          "the copy: an absent key keeps its default, an unknown section or key is refused. The "
+          "text is generated from the key tables (src/manipulator/config.cpp, "
+          "src/sim/config.cpp, src/experiments/config.cpp); a test checks that it matches them, "
+          "and `MAGLEV_REGENERATE=1 build/bin/maglev_experiments_tests "
+          "--gtest_filter='Configuration.*'` rewrites it.")
+          .table("model", &Configuration::model, manipulator::model_keys())
+          .table("controller", &Configuration::controller, manipulator::controller_keys())
+          .table("sim", &Configuration::sim, sim::sim_keys())
+          .table("disturbance", &Configuration::disturbance, sim::disturbance_keys())
+          .table("experiment", &Configuration::experiment, experiment_keys())
+          .table("simulate", &Configuration::simulate, simulate_keys());
+  return keys;
+}
 
 Configuration default_configuration() { return Configuration{}; }
 
 Configuration configuration_from_toml(const toml::table& root, const std::string& source) {
-  sim::refuse_unknown_sections(
-      root, {"model", "controller", "sim", "disturbance", "experiment", "simulate"}, source);
   Configuration c;
   c.source = source;
-  if (const toml::table* t = sim::section_table(root, "model", source))
-    manipulator::from_toml(*t, source, c.model);
-  if (const toml::table* t = sim::section_table(root, "controller", source))
-    manipulator::from_toml(*t, source, c.controller);
-  c.sim = sim::read_sim_config(sim::section_table(root, "sim", source), source);
-  c.disturbance =
-      sim::read_disturbance_config(sim::section_table(root, "disturbance", source), source);
-  c.experiment = read_experiment(sim::section_table(root, "experiment", source), source);
-  c.simulate = read_simulate(sim::section_table(root, "simulate", source), source);
+  configuration_keys().read(root, c, {"", source});
   // Exactly one sample of computation delay in the loop (realtime/delay_line.h): the simulator
   // models whatever the controller does not.
   c.sim.computation_delay_samples = 1 - c.controller.internal_delay_samples;
@@ -88,49 +137,25 @@ Configuration configuration_from_toml(const toml::table& root, const std::string
 }
 
 Configuration read_configuration(const std::string& path) {
-  return configuration_from_toml(sim::parse_toml_file(path), path);
+  return configuration_from_toml(config::parse_toml_file(path), path);
 }
 
-toml::table to_toml(const Configuration& c) {
-  toml::table t;
-  t.insert("model", manipulator::to_toml(c.model));
-  t.insert("controller", manipulator::to_toml(c.controller));
-  t.insert("sim", sim::to_toml(c.sim));
-  t.insert("disturbance", sim::to_toml(c.disturbance));
-  const ExperimentConfig& e = c.experiment;
-  t.insert("experiment", toml::table{{"controllers", string_array(e.controllers)},
-                                     {"omega_over_pi", number_array(e.omega_over_pi)},
-                                     {"radius_m", e.radius_m},
-                                     {"disturbance", e.disturbance},
-                                     {"ramp_s", e.ramp_s},
-                                     {"transient_s", e.transient_s},
-                                     {"periods", e.periods},
-                                     {"record_every", e.record_every},
-                                     {"workers", e.workers},
-                                     {"figures", e.figures},
-                                     {"sweep_ka_ks", number_array(e.sweep_ka_ks)},
-                                     {"sweep_model_error", number_array(e.sweep_model_error)},
-                                     {"sweep_controllers", string_array(e.sweep_controllers)}});
-  const SimulateConfig& s = c.simulate;
-  t.insert("simulate", toml::table{{"controller", s.controller},
-                                   {"path", s.path},
-                                   {"omega_rad_s", s.omega_rad_s},
-                                   {"radius_m", s.radius_m},
-                                   {"ramp_s", s.ramp_s},
-                                   {"step_axis", s.step_axis},
-                                   {"step_m", s.step_m},
-                                   {"duration_s", s.duration_s},
-                                   {"transient_s", s.transient_s},
-                                   {"disturbance", s.disturbance},
-                                   {"record_every", s.record_every}});
-  return t;
+manipulator::DesignConfig read_design_configuration(const std::string& path) {
+  const Configuration c = read_configuration(path);
+  return {c.model, c.controller};
 }
+
+toml::table to_toml(const Configuration& c) { return configuration_keys().write(c); }
 
 std::string to_toml_text(const Configuration& c) {
-  std::ostringstream os;
-  os << "# The full configuration this run used (every value; source: " << c.source << ").\n"
-     << toml::toml_formatter(to_toml(c)) << "\n";
-  return os.str();
+  return "# The full configuration this run used (every value; source: " + c.source + ").\n" +
+         config::toml_text(to_toml(c));
+}
+
+std::string documented_configuration(const Configuration& c) {
+  config::DocumentWriter w;
+  configuration_keys().document(c, w, {"", ""});
+  return w.text();
 }
 
 sim::DesignModel design_model(const manipulator::ManipulatorModel& model) {
@@ -144,16 +169,15 @@ sim::DesignModel design_model(const manipulator::ManipulatorModel& model) {
 
 manipulator::ControllerKind controller_kind(const std::string& name, const std::string& where) {
   using manipulator::ControllerKind;
-  for (ControllerKind k : {ControllerKind::kPid, ControllerKind::kMrHinf,
-                           ControllerKind::kMrHinfPreshaped, ControllerKind::kMrHinfSynth})
+  for (ControllerKind k : kKinds)
     if (manipulator::to_string(k) == name) return k;
-  throw InvalidInput("unknown controller \"" + name + "\", " + where);
+  throw InvalidInput("unknown controller " + config::quoted(name) + ", " + where);
 }
 
 int axis_index(const std::string& name, const std::string& where) {
   for (int i = 0; i < rt::kAxes; ++i)
     if (manipulator::axis_name(i) == name) return i;
-  throw InvalidInput("unknown axis \"" + name + "\", " + where);
+  throw InvalidInput("unknown axis " + config::quoted(name) + ", " + where);
 }
 
 }  // namespace maglev::experiments

@@ -2,10 +2,11 @@
 /// @file The whole configuration of `maglev reproduce` and `maglev simulate`: manipulator's
 /// [model] and [controller] (manipulator/config.h), the simulated machine's [sim] and
 /// [disturbance] (sim/config.h), and this layer's [experiment] (the paper's matrix, the sweep)
-/// and [simulate] (one run). Plain structs whose defaults are the shipped default configuration
-/// (config/default.toml states every one of them with its source; a test checks the two agree).
+/// and [simulate] (one run). Plain structs with defaults, read and written by their key tables
+/// (core/toml_config.h). The shipped default configuration, config/default.toml, is the
+/// documented text of those tables (documented_configuration; a test checks the two agree).
 /// Reading refuses an unknown section or key, a wrong type and an out-of-range value with
-/// InvalidInput naming the key (exit 2).
+/// InvalidInput "what, section.key in file" (exit 2).
 #include <string>
 #include <vector>
 
@@ -65,14 +66,24 @@ struct Configuration {
   std::string source = "built-in defaults (= config/default.toml)";
 };
 
+/// The key table of the whole file: the sections of every layer (core/toml_config.h).
+const config::KeyTable<Configuration>& configuration_keys();
+
 /// The defaults (also what config/default.toml spells out).
 Configuration default_configuration();
 /// Reads a TOML file; absent keys keep their defaults. InvalidInput naming the key otherwise.
 Configuration read_configuration(const std::string& path);
 Configuration configuration_from_toml(const toml::table& root, const std::string& source);
+/// What `maglev design` uses of a configuration file, [model] and [controller], after the whole
+/// file is checked as read_configuration checks it: every shipped configuration and every
+/// config_used.toml serves design as it serves the other verbs.
+manipulator::DesignConfig read_design_configuration(const std::string& path);
 /// Every value, all sections (written beside every result as config_used.toml).
 toml::table to_toml(const Configuration& c);
 std::string to_toml_text(const Configuration& c);
+/// The commented TOML text of `c`: every key with its value, unit, allowed values and doc, in
+/// the order of the key tables (config/default.toml is this text of the defaults).
+std::string documented_configuration(const Configuration& c);
 
 /// The simulator's view of [model]: a1, a0, b, K_a, K_s per axis.
 sim::DesignModel design_model(const manipulator::ManipulatorModel& model);

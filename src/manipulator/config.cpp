@@ -1,149 +1,15 @@
 #include "manipulator/config.h"
-#include "core/text_file.h"
 
 #include <cmath>
-#include <fstream>
-#include <limits>
-#include <set>
-#include <sstream>
 
-#include "core/errors.h"
+#include "core/number_text.h"
 
 namespace maglev::manipulator {
 
 namespace {
 
 constexpr std::array<std::string_view, kAxes> kAxisNames = {"x", "y", "z", "psi", "phi", "theta"};
-
-std::string format_number(double v) {
-  std::ostringstream s;
-  s.precision(12);
-  s << v;
-  return s.str();
-}
-
-/// Reads the keys of one TOML table, remembering which it consumed, so that finish() can refuse
-/// every key nobody asked for. Messages: "<source>: <prefix><key>: <what>".
-class TableReader {
- public:
-  TableReader(const toml::table& table, std::string_view source, std::string prefix)
-      : table_(table), source_(source), prefix_(std::move(prefix)) {}
-
-  [[noreturn]] void fail(std::string_view key, std::string_view what) const {
-    throw InvalidInput(std::string(source_) + ": " + prefix_ + std::string(key) + ": " +
-                       std::string(what));
-  }
-
-  /// A finite number (integers accepted) in [lo, hi] (open ends when `open_lo`/`open_hi`).
-  void number(std::string_view key, double& out, double lo, double hi, bool open_lo = false,
-              bool open_hi = false) {
-    const toml::node* n = take(key);
-    if (!n) return;
-    out = as_number(*n, key);
-    check_range(key, out, lo, hi, open_lo, open_hi);
-  }
-
-  void integer(std::string_view key, int& out, int lo, int hi) {
-    const toml::node* n = take(key);
-    if (!n) return;
-    if (!n->is_integer()) fail(key, "must be an integer");
-    const auto v = n->as_integer()->get();
-    if (v < lo || v > hi)
-      fail(key, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
-    out = static_cast<int>(v);
-  }
-
-  void boolean(std::string_view key, bool& out) {
-    const toml::node* n = take(key);
-    if (!n) return;
-    if (!n->is_boolean()) fail(key, "must be true or false");
-    out = n->as_boolean()->get();
-  }
-
-  /// A string naming one of `names` (index into it).
-  template <std::size_t N>
-  int choice(std::string_view key, const std::array<std::string_view, N>& names, int current) {
-    const toml::node* n = take(key);
-    if (!n) return current;
-    if (!n->is_string()) fail(key, "must be a string");
-    const std::string& s = n->as_string()->get();
-    for (std::size_t i = 0; i < N; ++i)
-      if (s == names[i]) return static_cast<int>(i);
-    std::string list;
-    for (std::size_t i = 0; i < N; ++i) list += (i ? ", \"" : "\"") + std::string(names[i]) + "\"";
-    fail(key, "must be one of " + list + " (got \"" + s + "\")");
-  }
-
-  /// Six numbers, one per axis, each in the range.
-  void axis_numbers(std::string_view key, AxisArray& out, double lo, double hi, bool open_lo,
-                    bool open_hi) {
-    const toml::node* n = take(key);
-    if (!n) return;
-    const toml::array* a = n->as_array();
-    if (!a || a->size() != kAxes)
-      fail(key, "must be an array of 6 numbers [x, y, z, psi, phi, theta]");
-    for (int i = 0; i < kAxes; ++i) {
-      const std::string k = std::string(key) + "[" + std::to_string(i) + "]";
-      out[static_cast<std::size_t>(i)] = as_number(*a->get(static_cast<std::size_t>(i)), k);
-      check_range(k, out[static_cast<std::size_t>(i)], lo, hi, open_lo, open_hi);
-    }
-  }
-
-  /// A sub-table, or nullptr when absent; fails when the key holds something else.
-  const toml::table* subtable(std::string_view key) {
-    const toml::node* n = take(key);
-    if (!n) return nullptr;
-    if (!n->is_table()) fail(key, "must be a table");
-    return n->as_table();
-  }
-
-  /// Accepts a key without reading it (sections owned by another layer).
-  void ignore(std::string_view key) { take(key); }
-
-  void finish() const {
-    for (auto&& [k, v] : table_)
-      if (!consumed_.count(std::string(k.str()))) fail(k.str(), "unknown key");
-  }
-
-  std::string child_prefix(std::string_view key) const { return prefix_ + std::string(key) + "."; }
-  std::string_view source() const { return source_; }
-
- private:
-  const toml::node* take(std::string_view key) {
-    consumed_.insert(std::string(key));
-    return table_.get(key);
-  }
-
-  double as_number(const toml::node& n, std::string_view key) const {
-    double v = 0.0;
-    if (n.is_floating_point())
-      v = n.as_floating_point()->get();
-    else if (n.is_integer())
-      v = static_cast<double>(n.as_integer()->get());
-    else
-      fail(key, "must be a number");
-    if (!std::isfinite(v)) fail(key, "must be a finite number");
-    return v;
-  }
-
-  void check_range(std::string_view key, double v, double lo, double hi, bool open_lo,
-                   bool open_hi) const {
-    const bool ok_lo = open_lo ? v > lo : v >= lo;
-    const bool ok_hi = open_hi ? v < hi : v <= hi;
-    if (ok_lo && ok_hi) return;
-    const std::string lo_s = std::isinf(lo) ? "-inf" : format_number(lo);
-    const std::string hi_s = std::isinf(hi) ? "inf" : format_number(hi);
-    fail(key, "must be in " + std::string(open_lo ? "(" : "[") + lo_s + ", " + hi_s +
-                  (open_hi ? ")" : "]") + " (got " + format_number(v) + ")");
-  }
-
-  const toml::table& table_;
-  std::string_view source_;
-  std::string prefix_;
-  std::set<std::string> consumed_;
-};
-
-constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr std::string_view kAxisList = "x, y, z, psi, phi, theta";
 
 constexpr std::array<std::string_view, 4> kKindNames = {"pid", "mrhinf", "mrhinf_preshaped",
                                                         "mrhinf_synth"};
@@ -154,51 +20,182 @@ constexpr std::array<std::string_view, 2> kDerivativeNames = {"backward_differen
 constexpr std::array<std::string_view, 3> kEstimatorNames = {"kalman", "filtered_difference",
                                                              "alpha_beta"};
 
-// Ranges, shared by from_toml and validate().
-constexpr double kMinRate = 1000.0, kMaxRate = 20000.0;
+constexpr double kMaxRate = 20000.0;  // Hz, the top of sample_rate_hz's range
 
-void read_axis_model(TableReader& r, AxisModel& m) {
-  r.number("c_m", m.c_m, -1e4, 1e4);
-  r.number("k_m", m.k_m, -1e7, 1e7);
-  r.number("k_f", m.k_f, 0.0, 1e6, true);
-  r.number("k_a", m.k_a, 0.0, 1e3, true);
-  r.number("k_s", m.k_s, 0.0, 1e7, true);
+using config::KeyTable;
+using config::Place;
+using config::Range;
+
+KeyTable<AxisModel> axis_model_keys() {
+  return KeyTable<AxisModel>()
+      .number("c_m", &AxisModel::c_m, Range::closed(-1e4, 1e4), "1/s",
+              "a1, the damping entry of C_M (eq. 1; negative on the planar axes)")
+      .number("k_m", &AxisModel::k_m, Range::closed(-1e7, 1e7), "1/s^2",
+              "a0, the stiffness entry of K_M (eq. 1; negative on the planar axes)")
+      .number("k_f", &AxisModel::k_f, Range::above(0.0, 1e6), "(m/s^2)/A or (rad/s^2)/A",
+              "b, the force entry of K_F (eq. 1)")
+      .number("k_a", &AxisModel::k_a, Range::above(0.0, 1e3), "A/V",
+              "current-amplifier gain K_a (one amplifier type on every axis)")
+      .number(
+          "k_s", &AxisModel::k_s, Range::above(0.0, 1e7), "V/m or V/rad",
+          "sensor gain K_s: +-1 mm -> +-10 V on x, y, z; a 52.5 mm lever arm on psi, phi, theta");
 }
 
-void read_pid_axis(TableReader& r, PidAxisConfig& p) {
-  r.number("kp", p.kp, 0.0, 1e6);
-  r.number("ki", p.ki, 0.0, 1e8);
-  r.number("kd", p.kd, 0.0, 1e3);
-  r.number("derivative_filter_hz", p.derivative_filter_hz, 0.0, kMaxRate / 2, true, true);
-  r.number("setpoint_weight_p", p.setpoint_weight_p, 0.0, 1.0);
-  r.number("setpoint_weight_d", p.setpoint_weight_d, 0.0, 1.0);
+KeyTable<PidAxisConfig> pid_axis_keys() {
+  return KeyTable<PidAxisConfig>()
+      .number("kp", &PidAxisConfig::kp, Range::closed(0.0, 1e6), "V/V",
+              "proportional gain (Table 1 on x, y, theta; designed on z, psi, phi)")
+      .number("ki", &PidAxisConfig::ki, Range::closed(0.0, 1e8), "V/(V s)", "integral gain")
+      .number("kd", &PidAxisConfig::kd, Range::closed(0.0, 1e3), "V s/V", "derivative gain")
+      .number("derivative_filter_hz", &PidAxisConfig::derivative_filter_hz,
+              Range::open(0.0, kMaxRate / 2), "Hz",
+              "corner of the first-order derivative filter, below sample_rate_hz/2")
+      .number("setpoint_weight_p", &PidAxisConfig::setpoint_weight_p, Range::closed(0.0, 1.0), "",
+              "set-point weight b of the proportional term")
+      .number("setpoint_weight_d", &PidAxisConfig::setpoint_weight_d, Range::closed(0.0, 1.0), "",
+              "set-point weight c of the derivative term; 0 = derivative on the measurement");
 }
 
-/// Checks that need several fields (or the sample rate): the same message form as from_toml.
-void cross_check(const ControllerConfig& c, std::string_view source) {
+KeyTable<PidConfig> pid_keys() {
+  return KeyTable<PidConfig>(
+             "The PID baseline (parallel form, realtime/pid.h): Table 1 on x, y, theta; pole "
+             "placement (s + 30)(s^2 + 2*0.7*90 s + 90^2) on z, psi, phi, rounded to three digits.")
+      .choice("anti_windup", &PidConfig::anti_windup, kAntiWindupNames,
+              "anti-windup strategy while the output saturates")
+      .choice("derivative_method", &PidConfig::derivative_method, kDerivativeNames,
+              "discretization of the derivative filter; backward difference never rings")
+      .number("tracking_time_s", &PidConfig::tracking_time_s, Range::closed(0.0, 10.0), "s",
+              "back-calculation tracking time T_t; 0 selects sqrt(T_i T_d) per axis")
+      .boolean("feedforward", &PidConfig::feedforward,
+               "model-inverse feedforward from the known reference (the paper's PID has none)")
+      .tables(kAxisNames, &PidConfig::axes, pid_axis_keys());
+}
+
+KeyTable<ReferenceModelConfig> reference_model_keys() {
+  return KeyTable<ReferenceModelConfig>(
+             "Reference model of eq. 4 per axis (the paper's 90 rad/s, 0.9; the regulated axes "
+             "use the same poles).")
+      .numbers("omega_n", &ReferenceModelConfig::omega_n, Range::above(0.0, 1e4), "rad/s",
+               kAxisList, "natural frequency, below a tenth of the Nyquist frequency")
+      .numbers("zeta", &ReferenceModelConfig::zeta, Range::above(0.0, 10.0), "", kAxisList,
+               "damping ratio");
+}
+
+KeyTable<HinfWeights> weight_keys() {
+  return KeyTable<HinfWeights>(
+             "The weights of eq. 15: W_d = w_d I, W_n = w_n, W_1(s) = w1_gain (s + w1_zero)/(s + "
+             "w1_pole), W_2(s) = w2_gain (s + w2_zero)/(s + w2_pole).")
+      .number("w_d", &HinfWeights::w_d, Range::above(0.0, 1e6), "", "disturbance weight W_d")
+      .number("w_n", &HinfWeights::w_n, Range::above(0.0, 1e6), "", "noise weight W_n")
+      .number("w1_gain", &HinfWeights::w1_gain, Range::above(0.0, 1e6), "", "gain of W_1")
+      .number("w1_zero", &HinfWeights::w1_zero, Range::above(0.0, 1e7), "rad/s", "zero of W_1")
+      .number("w1_pole", &HinfWeights::w1_pole, Range::above(0.0, 1e7), "rad/s", "pole of W_1")
+      .number("w2_gain", &HinfWeights::w2_gain, Range::above(0.0, 1e6), "", "gain of W_2")
+      .number("w2_zero", &HinfWeights::w2_zero, Range::above(0.0, 1e7), "rad/s", "zero of W_2")
+      .number("w2_pole", &HinfWeights::w2_pole, Range::above(0.0, 1e7), "rad/s", "pole of W_2");
+}
+
+KeyTable<SynthesisConfig> synthesis_keys() {
+  return KeyTable<SynthesisConfig>("The gamma-iteration of the H-infinity synthesis (eq. 14).")
+      .number("gamma_tolerance", &SynthesisConfig::gamma_tolerance, Range::above(0.0, 0.1), "",
+              "relative tolerance on the optimal gamma")
+      .number("gamma_max", &SynthesisConfig::gamma_max, Range::above(0.0, 1e12), "",
+              "upper end of the gamma search");
+}
+
+KeyTable<VelocityEstimatorConfig> estimator_keys() {
+  return KeyTable<VelocityEstimatorConfig>(
+             "The velocity estimator MRC (eq. 8) needs (realtime/velocity_estimator.h); the "
+             "Kalman filter uses the model and the known input, so it has no lag on the nominal "
+             "plant.")
+      .choice("kind", &VelocityEstimatorConfig::kind, kEstimatorNames, "which estimator")
+      .numbers("measurement_sigma", &VelocityEstimatorConfig::measurement_sigma,
+               Range::above(0.0, 1.0), "m or rad", kAxisList,
+               "Kalman: sigma of the PSD noise (0.1 um; 0.1 um over the 52.5 mm lever arm)")
+      .numbers("accel_noise_sigma", &VelocityEstimatorConfig::accel_noise_sigma,
+               Range::above(0.0, 1e6), "m/s^2 or rad/s^2", kAxisList,
+               "Kalman: sigma of the white acceleration the model leaves out (10 % of the "
+               "stiffness force at the 0.3 mm radius is 0.016 m/s^2 on x)")
+      .number("cutoff_hz", &VelocityEstimatorConfig::cutoff_hz, Range::above(0.0, kMaxRate / 4),
+              "Hz", "filtered difference: low-pass corner, below sample_rate_hz/4")
+      .number("alpha_beta_bandwidth_hz", &VelocityEstimatorConfig::alpha_beta_bandwidth_hz,
+              Range::above(0.0, kMaxRate / 4), "Hz",
+              "alpha-beta tracker: both poles at exp(-2 pi f h), below sample_rate_hz/4");
+}
+
+KeyTable<SafetyConfig> safety_keys() {
+  return KeyTable<SafetyConfig>(
+             "Safety trips (latched): a measurement outside +-range, NaN/Inf or a missed "
+             "deadline gives zero command.")
+      .numbers("range", &SafetyConfig::range, Range::above(0.0, 1.0), "m or rad", kAxisList,
+               "allowed |q|: the sensor's +-10 V span (1 mm; 1 mm over the 52.5 mm lever arm)");
+}
+
+/// Checks that need several keys (the sample rate): the same message form as the key checks.
+void cross_check(const ControllerConfig& c, const Place& at) {
   const double nyquist = c.sample_rate_hz / 2.0;
-  auto fail = [&](const std::string& key, const std::string& what) {
-    throw InvalidInput(std::string(source) + ": controller." + key + ": " + what);
-  };
   for (int i = 0; i < kAxes; ++i) {
-    const auto& p = c.pid.axes[static_cast<std::size_t>(i)];
-    if (!(p.derivative_filter_hz < nyquist))
-      fail("pid." + std::string(axis_name(i)) + ".derivative_filter_hz",
-           "must be below the Nyquist frequency sample_rate_hz/2 = " + format_number(nyquist));
-    const double wn = c.reference_model.omega_n[static_cast<std::size_t>(i)];
-    if (!(wn < M_PI * c.sample_rate_hz / 10.0))
-      fail("reference_model.omega_n[" + std::to_string(i) + "]",
-           "must be below a tenth of the Nyquist frequency (pi*sample_rate_hz/10 rad/s)");
+    const auto ui = static_cast<std::size_t>(i);
+    if (!(c.pid.axes[ui].derivative_filter_hz < nyquist))
+      config::fail(
+          "value " + shortest_text(c.pid.axes[ui].derivative_filter_hz) +
+              " not below the Nyquist frequency sample_rate_hz/2 = " + shortest_text(nyquist),
+          at.child("pid").child(axis_name(i)).child("derivative_filter_hz"));
+    if (!(c.reference_model.omega_n[ui] < M_PI * c.sample_rate_hz / 10.0))
+      config::fail("value " + shortest_text(c.reference_model.omega_n[ui]) +
+                       " not below a tenth of the Nyquist frequency, pi*sample_rate_hz/10 = " +
+                       shortest_text(M_PI * c.sample_rate_hz / 10.0) + " rad/s",
+                   at.child("reference_model").child("omega_n").entry(ui));
   }
-  if (!(c.estimator.cutoff_hz < nyquist / 2.0))
-    fail("estimator.cutoff_hz",
-         "must be below a quarter of the sample rate (" + format_number(nyquist / 2.0) + ")");
-  if (!(c.estimator.alpha_beta_bandwidth_hz < nyquist / 2.0))
-    fail("estimator.alpha_beta_bandwidth_hz",
-         "must be below a quarter of the sample rate (" + format_number(nyquist / 2.0) + ")");
+  const auto below_quarter_rate = [&](double v, std::string_view key) {
+    if (!(v < nyquist / 2.0))
+      config::fail("value " + shortest_text(v) + " not below a quarter of the sample rate, " +
+                       shortest_text(nyquist / 2.0),
+                   at.child("estimator").child(key));
+  };
+  below_quarter_rate(c.estimator.cutoff_hz, "cutoff_hz");
+  below_quarter_rate(c.estimator.alpha_beta_bandwidth_hz, "alpha_beta_bandwidth_hz");
 }
 
 }  // namespace
+
+const config::KeyTable<ManipulatorModel>& model_keys() {
+  static const KeyTable<ManipulatorModel> keys =
+      KeyTable<ManipulatorModel>(
+          "[model]: eq. 1 as printed per axis (C_M's lost phi entry = psi's, the symmetric "
+          "roll/pitch pair), K_a = 0.08 A/V, K_s = 1e4 V/m and 525 V/rad: K_a*K_s = 800 on x, y "
+          "(the geometric middle of the admissible range) and 42 on theta (docs/manipulator.md).")
+          .tables(kAxisNames, &ManipulatorModel::axes, axis_model_keys());
+  return keys;
+}
+
+const config::KeyTable<ControllerConfig>& controller_keys() {
+  static const KeyTable<ControllerConfig> keys =
+      KeyTable<ControllerConfig>(
+          "[controller]: the controllers of the manipulator (src/manipulator/config.h, "
+          "docs/manipulator.md).")
+          .choice("kind", &ControllerConfig::kind, kKindNames,
+                  "the kind make_controller builds from this section alone (the verbs name "
+                  "theirs in [experiment] and [simulate])")
+          .number("sample_rate_hz", &ControllerConfig::sample_rate_hz,
+                  Range::closed(1000.0, kMaxRate), "Hz", "the fixed rate every controller runs at")
+          .choice("discretisation", &ControllerConfig::discretisation, kDiscNames,
+                  "discretization of the H-infinity parts (prewarped at each error loop's "
+                  "crossover)")
+          .integer("internal_delay_samples", &ControllerConfig::internal_delay_samples, 0, 1, "",
+                   "samples the controller holds its command (0: the loop applies u[k] at the "
+                   "next tick)")
+          .number("output_limit_v", &ControllerConfig::output_limit_v, Range::above(0.0, 100.0),
+                  "V", "|u| limit of every command")
+          .table("reference_model", &ControllerConfig::reference_model, reference_model_keys())
+          .table("weights", &ControllerConfig::weights, weight_keys())
+          .table("synthesis", &ControllerConfig::synthesis, synthesis_keys())
+          .table("pid", &ControllerConfig::pid, pid_keys())
+          .table("estimator", &ControllerConfig::estimator, estimator_keys())
+          .table("safety", &ControllerConfig::safety, safety_keys())
+          .check(cross_check);
+  return keys;
+}
 
 std::string_view axis_name(int axis) {
   return (axis >= 0 && axis < kAxes) ? kAxisNames[static_cast<std::size_t>(axis)] : "?";
@@ -246,152 +243,16 @@ std::array<PidAxisConfig, kAxes> PidConfig::default_axes() {
 }
 
 void from_toml(const toml::table& section, std::string_view source, ManipulatorModel& out) {
-  TableReader r(section, source, "model.");
-  for (int i = 0; i < kAxes; ++i) {
-    if (const toml::table* t = r.subtable(axis_name(i))) {
-      TableReader ar(*t, source, r.child_prefix(axis_name(i)));
-      read_axis_model(ar, out.axes[static_cast<std::size_t>(i)]);
-      ar.finish();
-    }
-  }
-  r.finish();
+  model_keys().read(section, out, {"model", std::string(source)});
 }
 
 void from_toml(const toml::table& section, std::string_view source, ControllerConfig& out) {
-  TableReader r(section, source, "controller.");
-  out.kind = static_cast<ControllerKind>(r.choice("kind", kKindNames, static_cast<int>(out.kind)));
-  r.number("sample_rate_hz", out.sample_rate_hz, kMinRate, kMaxRate);
-  out.discretisation = static_cast<Discretisation>(
-      r.choice("discretisation", kDiscNames, static_cast<int>(out.discretisation)));
-  r.integer("internal_delay_samples", out.internal_delay_samples, 0, 1);
-  r.number("output_limit_v", out.output_limit_v, 0.0, 100.0, true);
-
-  if (const toml::table* t = r.subtable("reference_model")) {
-    TableReader s(*t, source, r.child_prefix("reference_model"));
-    s.axis_numbers("omega_n", out.reference_model.omega_n, 0.0, 1e4, true, false);
-    s.axis_numbers("zeta", out.reference_model.zeta, 0.0, 10.0, true, false);
-    s.finish();
-  }
-  if (const toml::table* t = r.subtable("weights")) {
-    TableReader s(*t, source, r.child_prefix("weights"));
-    auto& w = out.weights;
-    s.number("w_d", w.w_d, 0.0, 1e6, true);
-    s.number("w_n", w.w_n, 0.0, 1e6, true);
-    s.number("w1_gain", w.w1_gain, 0.0, 1e6, true);
-    s.number("w1_zero", w.w1_zero, 0.0, 1e7, true);
-    s.number("w1_pole", w.w1_pole, 0.0, 1e7, true);
-    s.number("w2_gain", w.w2_gain, 0.0, 1e6, true);
-    s.number("w2_zero", w.w2_zero, 0.0, 1e7, true);
-    s.number("w2_pole", w.w2_pole, 0.0, 1e7, true);
-    s.finish();
-  }
-  if (const toml::table* t = r.subtable("synthesis")) {
-    TableReader s(*t, source, r.child_prefix("synthesis"));
-    s.number("gamma_tolerance", out.synthesis.gamma_tolerance, 0.0, 0.1, true);
-    s.number("gamma_max", out.synthesis.gamma_max, 0.0, 1e12, true);
-    s.finish();
-  }
-  if (const toml::table* t = r.subtable("pid")) {
-    TableReader s(*t, source, r.child_prefix("pid"));
-    out.pid.anti_windup = static_cast<AntiWindup>(
-        s.choice("anti_windup", kAntiWindupNames, static_cast<int>(out.pid.anti_windup)));
-    out.pid.derivative_method = static_cast<DerivativeMethod>(s.choice(
-        "derivative_method", kDerivativeNames, static_cast<int>(out.pid.derivative_method)));
-    s.number("tracking_time_s", out.pid.tracking_time_s, 0.0, 10.0);
-    s.boolean("feedforward", out.pid.feedforward);
-    for (int i = 0; i < kAxes; ++i) {
-      if (const toml::table* a = s.subtable(axis_name(i))) {
-        TableReader ar(*a, source, s.child_prefix(axis_name(i)));
-        read_pid_axis(ar, out.pid.axes[static_cast<std::size_t>(i)]);
-        ar.finish();
-      }
-    }
-    s.finish();
-  }
-  if (const toml::table* t = r.subtable("estimator")) {
-    TableReader s(*t, source, r.child_prefix("estimator"));
-    out.estimator.kind = static_cast<VelocityEstimatorKind>(
-        s.choice("kind", kEstimatorNames, static_cast<int>(out.estimator.kind)));
-    s.axis_numbers("measurement_sigma", out.estimator.measurement_sigma, 0.0, 1.0, true, false);
-    s.axis_numbers("accel_noise_sigma", out.estimator.accel_noise_sigma, 0.0, 1e6, true, false);
-    s.number("cutoff_hz", out.estimator.cutoff_hz, 0.0, kMaxRate / 4, true);
-    s.number("alpha_beta_bandwidth_hz", out.estimator.alpha_beta_bandwidth_hz, 0.0, kMaxRate / 4,
-             true);
-    s.finish();
-  }
-  if (const toml::table* t = r.subtable("safety")) {
-    TableReader s(*t, source, r.child_prefix("safety"));
-    s.axis_numbers("range", out.safety.range, 0.0, 1.0, true, false);
-    s.finish();
-  }
-  r.finish();
-  cross_check(out, source);
+  controller_keys().read(section, out, {"controller", std::string(source)});
 }
 
-namespace {
+toml::table to_toml(const ManipulatorModel& model) { return model_keys().write(model); }
 
-toml::array axis_array(const AxisArray& a) {
-  toml::array arr;
-  for (double v : a) arr.push_back(v);
-  return arr;
-}
-
-}  // namespace
-
-toml::table to_toml(const ManipulatorModel& model) {
-  toml::table t;
-  for (int i = 0; i < kAxes; ++i) {
-    const auto& m = model.axes[static_cast<std::size_t>(i)];
-    t.insert(axis_name(i),
-             toml::table{
-                 {"c_m", m.c_m}, {"k_m", m.k_m}, {"k_f", m.k_f}, {"k_a", m.k_a}, {"k_s", m.k_s}});
-  }
-  return t;
-}
-
-toml::table to_toml(const ControllerConfig& c) {
-  toml::table t;
-  t.insert("kind", std::string(to_string(c.kind)));
-  t.insert("sample_rate_hz", c.sample_rate_hz);
-  t.insert("discretisation", std::string(to_string(c.discretisation)));
-  t.insert("internal_delay_samples", static_cast<int64_t>(c.internal_delay_samples));
-  t.insert("output_limit_v", c.output_limit_v);
-  t.insert("reference_model", toml::table{{"omega_n", axis_array(c.reference_model.omega_n)},
-                                          {"zeta", axis_array(c.reference_model.zeta)}});
-  const auto& w = c.weights;
-  t.insert("weights", toml::table{{"w_d", w.w_d},
-                                  {"w_n", w.w_n},
-                                  {"w1_gain", w.w1_gain},
-                                  {"w1_zero", w.w1_zero},
-                                  {"w1_pole", w.w1_pole},
-                                  {"w2_gain", w.w2_gain},
-                                  {"w2_zero", w.w2_zero},
-                                  {"w2_pole", w.w2_pole}});
-  t.insert("synthesis", toml::table{{"gamma_tolerance", c.synthesis.gamma_tolerance},
-                                    {"gamma_max", c.synthesis.gamma_max}});
-  toml::table pid{{"anti_windup", std::string(to_string(c.pid.anti_windup))},
-                  {"derivative_method", std::string(to_string(c.pid.derivative_method))},
-                  {"tracking_time_s", c.pid.tracking_time_s},
-                  {"feedforward", c.pid.feedforward}};
-  for (int i = 0; i < kAxes; ++i) {
-    const auto& p = c.pid.axes[static_cast<std::size_t>(i)];
-    pid.insert(axis_name(i), toml::table{{"kp", p.kp},
-                                         {"ki", p.ki},
-                                         {"kd", p.kd},
-                                         {"derivative_filter_hz", p.derivative_filter_hz},
-                                         {"setpoint_weight_p", p.setpoint_weight_p},
-                                         {"setpoint_weight_d", p.setpoint_weight_d}});
-  }
-  t.insert("pid", std::move(pid));
-  t.insert("estimator",
-           toml::table{{"kind", std::string(to_string(c.estimator.kind))},
-                       {"measurement_sigma", axis_array(c.estimator.measurement_sigma)},
-                       {"accel_noise_sigma", axis_array(c.estimator.accel_noise_sigma)},
-                       {"cutoff_hz", c.estimator.cutoff_hz},
-                       {"alpha_beta_bandwidth_hz", c.estimator.alpha_beta_bandwidth_hz}});
-  t.insert("safety", toml::table{{"range", axis_array(c.safety.range)}});
-  return t;
-}
+toml::table to_toml(const ControllerConfig& c) { return controller_keys().write(c); }
 
 void validate(const ManipulatorModel& model, std::string_view where) {
   // Round trip through TOML: one set of checks, one message form.
@@ -404,39 +265,34 @@ void validate(const ControllerConfig& config, std::string_view where) {
   from_toml(to_toml(config), where, scratch);
 }
 
+namespace {
+
+const KeyTable<DesignConfig>& design_keys() {
+  static const KeyTable<DesignConfig> keys =
+      KeyTable<DesignConfig>()
+          .table("model", &DesignConfig::model, model_keys())
+          .table("controller", &DesignConfig::controller, controller_keys())
+          .passed_over("sim")
+          .passed_over("disturbance")
+          .passed_over("experiment")
+          .passed_over("simulate");
+  return keys;
+}
+
+}  // namespace
+
 DesignConfig design_config_from_toml(const toml::table& root, std::string_view source) {
   DesignConfig c;
-  TableReader r(root, source, "");
-  if (const toml::table* t = r.subtable("model")) from_toml(*t, source, c.model);
-  if (const toml::table* t = r.subtable("controller")) from_toml(*t, source, c.controller);
-  r.ignore("sim");         // owned by the sim layer
-  r.ignore("experiment");  // owned by the experiments layer
-  r.finish();
+  design_keys().read(root, c, {"", std::string(source)});
   return c;
 }
 
 DesignConfig read_design_config(const std::string& path) {
-  constexpr std::size_t kMaxConfigBytes = 16u << 20;  // a configuration is a few kB
-  const std::string text = read_text_file(path, kMaxConfigBytes);
-  toml::table root;
-  try {
-    root = toml::parse(text, path);
-  } catch (const toml::parse_error& e) {
-    throw InvalidInput(path + ": invalid TOML at line " + std::to_string(e.source().begin.line) +
-                       ": " + std::string(e.description()));
-  }
-  return design_config_from_toml(root, path);
+  return design_config_from_toml(config::parse_toml_file(path), path);
 }
 
-toml::table to_toml(const DesignConfig& config) {
-  return toml::table{{"model", to_toml(config.model)}, {"controller", to_toml(config.controller)}};
-}
+toml::table to_toml(const DesignConfig& config) { return design_keys().write(config); }
 
-std::string toml_text(const toml::table& table) {
-  std::ostringstream s;
-  s << toml::toml_formatter(table);
-  s << "\n";
-  return s.str();
-}
+std::string toml_text(const toml::table& table) { return config::toml_text(table); }
 
 }  // namespace maglev::manipulator

@@ -1,22 +1,23 @@
 #pragma once
 /// @file Configuration of the manipulator model and of its controllers: plain structs with
-/// defaults (STYLE.md, "Configuration is plain structs"), read from and written to TOML through
-/// toml++. The sections this layer owns are `[model]` (ManipulatorModel) and `[controller]`
-/// (ControllerConfig); other layers compose them into the whole configuration file.
+/// defaults (STYLE.md, "Configuration is plain structs"), read from and written to TOML by their
+/// key tables (core/toml_config.h). The sections this layer owns are `[model]`
+/// (ManipulatorModel) and `[controller]` (ControllerConfig); other layers compose them into the
+/// whole configuration file.
 ///
-/// Every reader refuses unknown keys, wrong types and out-of-range values with InvalidInput whose
-/// message names the file and the dotted key, e.g.
-///   "config.toml: controller.sample_rate_hz: must be in [1000, 20000]".
+/// Every reader refuses unknown keys, wrong types and out-of-range values with InvalidInput in
+/// the one form of core/toml_config.h, e.g.
+///   "value 500 out of range [1000, 20000], controller.sample_rate_hz in config.toml".
 /// A key that is absent keeps its default. Writers emit every key, so that the written file is
 /// the full configuration used and reads back to the same structs.
 ///
 /// Units: SI (m, rad, s, A, V, Hz where the key says _hz). Axis order q = [x y z ψ φ θ]
 /// (PAPER.md), TOML axis names "x", "y", "z", "psi", "phi", "theta".
-#include <toml++/toml.h>
 #include <array>
 #include <string>
 #include <string_view>
 
+#include "core/toml_config.h"
 #include "realtime/controller.h"
 
 namespace maglev::manipulator {
@@ -201,9 +202,13 @@ struct ControllerConfig {
   double sample_time() const { return 1.0 / sample_rate_hz; }
 };
 
-/// Reads the `[model]` section (the table under key "model"); `source` (the file name) prefixes
-/// messages. `out` keeps its values for absent keys. InvalidInput on unknown keys, wrong types,
-/// out-of-range values.
+/// The key tables of `[model]` and `[controller]`: every key, its member, range, unit and doc.
+const config::KeyTable<ManipulatorModel>& model_keys();
+const config::KeyTable<ControllerConfig>& controller_keys();
+
+/// Reads the `[model]` section (the table under key "model"); `source` (the file name) is the
+/// "in <file>" of messages. `out` keeps its values for absent keys. InvalidInput on unknown keys,
+/// wrong types, out-of-range values.
 void from_toml(const toml::table& model_section, std::string_view source, ManipulatorModel& out);
 /// Reads the `[controller]` section; as above, plus cross-checks against the sample rate.
 void from_toml(const toml::table& controller_section, std::string_view source,
@@ -213,22 +218,23 @@ void from_toml(const toml::table& controller_section, std::string_view source,
 toml::table to_toml(const ManipulatorModel& model);
 toml::table to_toml(const ControllerConfig& config);
 
-/// Validates a configuration built in code (the same checks as from_toml), `where` prefixes the
-/// message. Used by configure() and make_controller().
+/// Validates a configuration built in code (the same checks as from_toml); `where` (the caller)
+/// takes the file's place in the message. Used by configure() and make_controller().
 void validate(const ManipulatorModel& model, std::string_view where);
 void validate(const ControllerConfig& config, std::string_view where);
 
-/// The configuration `maglev design` uses: [model] and [controller]; sections owned by other
-/// layers ("sim", "experiment") are accepted and ignored here.
+/// The configuration `maglev design` uses: [model] and [controller]. The other sections of the
+/// configuration file ([sim], [disturbance], [experiment], [simulate]) belong to the layers
+/// above and are passed over here; experiments::read_configuration checks the whole file.
 struct DesignConfig {
   ManipulatorModel model;
   ControllerConfig controller;
 };
 DesignConfig design_config_from_toml(const toml::table& root, std::string_view source);
-/// Parses a TOML file (InvalidInput naming the file and line on a syntax error).
+/// Parses a TOML file (InvalidInput naming the file, line and column on a syntax error).
 DesignConfig read_design_config(const std::string& path);
 toml::table to_toml(const DesignConfig& config);
-/// TOML text of a table (toml++'s formatter).
+/// TOML text of a table (config::toml_text).
 std::string toml_text(const toml::table& table);
 
 }  // namespace maglev::manipulator

@@ -3,9 +3,10 @@
 /// actuator and the loop timing) and [disturbance] (the elastic strings of PAPER.md Fig. 6).
 /// Plain structs with defaults; every default is stated with its source or reasoning in
 /// config/default.toml and docs/experiments.md. Units SI unless the name says otherwise.
-#include <toml++/toml.h>
 #include <cstdint>
 #include <string>
+
+#include "core/toml_config.h"
 
 namespace maglev::sim {
 
@@ -74,13 +75,9 @@ struct DisturbanceConfig {
   double inertia_kgm2 = 8.0e-4;
 };
 
-/// Reads [sim] / [disturbance] from a parsed document (absent section: defaults); InvalidInput
-/// naming the key on an unknown key, a wrong type or a value out of range.
-SimConfig read_sim_config(const toml::table* section, const std::string& where);
-DisturbanceConfig read_disturbance_config(const toml::table* section, const std::string& where);
-
-/// The sections as TOML tables (every value), for the configuration written beside each result.
-toml::table to_toml(const SimConfig& c);
-toml::table to_toml(const DisturbanceConfig& c);
+/// The key tables of [sim] and [disturbance] (core/toml_config.h): reading refuses an unknown
+/// key, a wrong type or a value out of range, naming the key; writing gives every value.
+const config::KeyTable<SimConfig>& sim_keys();
+const config::KeyTable<DisturbanceConfig>& disturbance_keys();
 
 }  // namespace maglev::sim

@@ -24,7 +24,8 @@ class StringDisturbance {
  public:
   static constexpr int kMaxStrings = 16;
 
-  /// InvalidInput on an inconsistent configuration (checked by read_disturbance_config too).
+  /// InvalidInput on an inconsistent configuration (checked by the [disturbance] key table too,
+  /// sim/config.h).
   StringDisturbance(const DisturbanceConfig& config, double Ts);
 
   /// Restarts the irregularity from a fresh stream: ξ, η drawn from their stationary law.

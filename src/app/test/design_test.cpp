@@ -50,12 +50,13 @@ TEST(DesignVerb, RefusesBadConfigurationsNamingTheKey) {
   const auto r = run_maglev({"design", "--config", f});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_TRUE(r.out.empty());
-  EXPECT_NE(r.err.find("controller.sample_rate_hz: must be in [1000, 20000]"), std::string::npos)
+  EXPECT_NE(r.err.find("out of range [1000, 20000], controller.sample_rate_hz in "),
+            std::string::npos)
       << r.err;
   const auto g = temp_file("bad_key.toml", "[model.x]\nk_q = 1\n");
   const auto r2 = run_maglev({"design", "--config", g});
   EXPECT_EQ(r2.exit_code, 2);
-  EXPECT_NE(r2.err.find("model.x.k_q: unknown key"), std::string::npos) << r2.err;
+  EXPECT_NE(r2.err.find("unknown key, model.x.k_q in "), std::string::npos) << r2.err;
   const auto h = temp_file("bad_syntax.toml", "[model\n");
   const auto r3 = run_maglev({"design", "--config", h});
   EXPECT_EQ(r3.exit_code, 2);

@@ -9,62 +9,9 @@
 #include "experiments/config.h"
 #include "experiments/matrix.h"
 #include "experiments/reproduce.h"
-#include "sim/toml_section.h"
 
 namespace maglev::experiments {
 namespace {
-
-std::string strip_first_line(const std::string& s) { return s.substr(s.find('\n') + 1); }
-
-// The shipped config/default.toml states exactly the built-in defaults.
-TEST(Configuration, ShippedDefaultEqualsBuiltInDefaults) {
-  const Configuration shipped =
-      read_configuration(std::string(MAGLEV_SOURCE_DIR) + "/config/default.toml");
-  EXPECT_EQ(strip_first_line(to_toml_text(shipped)),
-            strip_first_line(to_toml_text(default_configuration())));
-}
-
-// The shipped alternative configuration reads, and changes only what it says it changes.
-TEST(Configuration, ShippedTautStringsChangesOnlyTheStrings) {
-  const Configuration taut =
-      read_configuration(std::string(MAGLEV_SOURCE_DIR) + "/config/taut_strings.toml");
-  Configuration expected = default_configuration();
-  expected.disturbance.stiffness_n_per_m = 5.0;
-  expected.disturbance.pretension_m = 0.005;
-  EXPECT_EQ(strip_first_line(to_toml_text(taut)), strip_first_line(to_toml_text(expected)));
-}
-
-void expect_refused(const std::string& text, const std::string& key) {
-  try {
-    configuration_from_toml(sim::parse_toml_text(text, "t.toml"), "t.toml");
-    ADD_FAILURE() << "accepted: " << text;
-  } catch (const InvalidInput& e) {
-    EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
-  }
-}
-
-// Unknown key, wrong type, out of range, unknown section: refused, naming the key.
-TEST(Configuration, BadConfigurationsAreRefusedNamingTheKey) {
-  expect_refused("[sim]\nnoise = 1\n", "sim.noise");
-  expect_refused("[sim]\nsubsteps = 2.5\n", "sim.substeps");
-  expect_refused("[sim]\nsensor_noise_m = -1.0\n", "sim.sensor_noise_m");
-  expect_refused("[disturbance]\nstrings = 100\n", "disturbance.strings");
-  expect_refused("[disturbance]\nstiffness_n_per_m = \"a\"\n", "disturbance.stiffness_n_per_m");
-  expect_refused("[experiment]\ncontrollers = [\"lqg\"]\n", "experiment.controllers");
-  expect_refused("[experiment]\nomega_over_pi = []\n", "experiment.omega_over_pi");
-  expect_refused("[simulate]\npath = \"square\"\n", "simulate.path");
-  expect_refused("[bogus]\nx = 1\n", "bogus");
-  expect_refused("sim = 3\n", "sim");
-}
-
-// The delay rule: exactly one sample in total.
-TEST(Configuration, SimulatorModelsTheDelayTheControllerDoesNot) {
-  const Configuration a = configuration_from_toml(sim::parse_toml_text("", "t"), "t");
-  EXPECT_EQ(a.sim.computation_delay_samples, 1);
-  const Configuration b = configuration_from_toml(
-      sim::parse_toml_text("[controller]\ninternal_delay_samples = 1\n", "t"), "t");
-  EXPECT_EQ(b.sim.computation_delay_samples, 0);
-}
 
 Configuration small_config() {
   Configuration c = default_configuration();

@@ -1,5 +1,5 @@
 // Configuration: defaults as documented, round trip through TOML, and every kind of bad input
-// refused with InvalidInput naming the file and the dotted key.
+// refused with InvalidInput "what, section.key in file".
 #include "manipulator/config.h"
 
 #include <gmock/gmock.h>
@@ -85,57 +85,72 @@ TEST(Config, AbsentKeysKeepDefaultsAndIntegersReadAsNumbers) {
 
 TEST(Config, OutOfRangeNamesTheKey) {
   EXPECT_EQ(controller_error("sample_rate_hz = 500"),
-            "config.toml: controller.sample_rate_hz: must be in [1000, 20000] (got 500)");
+            "value 500 out of range [1000, 20000], controller.sample_rate_hz in config.toml");
   EXPECT_THAT(controller_error("sample_rate_hz = 30000.0"),
-              HasSubstr("controller.sample_rate_hz: must be in [1000, 20000]"));
-  EXPECT_THAT(controller_error("[reference_model]\nzeta = [0.9, 0.9, 0.9, 0.9, -1, 0.9]"),
-              HasSubstr("controller.reference_model.zeta[4]: must be in (0, 10]"));
+              HasSubstr("out of range [1000, 20000], controller.sample_rate_hz"));
+  EXPECT_EQ(controller_error("[reference_model]\nzeta = [0.9, 0.9, 0.9, 0.9, -1, 0.9]"),
+            "value -1 out of range (0, 10], controller.reference_model.zeta[4] in config.toml");
   EXPECT_THAT(controller_error("[safety]\nrange = [0, 1, 1, 1, 1, 1]"),
-              HasSubstr("controller.safety.range[0]"));
-  EXPECT_THAT(model_error("[theta]\nk_s = -1"),
-              HasSubstr("config.toml: model.theta.k_s: must be in (0"));
+              HasSubstr("(0, 1], controller.safety.range[0] in config.toml"));
+  EXPECT_EQ(model_error("[theta]\nk_s = -1"),
+            "value -1 out of range (0, 1e+07], model.theta.k_s in config.toml");
   EXPECT_THAT(controller_error("internal_delay_samples = 2"),
-              HasSubstr("controller.internal_delay_samples: must be in [0, 1]"));
+              HasSubstr("value 2 out of range [0, 1], controller.internal_delay_samples"));
+  EXPECT_THAT(controller_error("[pid.x]\nderivative_filter_hz = 10000"),
+              HasSubstr("out of range (0, 10000), controller.pid.x.derivative_filter_hz"));
 }
 
 TEST(Config, CrossChecksAgainstTheSampleRate) {
-  EXPECT_THAT(controller_error("sample_rate_hz = 2000\n"),
-              HasSubstr("controller.pid.x.derivative_filter_hz: must be below the Nyquist"));
+  EXPECT_EQ(controller_error("sample_rate_hz = 2000\n"),
+            "value 2000 not below the Nyquist frequency sample_rate_hz/2 = 1000, "
+            "controller.pid.x.derivative_filter_hz in config.toml");
   EXPECT_THAT(controller_error("[estimator]\ncutoff_hz = 4000\n"),
-              HasSubstr("controller.estimator.cutoff_hz"));
+              HasSubstr(", controller.estimator.cutoff_hz in config.toml"));
+  EXPECT_THAT(
+      controller_error("sample_rate_hz = 1000\n[pid]\nx.derivative_filter_hz = 400\n"
+                       "y.derivative_filter_hz = 400\nz.derivative_filter_hz = 400\n"
+                       "psi.derivative_filter_hz = 400\nphi.derivative_filter_hz = 400\n"
+                       "theta.derivative_filter_hz = 400\n[reference_model]\n"
+                       "omega_n = [400, 90, 90, 90, 90, 90]\n[estimator]\ncutoff_hz = 200\n"),
+      HasSubstr(", controller.reference_model.omega_n[0] in config.toml"));
 }
 
 TEST(Config, WrongTypesNameTheKey) {
-  EXPECT_THAT(controller_error("sample_rate_hz = \"fast\""),
-              HasSubstr("controller.sample_rate_hz: must be a number"));
-  EXPECT_THAT(controller_error("kind = \"lqg\""),
-              HasSubstr("controller.kind: must be one of \"pid\", \"mrhinf\""));
-  EXPECT_THAT(controller_error("kind = 3"), HasSubstr("controller.kind: must be a string"));
-  EXPECT_THAT(controller_error("pid = 3"), HasSubstr("controller.pid: must be a table"));
+  EXPECT_EQ(controller_error("sample_rate_hz = \"fast\""),
+            "wrong type (expected a number), controller.sample_rate_hz in config.toml");
+  EXPECT_EQ(controller_error("kind = \"lqg\""),
+            "value \"lqg\" not one of pid | mrhinf | mrhinf_preshaped | mrhinf_synth, "
+            "controller.kind in config.toml");
+  EXPECT_THAT(controller_error("kind = 3"),
+              HasSubstr("wrong type (expected a string), controller.kind"));
+  EXPECT_THAT(controller_error("pid = 3"),
+              HasSubstr("wrong type (expected a table), controller.pid"));
   EXPECT_THAT(controller_error("[pid]\nfeedforward = 1"),
-              HasSubstr("controller.pid.feedforward: must be true or false"));
-  EXPECT_THAT(controller_error("[reference_model]\nomega_n = [90, 90]"),
-              HasSubstr("controller.reference_model.omega_n: must be an array of 6"));
+              HasSubstr("wrong type (expected true or false), controller.pid.feedforward"));
+  EXPECT_EQ(controller_error("[reference_model]\nomega_n = [90, 90]"),
+            "wrong length (2 entries, expected 6), controller.reference_model.omega_n in "
+            "config.toml");
   EXPECT_THAT(controller_error("internal_delay_samples = 0.5"),
-              HasSubstr("controller.internal_delay_samples: must be an integer"));
+              HasSubstr("wrong type (expected an integer), controller.internal_delay_samples"));
   EXPECT_THAT(controller_error("output_limit_v = nan"),
-              HasSubstr("controller.output_limit_v: must be a finite number"));
+              HasSubstr("not a finite number, controller.output_limit_v"));
 }
 
 TEST(Config, UnknownKeysAreRefused) {
   EXPECT_EQ(controller_error("sample_rate = 10000"),
-            "config.toml: controller.sample_rate: unknown key");
-  EXPECT_THAT(controller_error("[pid.x]\nkq = 1"), HasSubstr("controller.pid.x.kq: unknown key"));
-  EXPECT_THAT(controller_error("[pid.w]\nkp = 1"), HasSubstr("controller.pid.w: unknown key"));
-  EXPECT_THAT(model_error("[x]\nmass = 1"), HasSubstr("model.x.mass: unknown key"));
+            "unknown key, controller.sample_rate in config.toml");
+  EXPECT_THAT(controller_error("[pid.x]\nkq = 1"), HasSubstr("unknown key, controller.pid.x.kq"));
+  EXPECT_THAT(controller_error("[pid.w]\nkp = 1"), HasSubstr("unknown key, controller.pid.w"));
+  EXPECT_THAT(model_error("[x]\nmass = 1"), HasSubstr("unknown key, model.x.mass"));
   try {
     design_config_from_toml(parse("[modell]\n"), "c.toml");
     ADD_FAILURE() << "no error";
   } catch (const InvalidInput& e) {
-    EXPECT_STREQ(e.what(), "c.toml: modell: unknown key");
+    EXPECT_STREQ(e.what(), "unknown section, modell in c.toml");
   }
-  // Sections of other layers pass through the design reader.
-  EXPECT_NO_THROW(design_config_from_toml(parse("[sim]\nanything = 1\n[experiment]\n"), "c.toml"));
+  // The sections of the layers above pass through the design reader.
+  EXPECT_NO_THROW(design_config_from_toml(
+      parse("[sim]\nanything = 1\n[disturbance]\n[experiment]\n[simulate]\n"), "c.toml"));
 }
 
 TEST(Config, ValidateCatchesStructsBuiltInCode) {
@@ -148,7 +163,8 @@ TEST(Config, ValidateCatchesStructsBuiltInCode) {
     validate(m, "make_controller");
     ADD_FAILURE();
   } catch (const InvalidInput& e) {
-    EXPECT_THAT(e.what(), HasSubstr("make_controller: model.y.k_a"));
+    EXPECT_EQ(std::string(e.what()),
+              "value 0 out of range (0, 1000], model.y.k_a in make_controller");
   }
 }
 
