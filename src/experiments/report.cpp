@@ -345,7 +345,7 @@ std::string report_markdown(const Configuration& cfg, const MatrixResult& m,
       << ")";
   }
   r << ".\n\n**Controllers** (`[controller]`): sample rate " << cfg.controller.sample_rate_hz
-    << " Hz, discretisation " << manipulator::to_string(cfg.controller.discretisation)
+    << " Hz, discretisation " << manipulator::to_string(cfg.controller.discretization)
     << ", reference model ωn = " << cfg.controller.reference_model.omega_n[0]
     << " rad/s, ζ = " << cfg.controller.reference_model.zeta[0] << ", velocity estimator "
     << manipulator::to_string(cfg.controller.estimator.kind) << ", output limit ±"

@@ -179,7 +179,8 @@ const config::KeyTable<ControllerConfig>& controller_keys() {
                   "theirs in [experiment] and [simulate])")
           .number("sample_rate_hz", &ControllerConfig::sample_rate_hz,
                   Range::closed(1000.0, kMaxRate), "Hz", "the fixed rate every controller runs at")
-          .choice("discretisation", &ControllerConfig::discretisation, kDiscNames,
+          // The key keeps the spelling every written configuration and design.json already use.
+          .choice("discretisation", &ControllerConfig::discretization, kDiscNames,
                   "discretization of the H-infinity parts (prewarped at each error loop's "
                   "crossover)")
           .integer("internal_delay_samples", &ControllerConfig::internal_delay_samples, 0, 1, "",
@@ -204,7 +205,7 @@ bool is_planar(int axis) { return axis == rt::kX || axis == rt::kY || axis == rt
 bool is_translation(int axis) { return axis == rt::kX || axis == rt::kY || axis == rt::kZ; }
 
 std::string_view to_string(ControllerKind k) { return kKindNames[static_cast<std::size_t>(k)]; }
-std::string_view to_string(Discretisation d) { return kDiscNames[static_cast<std::size_t>(d)]; }
+std::string_view to_string(Discretization d) { return kDiscNames[static_cast<std::size_t>(d)]; }
 std::string_view to_string(AntiWindup a) { return kAntiWindupNames[static_cast<std::size_t>(a)]; }
 std::string_view to_string(DerivativeMethod m) {
   return kDerivativeNames[static_cast<std::size_t>(m)];

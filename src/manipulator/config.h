@@ -75,20 +75,21 @@ enum class ControllerKind {
 };
 std::string_view to_string(ControllerKind k);
 
-/// How the continuous controller parts K(s) are discretised (docs/manipulator.md, item 5).
-enum class Discretisation {
+/// How the continuous controller parts K(s) are discretized (docs/manipulator.md, "Discretization
+/// and delay").
+enum class Discretization {
   kTustin,           ///< bilinear, prewarped at each loop's crossover (default)
   kTustinNoPrewarp,  ///< bilinear without prewarping
   kZoh,              ///< zero-order hold
 };
-std::string_view to_string(Discretisation d);
+std::string_view to_string(Discretization d);
 
 /// realtime/pid.h's strategies: none, back-calculation (tracking time T_t), conditional
 /// integration (clamping).
 enum class AntiWindup { kNone, kBackCalculation, kConditional };
 std::string_view to_string(AntiWindup a);
 
-/// Discretisation of the PID's derivative filter (realtime/pid.h: backward difference is free of
+/// Discretization of the PID's derivative filter (realtime/pid.h: backward difference is free of
 /// ringing for every filter constant, Åström & Hägglund §3.7).
 enum class DerivativeMethod { kBackwardDifference, kTustin };
 std::string_view to_string(DerivativeMethod m);
@@ -185,7 +186,7 @@ struct SafetyConfig {
 struct ControllerConfig {
   ControllerKind kind = ControllerKind::kMrHinf;
   double sample_rate_hz = 10000.0;  ///< [1000, 20000]
-  Discretisation discretisation = Discretisation::kTustin;
+  Discretization discretization = Discretization::kTustin;
   /// Samples of delay inside step(): 0 when the loop applies u[k] at the next sample (the
   /// default: sensor at tick k, actuator at tick k+1, as the loop runner and simulator do); 1
   /// to hold the command one sample inside the controller for a loop that applies immediately.

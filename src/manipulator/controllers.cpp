@@ -5,7 +5,7 @@
 #include "core/checks.h"
 #include "core/errors.h"
 #include "manipulator/design.h"
-#include "manipulator/discretisation.h"
+#include "manipulator/discretization.h"
 
 namespace maglev::manipulator {
 
@@ -153,7 +153,7 @@ void SixAxisMrHinf::configure(const ManipulatorModel& model, const ControllerCon
                " must be a continuous SISO system");
     const double prewarp =
         (h.prewarp_rad_s > 0.0 && h.prewarp_rad_s < 0.9 * M_PI / ts_) ? h.prewarp_rad_s : 0.0;
-    k_discrete_[i] = discretise(h.k, ts_, config.discretisation, prewarp);
+    k_discrete_[i] = discretize(h.k, ts_, config.discretization, prewarp);
     k_[i].configure(k_discrete_[i]);
     mrc_[i] = mrc_gains(m, wn, z);
     const lti::StateSpace rd = c2d_zoh(reference_model(wn, z), ts_);

@@ -86,7 +86,7 @@ struct HinfPart {
 ///   r      = K_s·p                     or, pre-shaped, K_s·(p + (2ζ/ωn) ṗ + p̈/ωn²) (SYSTEM.md)
 ///   q̂, q̂̇  = estimator(y/K_s, u applied over [k−1, k))  (realtime/velocity_estimator.h, SI)
 ///   u_r    = k_q·y + k_v·K_s·q̂̇ + k_r·r                 (eq. 8, model.h mrc_gains)
-///   u_h    = K_d(y − q_m,1)                             (eq. 16 or synthesised, discretised)
+///   u_h    = K_d(y − q_m,1)                             (eq. 16 or synthesised, discretized)
 ///   u      = sat(u_r − u_h)                             (eq. 5)
 ///   q_m   ← Φ_m q_m + Γ_m r                             (eq. 4, exact zoh)
 /// The levitation axes are regulated (the caller's reference for z, ψ, φ is normally 0). On
@@ -95,7 +95,7 @@ struct HinfPart {
 class SixAxisMrHinf final : public ManipulatorController {
  public:
   /// `hinf` per axis (continuous); `preshape` selects the pre-shaped reference; `name` is the
-  /// factory name reported by name(). Validates (InvalidInput naming what), discretises at the
+  /// factory name reported by name(). Validates (InvalidInput naming what), discretizes at the
   /// configured rate and method, configures the estimators and the safety monitor.
   void configure(const ManipulatorModel& model, const ControllerConfig& config,
                  const std::array<HinfPart, kAxes>& hinf, bool preshape, std::string name);

@@ -8,7 +8,7 @@
 #include "core/errors.h"
 #include "lti/interconnect.h"
 #include "lti/system_json.h"
-#include "manipulator/discretisation.h"
+#include "manipulator/discretization.h"
 #include "norms/hinf_norm.h"
 #include "synthesis/generalized_plant.h"
 #include "synthesis/hinf_synthesis.h"
@@ -218,7 +218,8 @@ std::vector<std::complex<double>> eigenvalues(const Matrix& A) {
   return p;
 }
 
-/// One H∞ part assessed on the axis: everything item 3 compares.
+/// One H∞ part assessed on the axis: everything the comparison of published and synthesised
+/// parts reports.
 struct HinfAssessment {
   lti::StateSpace k, kd;
   double prewarp = 0.0;
@@ -230,13 +231,13 @@ struct HinfAssessment {
 };
 
 HinfAssessment assess(const lti::StateSpace& P, const AxisModel& ax, double wn, double z,
-                      const lti::StateSpace& k, double ts, Discretisation method) {
+                      const lti::StateSpace& k, double ts, Discretization method) {
   HinfAssessment a;
   a.k = k;
   const LoopResponse L = error_loop(ax, wn, z, k);
   a.prewarp = crossover_of(L);
   const double pw = a.prewarp < 0.9 * M_PI / ts ? a.prewarp : 0.0;
-  a.kd = discretise(k, ts, method, pw);
+  a.kd = discretize(k, ts, method, pw);
   const lti::StateSpace cl = hinf_closed_loop(P, k);
   norms::HinfNormOptions no;
   no.tol = 1e-8;
@@ -332,8 +333,8 @@ DesignOutput design_all(const ManipulatorModel& model, const ControllerConfig& c
   Json ctrl_axes = Json::object(), cmp_axes = Json::object(), sum_axes = Json::object();
   std::ostringstream md;
   md << "# maglev design: published eq. 16 vs synthesised H-infinity parts\n\n"
-     << "Sample rate " << config.sample_rate_hz << " Hz, discretisation "
-     << to_string(config.discretisation)
+     << "Sample rate " << config.sample_rate_hz << " Hz, discretization "
+     << to_string(config.discretization)
      << " (prewarped at each error loop's crossover), one sample of computation delay in the "
         "discrete loop. The H-infinity part enters as u = u_r - u_h with u_h = K (q_p - q_m) "
         "(attenuating sign). gamma = ||F_l(P, K)||_inf on the same generalised plant P "
@@ -383,7 +384,7 @@ DesignOutput design_all(const ManipulatorModel& model, const ControllerConfig& c
     };
     if (has_published_hinf(i)) {
       HinfAssessment a =
-          assess(P, ax, wn, z, tf_to_ss(published_hinf(i)), ts, config.discretisation);
+          assess(P, ax, wn, z, tf_to_ss(published_hinf(i)), ts, config.discretization);
       ctrl["hinf_published"] =
           Json{{"continuous", lti::system_to_json(a.k)}, {"discrete", lti::system_to_json(a.kd)}};
       Json j = assessment_json(a, ts);
@@ -395,7 +396,7 @@ DesignOutput design_all(const ManipulatorModel& model, const ControllerConfig& c
     const AxisSynthesis s = synthesise_axis(ax, wn, z, config.weights, config.synthesis);
     Json sj{{"status", std::string(to_string(s.status))}, {"message", s.message}};
     if (has_solution(s.status)) {
-      HinfAssessment a = assess(P, ax, wn, z, s.K, ts, config.discretisation);
+      HinfAssessment a = assess(P, ax, wn, z, s.K, ts, config.discretization);
       a.gamma_claimed = s.gamma;
       ctrl["hinf_synthesised"] = Json{{"continuous", lti::system_to_json(a.k)},
                                       {"discrete", lti::system_to_json(a.kd)},
@@ -449,7 +450,7 @@ DesignOutput design_all(const ManipulatorModel& model, const ControllerConfig& c
                          {"axes", ctrl_axes}};
   out.comparison = Json{{"sample_time_s", ts}, {"axes", cmp_axes}};
   out.summary = Json{{"sample_rate_hz", config.sample_rate_hz},
-                     {"discretisation", std::string(to_string(config.discretisation))},
+                     {"discretisation", std::string(to_string(config.discretization))},
                      {"controller", std::string(to_string(config.kind))},
                      {"axes", sum_axes},
                      {"admissible_ka_ks_xy", intervals_json(ranges.ka_ks_xy)},

@@ -1,5 +1,5 @@
 #pragma once
-/// @file Design of every controller of the manipulator from the model (issue 4 items 2–5): the
+/// @file Design of every controller of the manipulator from the model: the
 /// generalised plant of the H∞ part (eq. 10–15, the natural reading of SYSTEM.md), the
 /// synthesised and published H∞ parts, their comparison (γ on the same plant, closed-loop
 /// poles, Bode data, gain/phase/disk margins, continuous and discrete), the designed levitation
@@ -82,7 +82,8 @@ PidAxisConfig design_levitation_pid(const AxisModel& axis, double omega = 90.0, 
                                     double derivative_filter_hz = 2000.0);
 
 /// Every controller of the configuration, designed for all six axes, with the comparison of
-/// item 3 and the admissible ranges, as the JSON `maglev design` writes (docs/manipulator.md).
+/// published and synthesised H∞ parts and the admissible ranges, as the JSON `maglev design` writes
+/// (docs/manipulator.md).
 struct DesignOutput {
   Json summary;      ///< design.json: γ, margins, poles, ranges per axis (no matrices)
   Json controllers;  ///< controllers.json: every controller as INTERFACES.md systems

@@ -2,7 +2,7 @@
 /// @file Real polynomials in s as coefficient vectors, highest power first (the convention of
 /// transfer functions in PAPER.md eq. 16 and of Octave's `tf`), and the strict Hurwitz test by
 /// the Routh array. Used for closed-loop characteristic polynomials of single-axis loops, where
-/// stability must be decided exactly at a boundary (item 1: admissible K_a·K_s).
+/// stability must be decided exactly at a boundary (the admissible K_a·K_s).
 #include <complex>
 #include <vector>
 

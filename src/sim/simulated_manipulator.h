@@ -31,7 +31,7 @@ inline double round_half_even(double x) noexcept {
 
 class SimulatedManipulator {
  public:
-  /// Allocates and discretises everything (configure time); InvalidInput on bad parameters.
+  /// Allocates and discretizes everything (configure time); InvalidInput on bad parameters.
   SimulatedManipulator(const DesignModel& model, const SimConfig& sim,
                        const DisturbanceConfig& disturbance, double Ts);
 

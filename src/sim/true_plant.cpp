@@ -8,7 +8,7 @@
 
 namespace maglev::sim {
 
-Matrix zoh_discretise(const Matrix& A, const Matrix& B, double h) {
+Matrix zoh_discretize(const Matrix& A, const Matrix& B, double h) {
   const Eigen::Index n = A.rows(), m = B.cols();
   Matrix M = Matrix::Zero(n + m, n + m);
   M.topLeftCorner(n, n) = A * h;
@@ -66,7 +66,7 @@ TruePlant::TruePlant(const DesignModel& model, const SimConfig& c, double Ts) {
     A3(2, 2) = -1.0 / tau;
     B3(2, 0) = 1.0 / tau;
     B3(1, 1) = 1.0;
-    const Matrix PG = zoh_discretise(A3, B3, h_);
+    const Matrix PG = zoh_discretize(A3, B3, h_);
     const auto k = static_cast<std::size_t>(i);
     map_.p00[k] = PG(0, 0);
     map_.p01[k] = PG(0, 1);

@@ -45,7 +45,7 @@ using StateVector = Eigen::Matrix<double, kStates, 1>;
 
 class TruePlant {
  public:
-  /// Builds the true plant from the design model and [sim]; discretises for sub-step Ts/substeps.
+  /// Builds the true plant from the design model and [sim]; discretizes for sub-step Ts/substeps.
   /// InvalidInput when Ts ≤ 0 or a gain is not positive.
   TruePlant(const DesignModel& model, const SimConfig& config, double Ts);
 
@@ -112,8 +112,8 @@ class TruePlant {
   int substeps_ = 1;
 };
 
-/// Zero-order-hold discretisation of ẋ = A x + B u over h by the matrix exponential of the
+/// Zero-order-hold discretization of ẋ = A x + B u over h by the matrix exponential of the
 /// augmented matrix [[A, B], [0, 0]]·h (Van Loan, IEEE TAC 23(3), 1978): returns [Φ Γ].
-Matrix zoh_discretise(const Matrix& A, const Matrix& B, double h);
+Matrix zoh_discretize(const Matrix& A, const Matrix& B, double h);
 
 }  // namespace maglev::sim

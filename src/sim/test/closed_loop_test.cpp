@@ -21,7 +21,7 @@ using cplx = std::complex<double>;
 /// continuous true plant over one whole sample, computed here independently of the sub-steps):
 /// P(z) = e_axisᵀ (zI − Φ)⁻¹ Γ e_axis.
 cplx plant_response(const TruePlant& p, int axis, double Ts, cplx z) {
-  const Matrix PG = zoh_discretise(p.A(), p.Bu(), Ts);
+  const Matrix PG = zoh_discretize(p.A(), p.Bu(), Ts);
   const Eigen::MatrixXcd Phi = PG.leftCols(kStates).cast<cplx>();
   const Eigen::VectorXcd g = PG.col(kStates + axis).cast<cplx>();
   const Eigen::MatrixXcd M = z * Eigen::MatrixXcd::Identity(kStates, kStates) - Phi;

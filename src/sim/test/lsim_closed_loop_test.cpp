@@ -1,5 +1,4 @@
-// The simulator against a closed loop built independently from lti pieces and run by lti::lsim
-// (issue 5, "a closed loop built with lsim against the simulator").
+// The simulator against a closed loop built independently from lti pieces and run by lti::lsim.
 //
 // Everything linear that the simulator models is switched on: the stiffness, damping and
 // force-gain errors, the cross-coupling between all six axes, the current amplifier's lag and
@@ -140,7 +139,7 @@ TEST(ClosedLoopVsLsim, SimulatorEqualsTheLinearLoopSimulatedByLsim) {
   }
   const lti::SimulationResult ls = lti::lsim(T, t, R);
 
-  // Tolerance: both sides are exact discretisations in double precision; they differ by the
+  // Tolerance: both sides are exact discretizations in double precision; they differ by the
   // realisation (factored per-axis map vs an 18-state expm, scaled vs given controller
   // coordinates) and by rounding accumulated over 6000 steps. Seen: 1e-14 of the radius. 1e-11
   // leaves a factor 1e3 for other compilers and flags; a 1 % error in the coupling alone gives

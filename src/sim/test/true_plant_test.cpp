@@ -15,7 +15,7 @@ namespace {
 using testing::ideal_sim;
 using testing::paper_model;
 
-// Exact discretisation: the free response of the x axis (no current) must equal the analytic
+// Exact discretization: the free response of the x axis (no current) must equal the analytic
 // solution q(t) = c1 e^{s1 t} + c2 e^{s2 t}, s1,2 roots of s² + a1 s + a0 (eq. 1 with K = a0,
 // C = a1). Tolerance: Padé exponential is accurate to ~1e-15 relative per sub-step; 10^4
 // sub-steps of an unstable mode (growth e^{≈26 t}) lose ≈ 1e4·eps → 1e-10 relative.
@@ -83,7 +83,7 @@ TEST(TruePlant, ZohOfADoubleIntegratorIsExact) {
   A << 0, 1, 0, 0;
   B << 0, 1;
   const double h = 0.37;
-  const Matrix PG = zoh_discretise(A, B, h);
+  const Matrix PG = zoh_discretize(A, B, h);
   // Analytic: Φ = [1 h; 0 1], Γ = [h²/2; h].
   EXPECT_NEAR(PG(0, 0), 1, 1e-15);
   EXPECT_NEAR(PG(0, 1), h, 1e-15);
@@ -155,7 +155,7 @@ TEST(TruePlant, FactoredMapEqualsDenseZeroOrderHold) {
   TruePlant p(testing::paper_model(), c, Ts);
   Matrix B(kStates, 12);
   B << p.Bu(), p.Ba();
-  const Matrix PG = zoh_discretise(p.A(), B, p.substep_time());
+  const Matrix PG = zoh_discretize(p.A(), B, p.substep_time());
   StateVector x;
   for (int i = 0; i < kStates; ++i) x[i] = std::sin(1.0 + i) * (i < 12 ? 1e-4 : 0.3);
   p.set_state(x);

@@ -1,4 +1,4 @@
-#include "manipulator/discretisation.h"
+#include "manipulator/discretization.h"
 
 #include <cmath>
 
@@ -29,17 +29,17 @@ lti::StateSpace c2d_zoh(const lti::StateSpace& sys, double Ts) {
   return lti::c2d(sys, Ts, lti::DiscretizationMethod::kZoh);
 }
 
-lti::StateSpace discretise(const lti::StateSpace& sys, double Ts, Discretisation method,
+lti::StateSpace discretize(const lti::StateSpace& sys, double Ts, Discretization method,
                            double prewarp_rad_s) {
   switch (method) {
-    case Discretisation::kTustin:
+    case Discretization::kTustin:
       return c2d_tustin(sys, Ts, prewarp_rad_s);
-    case Discretisation::kTustinNoPrewarp:
+    case Discretization::kTustinNoPrewarp:
       return c2d_tustin(sys, Ts, 0.0);
-    case Discretisation::kZoh:
+    case Discretization::kZoh:
       return c2d_zoh(sys, Ts);
   }
-  throw InvalidInput("discretise: unknown method");
+  throw InvalidInput("discretize: unknown method");
 }
 
 std::complex<double> frequency_response(const lti::StateSpace& sys, double omega) {

@@ -1,8 +1,8 @@
 #pragma once
-/// @file Discretisation of the controllers at the sample rate (issue 4 item 5), and the few
+/// @file Discretization of the controllers at the sample rate, and the few
 /// conversions the design needs between transfer functions, state space and frequency response.
 ///
-/// Method (docs/manipulator.md, "Discretisation"):
+/// Method (docs/manipulator.md, "Discretization"):
 ///  - the H∞ parts K(s) (eq. 16, synthesised): Tustin (bilinear) prewarped at the crossover of
 ///    their error loop. The bilinear map sends the imaginary axis onto the unit circle, so it
 ///    keeps stability and the H∞ norm (‖K_d‖∞ = ‖K‖∞) and leaves no aliasing; prewarping makes
@@ -38,11 +38,11 @@ lti::StateSpace tf_to_ss(const TransferFunction& tf);
 /// the prewarp frequency is not below the Nyquist frequency π/Ts, or I − A/α is singular.
 lti::StateSpace c2d_tustin(const lti::StateSpace& sys, double Ts, double prewarp_rad_s = 0.0);
 
-/// Exact zero-order-hold discretisation at sample time Ts.
+/// Exact zero-order-hold discretization at sample time Ts.
 lti::StateSpace c2d_zoh(const lti::StateSpace& sys, double Ts);
 
 /// The configured method (Tustin prewarped at `prewarp_rad_s`, Tustin without, or zoh).
-lti::StateSpace discretise(const lti::StateSpace& sys, double Ts, Discretisation method,
+lti::StateSpace discretize(const lti::StateSpace& sys, double Ts, Discretization method,
                            double prewarp_rad_s);
 
 /// G(jω) (continuous) or G(e^{jωTs}) (discrete) of a SISO system (input 0 to output 0 of a
