@@ -8,9 +8,9 @@
 #include "experiments/plot.h"
 #include "experiments/report.h"
 #include "lti/frequency_response.h"
+#include "lti/transfer_function.h"
 #include "manipulator/design.h"
 #include "manipulator/model.h"
-#include "manipulator/polynomial.h"
 
 namespace maglev::experiments {
 
@@ -298,13 +298,13 @@ std::vector<std::string> draw_reproduction_figures(const Configuration& cfg, con
   if (!stopped()) {
     const auto Lp = manipulator::error_loop(axis, wn, zeta, pub.k);
     const auto Ls = manipulator::error_loop(axis, wn, zeta, syn.k);
-    const manipulator::TransferFunction pid =
+    const lti::TransferFunction pid =
         manipulator::pid_transfer_function(cfg.controller.pid.axes[rt::kX]);
     const double g = axis.gain();
     auto Lpid = [pid, g, axis](double w) {
       const cplx s(0, w);
-      return manipulator::poly_eval(pid.num, s) / manipulator::poly_eval(pid.den, s) * g /
-             (s * s + axis.c_m * s + axis.k_m);
+      return lti::evaluate_polynomial(pid.num(0, 0), s) /
+             lti::evaluate_polynomial(pid.den(0, 0), s) * g / (s * s + axis.c_m * s + axis.k_m);
     };
     auto S = [](std::function<cplx(double)> L) {
       return [L](double w) { return 1.0 / (1.0 + L(w)); };

@@ -69,6 +69,98 @@ Polynomial trim_polynomial(const Polynomial& p) {
   return p.tail(p.size() - k);
 }
 
+Polynomial multiply_polynomials(const Polynomial& a, const Polynomial& b) {
+  if (a.size() == 0 || b.size() == 0) return Polynomial::Zero(1);
+  Polynomial c = Polynomial::Zero(a.size() + b.size() - 1);
+  for (Eigen::Index i = 0; i < a.size(); ++i)
+    for (Eigen::Index j = 0; j < b.size(); ++j) c(i + j) += a(i) * b(j);
+  return c;
+}
+
+Polynomial add_polynomials(const Polynomial& a, const Polynomial& b) {
+  const Eigen::Index n = std::max(a.size(), b.size());
+  Polynomial c = Polynomial::Zero(n);
+  c.tail(a.size()) += a;
+  c.tail(b.size()) += b;
+  return c;
+}
+
+namespace {
+
+/// p(ω₀σ), ω₀ = |c[n]/c[0]|^(1/n): the coefficient of σᵏ is c_k ω₀ᵏ.
+Polynomial frequency_scaled(const Polynomial& p, double w0) {
+  const Eigen::Index n = p.size() - 1;
+  Polynomial q(p.size());
+  double wk = 1.0;
+  for (Eigen::Index k = 0; k <= n; ++k) {  // k = power of x
+    q(n - k) = p(n - k) * wk;
+    wk *= w0;
+  }
+  return q;
+}
+
+double scale_frequency(const Polynomial& p) {
+  return std::pow(std::abs(p(p.size() - 1) / p(0)), 1.0 / static_cast<double>(p.size() - 1));
+}
+
+/// frequency_scaled and divided by its largest coefficient's magnitude (entries O(1)).
+Polynomial balanced(const Polynomial& p) {
+  if (p.size() == 1 || p(p.size() - 1) == 0.0) return p;
+  Polynomial q = frequency_scaled(p, scale_frequency(p));
+  return q / q.cwiseAbs().maxCoeff();
+}
+
+}  // namespace
+
+bool is_hurwitz(const Polynomial& p_in) {
+  if (!p_in.allFinite()) return false;
+  Polynomial p = trim_polynomial(p_in);
+  if (p.size() == 1) return p(0) != 0.0;  // a nonzero constant has no roots
+  if (p(0) < 0.0) p = -p;
+  // A necessary condition that also removes x = 0 roots: all coefficients positive.
+  if (!(p.array() > 0.0).all()) return false;
+  p = balanced(p);
+  const auto n = static_cast<std::size_t>(p.size() - 1);
+  // Routh array, two rows at a time.
+  std::vector<double> r0, r1;
+  for (std::size_t i = 0; i <= n; i += 2) r0.push_back(p(static_cast<Eigen::Index>(i)));
+  for (std::size_t i = 1; i <= n; i += 2) r1.push_back(p(static_cast<Eigen::Index>(i)));
+  // A relative floor below which a first-column entry is indistinguishable from zero: the
+  // entries are O(1) after scaling, rounding in each row elimination adds O(n·eps).
+  const double zero_floor = 64.0 * static_cast<double>(n) * std::numeric_limits<double>::epsilon();
+  for (std::size_t row = 1; row <= n; ++row) {
+    if (r1.empty() || !(r1[0] > zero_floor * std::max(1.0, std::abs(r0[0])))) return false;
+    std::vector<double> r2(r0.empty() ? 0 : r0.size() - 1, 0.0);
+    for (std::size_t j = 0; j + 1 < r0.size(); ++j) {
+      const double b = (j + 1 < r1.size()) ? r1[j + 1] : 0.0;
+      r2[j] = r0[j + 1] - r0[0] * b / r1[0];
+    }
+    r0 = std::move(r1);
+    r1 = std::move(r2);
+  }
+  return true;
+}
+
+ComplexVector polynomial_roots(const Polynomial& p_in) {
+  Polynomial p = trim_polynomial(p_in);
+  Eigen::Index at_origin = 0;
+  while (p.size() > 1 && p(p.size() - 1) == 0.0) {
+    ++at_origin;
+    p.conservativeResize(p.size() - 1);
+  }
+  const Eigen::Index n = p.size() - 1;
+  ComplexVector roots = ComplexVector::Zero(at_origin + n);
+  if (n == 0) return roots;
+  const double w0 = scale_frequency(p);
+  const Polynomial q = frequency_scaled(p, w0);
+  Matrix C = Matrix::Zero(n, n);
+  for (Eigen::Index j = 0; j < n; ++j) C(0, j) = -q(j + 1) / q(0);
+  for (Eigen::Index i = 1; i < n; ++i) C(i, i - 1) = 1.0;
+  Eigen::EigenSolver<Matrix> es(C, false);
+  for (Eigen::Index i = 0; i < n; ++i) roots(at_origin + i) = es.eigenvalues()(i) * w0;
+  return roots;
+}
+
 TransferFunction::TransferFunction(Entries num, Entries den, double Ts)
     : num_(std::move(num)), den_(std::move(den)), Ts_(Ts) {
   constexpr std::string_view where = "TransferFunction";

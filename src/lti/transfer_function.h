@@ -22,6 +22,25 @@ Polynomial polynomial_from_roots(const ComplexVector& roots);
 /// Leading zeros removed (an all-zero polynomial becomes [0]).
 Polynomial trim_polynomial(const Polynomial& p);
 
+/// a·b (the convolution of the coefficients); [0] when either is empty.
+Polynomial multiply_polynomials(const Polynomial& a, const Polynomial& b);
+/// a + b, the coefficients aligned at the constant term.
+Polynomial add_polynomials(const Polynomial& a, const Polynomial& b);
+
+/// Strict Hurwitz test: every root in Re x < 0. Routh–Hurwitz criterion (Routh 1877; e.g.
+/// Franklin, Powell & Emami-Naeini, "Feedback Control of Dynamic Systems", §3.6): with the
+/// leading coefficient made positive, all roots are in the open left half-plane iff every entry
+/// of the first column of the Routh array is positive. A zero entry (a root on the imaginary
+/// axis or a symmetric pair) is "not strictly stable", which is exactly the boundary case.
+/// The variable is scaled, x = ω₀σ with ω₀ = |c[n]/c[0]|^(1/n), so that the array of a
+/// polynomial whose roots span many decades stays balanced. Non-finite coefficients: false.
+bool is_hurwitz(const Polynomial& p);
+
+/// Roots, by the eigenvalues of the companion matrix of the scaled polynomial (x = ω₀σ as in
+/// is_hurwitz, so that roots spanning decades give a balanced matrix); roots at the origin
+/// exactly. For reporting and tests, not for deciding stability (is_hurwitz does).
+ComplexVector polynomial_roots(const Polynomial& p);
+
 class TransferFunction {
  public:
   using Entries = std::vector<std::vector<Polynomial>>;  ///< [row i][column j]

@@ -9,12 +9,12 @@ namespace maglev::manipulator {
 
 namespace {
 
-bool stable_at(const Polynomial& D, const Polynomial& N, double g) {
-  return is_hurwitz(poly_add(D, poly_scale(N, g)));
+bool stable_at(const lti::Polynomial& D, const lti::Polynomial& N, double g) {
+  return lti::is_hurwitz(lti::add_polynomials(D, N * g));
 }
 
 /// Bisects on log g between a (outcome sa) and b (the other outcome) to a few ulp.
-double boundary(const Polynomial& D, const Polynomial& N, double a, double b, bool sa) {
+double boundary(const lti::Polynomial& D, const lti::Polynomial& N, double a, double b, bool sa) {
   for (int it = 0; it < 200; ++it) {
     const double m = std::sqrt(a * b);
     if (!(m > std::min(a, b) && m < std::max(a, b))) break;
@@ -29,8 +29,8 @@ double boundary(const Polynomial& D, const Polynomial& N, double a, double b, bo
 
 }  // namespace
 
-std::vector<GainInterval> stable_gain_set(const Polynomial& D, const Polynomial& N, double g_min,
-                                          double g_max, int grid_points) {
+std::vector<GainInterval> stable_gain_set(const lti::Polynomial& D, const lti::Polynomial& N,
+                                          double g_min, double g_max, int grid_points) {
   demand(g_min > 0.0 && g_max > g_min && std::isfinite(g_max), "stable_gain_set",
          "need 0 < g_min < g_max < inf");
   demand(grid_points >= 2, "stable_gain_set", "need at least 2 grid points");
@@ -84,17 +84,19 @@ AdmissibleRanges admissible_ranges(const ManipulatorModel& model, const Controll
     a.axis = i;
     a.k_f = ax.k_f;
     // PID: (s² + a1 s + a0)·den_C + g·num_C.
-    const TransferFunction pid = pid_transfer_function(config.pid.axes[ui]);
-    a.pid_g = stable_gain_set(poly_multiply(axis_denominator(ax), pid.den), pid.num);
+    const lti::TransferFunction pid = pid_transfer_function(config.pid.axes[ui]);
+    a.pid_g = stable_gain_set(lti::multiply_polynomials(axis_denominator(ax), pid.den(0, 0)),
+                              pid.num(0, 0));
     a.has_published_hinf = has_published_hinf(i);
     if (a.has_published_hinf) {
-      const TransferFunction k = published_hinf(i);
+      const lti::TransferFunction k = published_hinf(i);
       const double wn = config.reference_model.omega_n[ui];
       const double z = config.reference_model.zeta[ui];
       // eq. 9 closed with u_h = ∓K q_e: (s² + 2ζωn s + ωn²)·den ± g·num.
-      const Polynomial d = poly_multiply({1.0, 2.0 * z * wn, wn * wn}, k.den);
-      a.hinf_g = stable_gain_set(d, k.num);
-      a.hinf_g_amplifying = stable_gain_set(d, poly_scale(k.num, -1.0));
+      const lti::Polynomial d =
+          lti::multiply_polynomials(lti::Polynomial{{1.0, 2.0 * z * wn, wn * wn}}, k.den(0, 0));
+      a.hinf_g = stable_gain_set(d, k.num(0, 0));
+      a.hinf_g_amplifying = stable_gain_set(d, k.num(0, 0) * -1.0);
       a.g = intersect(a.pid_g, a.hinf_g);
     } else {
       a.g = a.pid_g;

@@ -4,7 +4,7 @@
 /// must stabilise the axis (eq. 2 closed with the PID), and eq. 16 must stabilise the error loop
 /// of eq. 9 with the attenuating sign (model.h, HinfSign). Both closed-loop characteristic
 /// polynomials are affine in the axis gain g = b·K_a·K_s, p_g(s) = D(s) + g·N(s), so the stable
-/// set in g is found on that one-parameter family by the Routh–Hurwitz test (polynomial.h) and
+/// set in g is found on that one-parameter family by the Routh–Hurwitz test (lti::is_hurwitz) and
 /// bisection of its boundaries to machine precision.
 #include <vector>
 
@@ -25,7 +25,7 @@ struct GainInterval {
 /// change of the outcome bisected (on log g) until the bracket is below 4 ulp; an interval that
 /// reaches g_min or g_max keeps that end. A stable window narrower than the grid spacing
 /// (×(g_max/g_min)^(1/grid_points)) can be missed; the defaults give 0.5 % spacing.
-std::vector<GainInterval> stable_gain_set(const Polynomial& D, const Polynomial& N,
+std::vector<GainInterval> stable_gain_set(const lti::Polynomial& D, const lti::Polynomial& N,
                                           double g_min = 1e-2, double g_max = 1e7,
                                           int grid_points = 4000);
 

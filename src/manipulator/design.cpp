@@ -8,6 +8,7 @@
 #include "core/errors.h"
 #include "lti/interconnect.h"
 #include "lti/system_json.h"
+#include "lti/transfer_function.h"
 #include "manipulator/discretization.h"
 #include "norms/hinf_norm.h"
 #include "synthesis/generalized_plant.h"
@@ -139,7 +140,7 @@ HinfPart published_hinf_part(const ManipulatorModel& model, const ControllerConf
                              int axis) {
   const auto i = static_cast<std::size_t>(axis);
   HinfPart h;
-  h.k = tf_to_ss(published_hinf(axis));
+  h.k = lti::to_state_space(published_hinf(axis));
   h.prewarp_rad_s = crossover_of(error_loop(model.axes[i], config.reference_model.omega_n[i],
                                             config.reference_model.zeta[i], h.k));
   return h;
@@ -184,6 +185,10 @@ Json complex_list(const std::vector<std::complex<double>>& v) {
   for (const auto& z : v)
     a.push_back(Json::array({number_to_json(z.real()), number_to_json(z.imag())}));
   return a;
+}
+
+Json complex_list(const ComplexVector& v) {
+  return complex_list(std::vector<std::complex<double>>(v.data(), v.data() + v.size()));
 }
 
 Json margins_json(const LoopMargins& m) {
@@ -286,12 +291,12 @@ lti::StateSpace discrete_pid(const PidAxisConfig& p, double h) {
   const double tf = 1.0 / (2.0 * M_PI * p.derivative_filter_hz);
   const double a = tf / (tf + h), kd = p.kd / (tf + h), ki = p.ki * h;
   // C(z) = kp + ki/(z − 1) + kd (z − 1)/(z − a), over (z − 1)(z − a).
-  const Polynomial den = poly_multiply({1.0, -1.0}, {1.0, -a});
-  Polynomial num = poly_scale(den, p.kp);
-  num = poly_add(num, poly_scale({1.0, -a}, ki));
-  num = poly_add(num, poly_scale(poly_multiply({1.0, -1.0}, {1.0, -1.0}), kd));
-  const lti::StateSpace c = tf_to_ss({num, den});
-  return lti::StateSpace(c.A(), c.B(), c.C(), c.D(), h);
+  const lti::Polynomial z_minus_1{{1.0, -1.0}}, z_minus_a{{1.0, -a}};
+  const lti::Polynomial den = lti::multiply_polynomials(z_minus_1, z_minus_a);
+  lti::Polynomial num = den * p.kp;
+  num = lti::add_polynomials(num, z_minus_a * ki);
+  num = lti::add_polynomials(num, lti::multiply_polynomials(z_minus_1, z_minus_1) * kd);
+  return lti::to_state_space(lti::TransferFunction::siso(num, den, h));
 }
 
 std::string fmt(double v, int prec = 4) {
@@ -384,7 +389,7 @@ DesignOutput design_all(const ManipulatorModel& model, const ControllerConfig& c
     };
     if (has_published_hinf(i)) {
       HinfAssessment a =
-          assess(P, ax, wn, z, tf_to_ss(published_hinf(i)), ts, config.discretization);
+          assess(P, ax, wn, z, lti::to_state_space(published_hinf(i)), ts, config.discretization);
       ctrl["hinf_published"] =
           Json{{"continuous", lti::system_to_json(a.k)}, {"discrete", lti::system_to_json(a.kd)}};
       Json j = assessment_json(a, ts);
@@ -414,8 +419,8 @@ DesignOutput design_all(const ManipulatorModel& model, const ControllerConfig& c
     cmp["synthesised"] = sj;
     // PID: continuous and discrete; closed-loop poles of the axis.
     const PidAxisConfig& pc = config.pid.axes[ui];
-    const TransferFunction pid_tf = pid_transfer_function(pc);
-    const lti::StateSpace pid_c = tf_to_ss(pid_tf);
+    const lti::TransferFunction pid_tf = pid_transfer_function(pc);
+    const lti::StateSpace pid_c = lti::to_state_space(pid_tf);
     const lti::StateSpace pid_d = discrete_pid(pc, ts);
     ctrl["pid"] = Json{{"kp", pc.kp},
                        {"ki", pc.ki},
@@ -423,12 +428,13 @@ DesignOutput design_all(const ManipulatorModel& model, const ControllerConfig& c
                        {"derivative_filter_hz", pc.derivative_filter_hz},
                        {"continuous", lti::system_to_json(pid_c)},
                        {"discrete", lti::system_to_json(pid_d)}};
-    const auto pid_poles = poly_roots(pid_loop_polynomial(pid_tf, ax.gain(), ax.c_m, ax.k_m));
+    const ComplexVector pid_poles =
+        lti::polynomial_roots(pid_loop_polynomial(pid_tf, ax.gain(), ax.c_m, ax.k_m));
     const auto olp = open_loop_poles(ax);
     sum_axes[an] =
         Json{{"g", ax.gain()},
              {"ka_ks", ax.ka_ks()},
-             {"open_loop_poles", complex_list({olp[0], olp[1]})},
+             {"open_loop_poles", complex_list(std::vector<std::complex<double>>{olp[0], olp[1]})},
              {"reference_model", Json{{"omega_n", wn}, {"zeta", z}, {"regulated", !is_planar(i)}}},
              {"mrc_gains", Json{{"k_q", mg.k_q}, {"k_v", mg.k_v}, {"k_r", mg.k_r}}},
              {"pid", Json{{"kp", pc.kp},

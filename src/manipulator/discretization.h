@@ -1,8 +1,8 @@
 #pragma once
-/// @file Discretization of the controllers at the sample rate, and the few
-/// conversions the design needs between transfer functions, state space and frequency response.
+/// @file Discretization of the controllers at the sample rate, and the SISO frequency response
+/// the design reads its loops with.
 ///
-/// Method (docs/manipulator.md, "Discretization"):
+/// Method (docs/manipulator.md, "Discretization and delay"):
 ///  - the H∞ parts K(s) (eq. 16, synthesised): Tustin (bilinear) prewarped at the crossover of
 ///    their error loop. The bilinear map sends the imaginary axis onto the unit circle, so it
 ///    keeps stability and the H∞ norm (‖K_d‖∞ = ‖K‖∞) and leaves no aliasing; prewarping makes
@@ -19,9 +19,9 @@
 /// loop — simulator or machine — applies u[k] at tick k+1); the design's discrete analysis adds
 /// z⁻¹ explicitly (design.h).
 ///
-/// The conversions are the lti layer's (lti/discretize.h, lti/transfer_function.h,
-/// lti/frequency_response.h), wrapped for this layer's polynomial type and SISO use; the tests
-/// check them on the manipulator's controllers against Octave's c2d.
+/// The conversions are the lti layer's (lti/discretize.h, lti/frequency_response.h), named for the
+/// configured methods and SISO use; the tests check them on the manipulator's controllers against
+/// Octave's c2d.
 #include <complex>
 
 #include "lti/state_space.h"
@@ -29,10 +29,6 @@
 #include "manipulator/model.h"
 
 namespace maglev::manipulator {
-
-/// Controllable canonical realisation of a proper SISO transfer function (deg num ≤ deg den).
-/// InvalidInput for an improper one or a zero leading denominator coefficient.
-lti::StateSpace tf_to_ss(const TransferFunction& tf);
 
 /// Tustin at sample time Ts, prewarped at `prewarp_rad_s` (0: no prewarp). InvalidInput when
 /// the prewarp frequency is not below the Nyquist frequency π/Ts, or I − A/α is singular.
@@ -48,8 +44,5 @@ lti::StateSpace discretize(const lti::StateSpace& sys, double Ts, Discretization
 /// G(jω) (continuous) or G(e^{jωTs}) (discrete) of a SISO system (input 0 to output 0 of a
 /// MIMO one), by a complex solve.
 std::complex<double> frequency_response(const lti::StateSpace& sys, double omega);
-
-/// Transfer-function value num(s)/den(s) at s = jω.
-std::complex<double> frequency_response(const TransferFunction& tf, double omega);
 
 }  // namespace maglev::manipulator

@@ -30,7 +30,9 @@ lti::StateSpace axis_plant(const AxisModel& axis) {
   return lti::StateSpace(A, B, C, D);
 }
 
-Polynomial axis_denominator(const AxisModel& axis) { return {1.0, axis.c_m, axis.k_m}; }
+lti::Polynomial axis_denominator(const AxisModel& axis) {
+  return lti::Polynomial{{1.0, axis.c_m, axis.k_m}};
+}
 
 std::array<std::complex<double>, 2> open_loop_poles(const AxisModel& axis) {
   // s² + a1 s + a0 = 0 → s = −a1/2 ± √(a1²/4 − a0).
@@ -96,46 +98,50 @@ lti::StateSpace error_dynamics(const AxisModel& axis, double omega_n, double zet
 
 bool has_published_hinf(int axis) { return is_planar(axis); }
 
-TransferFunction published_hinf(int axis) {
+lti::TransferFunction published_hinf(int axis) {
   // eq. 16 as printed (PAPER.md): the numerator is common, the denominators differ.
-  const Polynomial num = {100.0, 50e3, 10e6, 50e9};
+  const lti::Polynomial num{{100.0, 50e3, 10e6, 50e9}};
   switch (axis) {
     case rt::kX:
-      return {num, {1.0, 81e2, 20e5, 21e7, 21e9}};
+      return lti::TransferFunction::siso(num, lti::Polynomial{{1.0, 81e2, 20e5, 21e7, 21e9}});
     case rt::kY:
-      return {num, {1.0, 81e2, 19e5, 20e7, 20e9}};
+      return lti::TransferFunction::siso(num, lti::Polynomial{{1.0, 81e2, 19e5, 20e7, 20e9}});
     case rt::kTheta:
-      return {num, {1.0, 78e2, 17e5, 15e7, 15e9}};
+      return lti::TransferFunction::siso(num, lti::Polynomial{{1.0, 78e2, 17e5, 15e7, 15e9}});
     default:
       throw InvalidInput("published_hinf: eq. 16 gives no controller for axis " +
                          std::string(axis_name(axis)));
   }
 }
 
-TransferFunction pid_transfer_function(const PidAxisConfig& pid) {
+lti::TransferFunction pid_transfer_function(const PidAxisConfig& pid) {
   const double wf = 2.0 * M_PI * pid.derivative_filter_hz;
   demand(std::isfinite(wf) && wf > 0.0, "pid_transfer_function",
          "derivative_filter_hz must be positive");
   // C(s) = [kp s (s + ω_f) + ki (s + ω_f) + kd ω_f s²] / [s (s + ω_f)].
-  const Polynomial num = {pid.kp + pid.kd * wf, pid.kp * wf + pid.ki, pid.ki * wf};
-  const Polynomial den = {1.0, wf, 0.0};
-  return {num, den};
+  const lti::Polynomial num{{pid.kp + pid.kd * wf, pid.kp * wf + pid.ki, pid.ki * wf}};
+  const lti::Polynomial den{{1.0, wf, 0.0}};
+  return lti::TransferFunction::siso(num, den);
 }
 
-Polynomial hinf_loop_polynomial(const TransferFunction& k, double g, double omega_n, double zeta,
-                                HinfSign sign) {
-  const Polynomial ge_den = {1.0, 2.0 * zeta * omega_n, omega_n * omega_n};
+lti::Polynomial hinf_loop_polynomial(const lti::TransferFunction& k, double g, double omega_n,
+                                     double zeta, HinfSign sign) {
+  const lti::Polynomial ge_den{{1.0, 2.0 * zeta * omega_n, omega_n * omega_n}};
   const double s = sign == HinfSign::kAttenuating ? 1.0 : -1.0;
-  return poly_add(poly_multiply(ge_den, k.den), poly_scale(k.num, s * g));
+  return lti::add_polynomials(lti::multiply_polynomials(ge_den, k.den(0, 0)),
+                              k.num(0, 0) * (s * g));
 }
 
-Polynomial pid_loop_polynomial(const TransferFunction& pid, double g, double c_m, double k_m) {
-  return poly_add(poly_multiply({1.0, c_m, k_m}, pid.den), poly_scale(pid.num, g));
+lti::Polynomial pid_loop_polynomial(const lti::TransferFunction& pid, double g, double c_m,
+                                    double k_m) {
+  return lti::add_polynomials(
+      lti::multiply_polynomials(lti::Polynomial{{1.0, c_m, k_m}}, pid.den(0, 0)),
+      pid.num(0, 0) * g);
 }
 
-double hinf_loop_dc_sensitivity(const TransferFunction& k, double g, double omega_n,
+double hinf_loop_dc_sensitivity(const lti::TransferFunction& k, double g, double omega_n,
                                 HinfSign sign) {
-  const double k0 = k.num.back() / k.den.back();
+  const double k0 = k.num(0, 0).tail(1)(0) / k.den(0, 0).tail(1)(0);
   const double l0 = g / (omega_n * omega_n) * k0;
   return 1.0 / (1.0 + (sign == HinfSign::kAttenuating ? l0 : -l0));
 }

@@ -11,8 +11,8 @@
 
 #include "core/types.h"
 #include "lti/state_space.h"
+#include "lti/transfer_function.h"
 #include "manipulator/config.h"
-#include "manipulator/polynomial.h"
 
 namespace maglev::manipulator {
 
@@ -20,7 +20,7 @@ namespace maglev::manipulator {
 lti::StateSpace axis_plant(const AxisModel& axis);
 
 /// s² + a1 s + a0, the denominator of the axis transfer function g/(s² + a1 s + a0) (eq. 2).
-Polynomial axis_denominator(const AxisModel& axis);
+lti::Polynomial axis_denominator(const AxisModel& axis);
 
 /// The two open-loop poles of eq. 1 by the quadratic formula, s = −a1/2 ± √(a1²/4 − a0), larger
 /// real part first. x at the paper's numbers: +26.3 and −19.9 rad/s.
@@ -54,21 +54,15 @@ lti::StateSpace mrc_closed_loop(const AxisModel& axis, double omega_n, double ze
 /// eq. 9: q̇_e = A_m q_e + B_p u_h, output the position error e = q_m − q_p (C = [1 0]).
 lti::StateSpace error_dynamics(const AxisModel& axis, double omega_n, double zeta);
 
-/// A single-input single-output transfer function num(s)/den(s).
-struct TransferFunction {
-  Polynomial num;
-  Polynomial den;
-};
-
 /// eq. 16 exactly as published, for x, y, θ (rt::kX, rt::kY, rt::kTheta). The paper gives none
 /// for z, ψ, φ: InvalidInput for those axes.
-TransferFunction published_hinf(int axis);
+lti::TransferFunction published_hinf(int axis);
 /// True on x, y, θ.
 bool has_published_hinf(int axis);
 
 /// The PID of Table 1 / PidAxisConfig as a transfer function with the first-order derivative
 /// filter, C(s) = kp + ki/s + kd·s·ω_f/(s + ω_f) (error-driven form, set-point weights 1).
-TransferFunction pid_transfer_function(const PidAxisConfig& pid);
+lti::TransferFunction pid_transfer_function(const PidAxisConfig& pid);
 
 /// Which sign the H∞ part enters with (SYSTEM.md, "Sign of u_h"). u = u_r − u_h, and
 ///  - kAttenuating: u_h = K·(q_p − q_m) = −K·q_e: the error loop of eq. 9 is negative feedback
@@ -79,15 +73,16 @@ enum class HinfSign { kAttenuating, kAmplifying };
 
 /// Characteristic polynomial of the error loop of eq. 9 closed with K = num/den:
 /// (s² + 2ζωn s + ωn²)·den ± g·num (+ for the attenuating sign).
-Polynomial hinf_loop_polynomial(const TransferFunction& k, double g, double omega_n, double zeta,
-                                HinfSign sign = HinfSign::kAttenuating);
+lti::Polynomial hinf_loop_polynomial(const lti::TransferFunction& k, double g, double omega_n,
+                                     double zeta, HinfSign sign = HinfSign::kAttenuating);
 
 /// Characteristic polynomial of the axis closed with the PID (negative feedback):
 /// (s² + a1 s + a0)·den_C + g·num_C.
-Polynomial pid_loop_polynomial(const TransferFunction& pid, double g, double c_m, double k_m);
+lti::Polynomial pid_loop_polynomial(const lti::TransferFunction& pid, double g, double c_m,
+                                    double k_m);
 
 /// Sensitivity of the error loop at DC, S(0) = 1/(1 ± L(0)), L = G_e K, G_e = g/(s²+2ζωn s+ωn²).
-double hinf_loop_dc_sensitivity(const TransferFunction& k, double g, double omega_n,
+double hinf_loop_dc_sensitivity(const lti::TransferFunction& k, double g, double omega_n,
                                 HinfSign sign = HinfSign::kAttenuating);
 
 }  // namespace maglev::manipulator

@@ -52,14 +52,11 @@ TEST(Mrc, ClosedLoopOfEquationSevenIsTheErrorDynamicsOfEquationNine) {
   }
 }
 
-// Octave 9, control 4 (tests/data/manipulator/c2d.m): freqresp of c2d(K_x, 1e-4, 'tustin'),
-// c2d(K_x, 1e-4, 'prewarp', 300) and c2d(ss(tf(1760,[1 162 8100])), 1e-4, 'zoh') at
-// w = [1 100 1000 5000 20000] rad/s.
 // SYSTEM.md: |S(0)| ≈ 0.66 at g ≈ 1760 with u_h = K (q_p − q_m); the opposite sign ≈ 2.1. Here
 // computed from the loop of the design code (error_loop), independently of model.h's formula.
 TEST(HinfSign, ErrorLoopAttenuatesWithTheChosenSign) {
   const ManipulatorModel m;  // x: g = 2.2·800 = 1760
-  const lti::StateSpace K = tf_to_ss(published_hinf(rt::kX));
+  const lti::StateSpace K = lti::to_state_space(published_hinf(rt::kX));
   const LoopResponse L = error_loop(m.axes[rt::kX], 90, 0.9, K);
   const std::complex<double> l0 = L(1e-6);
   EXPECT_NEAR(std::abs(1.0 / (1.0 + l0)), 0.66, 0.005);  // attenuating
@@ -321,13 +318,14 @@ TEST(LevitationPid, PolePlacementAndRoundedDefaults) {
     EXPECT_NEAR(def.kd / d.kd, 1.0, kThreeDigits) << axis_name(a);
     // Unfiltered closed loop: s³ + (a1 + g kd) s² + (a0 + g kp) s + g ki = target.
     const double g = ax.gain();
-    const Polynomial target = poly_multiply({1.0, 30.0}, {1.0, 2 * 0.7 * 90, 8100.0});
+    const lti::Polynomial target = lti::multiply_polynomials(
+        lti::Polynomial{{1.0, 30.0}}, lti::Polynomial{{1.0, 2 * 0.7 * 90, 8100.0}});
     EXPECT_NEAR(ax.c_m + g * d.kd, target[1], 1e-9 * target[1]);
     EXPECT_NEAR(ax.k_m + g * d.kp, target[2], 1e-9 * target[2]);
     EXPECT_NEAR(g * d.ki, target[3], 1e-9 * target[3]);
     // With the 2 kHz filter and the rounded defaults the loop stays stable and close.
     const auto roots =
-        poly_roots(pid_loop_polynomial(pid_transfer_function(def), g, ax.c_m, ax.k_m));
+        lti::polynomial_roots(pid_loop_polynomial(pid_transfer_function(def), g, ax.c_m, ax.k_m));
     for (auto r : roots) EXPECT_LT(r.real(), -25.0) << axis_name(a);
   }
 }
@@ -336,10 +334,10 @@ TEST(ErrorLoop, PolesAgreeWithTheCharacteristicPolynomial) {
   const ManipulatorModel m;
   for (int a : {int(rt::kX), int(rt::kY), int(rt::kTheta)}) {
     const auto& ax = m.axes[static_cast<std::size_t>(a)];
-    const TransferFunction k = published_hinf(a);
-    const auto p1 = error_loop_poles(ax, 90, 0.9, tf_to_ss(k));
-    const auto p2 = poly_roots(hinf_loop_polynomial(k, ax.gain(), 90, 0.9));
-    ASSERT_EQ(p1.size(), p2.size());
+    const lti::TransferFunction k = published_hinf(a);
+    const auto p1 = error_loop_poles(ax, 90, 0.9, lti::to_state_space(k));
+    const ComplexVector p2 = lti::polynomial_roots(hinf_loop_polynomial(k, ax.gain(), 90, 0.9));
+    ASSERT_EQ(p1.size(), static_cast<std::size_t>(p2.size()));
     for (auto z : p1) {
       double best = 1e300;
       for (auto w : p2) best = std::min(best, std::abs(z - w));
@@ -347,7 +345,7 @@ TEST(ErrorLoop, PolesAgreeWithTheCharacteristicPolynomial) {
       EXPECT_LT(z.real(), 0.0);
     }
     // Discrete loop with one sample of delay: stable at 10 kHz.
-    const auto pd = error_loop_poles(ax, 90, 0.9, c2d_tustin(tf_to_ss(k), 1e-4));
+    const auto pd = error_loop_poles(ax, 90, 0.9, c2d_tustin(lti::to_state_space(k), 1e-4));
     for (auto z : pd) EXPECT_LT(std::abs(z), 1.0);
   }
 }
@@ -369,7 +367,8 @@ TEST(LoopAnalysis, DiskMarginOfAnIntegrator) {
   EXPECT_NEAR(m3.phase_crossover_rad_s, std::sqrt(3.0), 1e-9);
   // ‖S − T‖∞ by the grid against the Hamiltonian H∞ norm (norms layer) of (1 − L)/(1 + L) =
   // ((s+1)³ − 2)/((s+1)³ + 2).
-  const lti::StateSpace smt = tf_to_ss({{1, 3, 3, -1}, {1, 3, 3, 3}});
+  const lti::StateSpace smt = lti::to_state_space(
+      lti::TransferFunction::siso(lti::Polynomial{{1, 3, 3, -1}}, lti::Polynomial{{1, 3, 3, 3}}));
   const auto nr = norms::hinf_norm(smt);
   EXPECT_NEAR(m3.peak_s_minus_t, nr.norm, 1e-6 * nr.norm);
 }

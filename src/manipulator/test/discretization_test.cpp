@@ -6,10 +6,15 @@
 #include <cmath>
 
 #include "core/errors.h"
+#include "lti/transfer_function.h"
+#include "manipulator/model.h"
 
 namespace maglev::manipulator {
 namespace {
 
+// Octave 9, control 4 (tests/data/manipulator/c2d.m): freqresp of c2d(K_x, 1e-4, 'tustin'),
+// c2d(K_x, 1e-4, 'prewarp', 300) and c2d(ss(tf(1760,[1 162 8100])), 1e-4, 'zoh') at
+// w = [1 100 1000 5000 20000] rad/s.
 TEST(Discretization, MatchesOctaveC2d) {
   const double w[5] = {1, 100, 1000, 5000, 20000};
   const double tustin[5][2] = {{2.380943420119262e+00, -2.333455248201369e-02},
@@ -27,10 +32,13 @@ TEST(Discretization, MatchesOctaveC2d) {
                             {-1.739493664429576e-03, -1.954546593206308e-04},
                             {-6.799449080146276e-05, 1.503286639229883e-05},
                             {-1.840529223866835e-06, 2.808006837305805e-06}};
-  const lti::StateSpace K = tf_to_ss(published_hinf(rt::kX));
+  const lti::StateSpace K = lti::to_state_space(published_hinf(rt::kX));
   const lti::StateSpace Kt = c2d_tustin(K, 1e-4);
   const lti::StateSpace Kp = c2d_tustin(K, 1e-4, 300.0);
-  const lti::StateSpace G = c2d_zoh(tf_to_ss({{1760.0}, {1.0, 162.0, 8100.0}}), 1e-4);
+  const lti::StateSpace G =
+      c2d_zoh(lti::to_state_space(lti::TransferFunction::siso(
+                  lti::Polynomial{{1760.0}}, lti::Polynomial{{1.0, 162.0, 8100.0}})),
+              1e-4);
   // eq. 16's companion form has coefficients 1e2 … 2e10: 1e-9 relative is what the recorded
   // 16 digits and the conditioning of the companion realisation allow.
   constexpr double kRel = 1e-8;

@@ -1,4 +1,4 @@
-// The axis models of eq. 1–3, the polynomial/Routh tools, and the admissible K_a·K_s ranges.
+// The axis models of eq. 1–3 and the admissible K_a·K_s ranges.
 #include "manipulator/model.h"
 
 #include <gtest/gtest.h>
@@ -27,7 +27,8 @@ TEST(Model, OpenLoopPolesOfEveryAxisSolveTheCharacteristicPolynomial) {
     const auto& ax = m.axes[static_cast<std::size_t>(i)];
     const auto p = open_loop_poles(ax);
     for (const auto& s : p) {
-      EXPECT_NEAR(std::abs(poly_eval(axis_denominator(ax), s)), 0.0, 1e-9 * std::abs(ax.k_m))
+      EXPECT_NEAR(std::abs(lti::evaluate_polynomial(axis_denominator(ax), s)), 0.0,
+                  1e-9 * std::abs(ax.k_m))
           << axis_name(i);
     }
     // Vieta: sum = −a1, product = a0.
@@ -65,31 +66,9 @@ TEST(Model, AxisPlantIsEquationThreeInSensorUnits) {
   EXPECT_THROW(published_hinf(rt::kZ), InvalidInput);
 }
 
-TEST(Polynomial, RouthHurwitzOnKnownCases) {
-  EXPECT_TRUE(is_hurwitz({1, 3, 3, 1}));    // (s+1)³
-  EXPECT_FALSE(is_hurwitz({1, 0, 1}));      // ±j: boundary is not strictly stable
-  EXPECT_FALSE(is_hurwitz({1, 1, 1, 1}));   // (s+1)(s²+1)
-  EXPECT_FALSE(is_hurwitz({1, -1, 2}));     // right half-plane pair
-  EXPECT_FALSE(is_hurwitz({1, 2, 3, 10}));  // all positive, a1a2 < a3: unstable pair
-  EXPECT_TRUE(is_hurwitz({1, 2, 3, 5.9}));  // a1a2 > a3
-  EXPECT_FALSE(is_hurwitz({1, 2, 1, 0}));   // a root at 0
-  EXPECT_TRUE(is_hurwitz({-2, -6, -4}));    // sign of the leading coefficient
-  EXPECT_FALSE(is_hurwitz({1, NAN, 1}));
-  // Badly scaled: (s + 1e-3)(s + 1)(s + 1e4)(s + 1e7), roots over ten decades.
-  const Polynomial wide =
-      poly_multiply(poly_multiply({1, 1e-3}, {1, 1}), poly_multiply({1, 1e4}, {1, 1e7}));
-  EXPECT_TRUE(is_hurwitz(wide));
-  EXPECT_FALSE(is_hurwitz(poly_multiply(wide, {1, -1e2})));
-  const auto roots = poly_roots(wide);
-  ASSERT_EQ(roots.size(), 4u);
-  double smallest = 1e300;
-  for (auto r : roots) smallest = std::min(smallest, std::abs(r));
-  EXPECT_NEAR(smallest, 1e-3, 1e-9);
-}
-
-TEST(Polynomial, StableGainSetOfAnAnalyticFamily) {
+TEST(AdmissibleRange, StableGainSetOfAnAnalyticFamily) {
   // s³ + 2s² + s + g: Routh gives 2·1 > g, so stable for 0 < g < 2 exactly.
-  const auto set = stable_gain_set({1, 2, 1, 0}, {1}, 1e-3, 1e3);
+  const auto set = stable_gain_set(lti::Polynomial{{1, 2, 1, 0}}, lti::Polynomial{{1}}, 1e-3, 1e3);
   ASSERT_EQ(set.size(), 1u);
   EXPECT_DOUBLE_EQ(set[0].lo, 1e-3);  // stable from the low end of the search
   EXPECT_NEAR(set[0].hi, 2.0, 1e-12);
@@ -105,7 +84,9 @@ TEST(AdmissibleRange, PidLowerBoundMatchesTheRouthQuadratic) {
   const double qa = kd * kp, qb = x.c_m * kp + x.k_m * kd - ki, qc = x.c_m * x.k_m;
   const double g_star = (-qb + std::sqrt(qb * qb - 4 * qa * qc)) / (2 * qa);
   // Unfiltered PID: num = kd s² + kp s + ki, den = s.
-  const auto set = stable_gain_set(poly_multiply(axis_denominator(x), {1, 0}), {kd, kp, ki});
+  const auto set =
+      stable_gain_set(lti::multiply_polynomials(axis_denominator(x), lti::Polynomial{{1, 0}}),
+                      lti::Polynomial{{kd, kp, ki}});
   ASSERT_EQ(set.size(), 1u);
   EXPECT_NEAR(set[0].lo, g_star, 1e-9 * g_star);
   EXPECT_TRUE(std::isinf(set[0].hi));
@@ -172,16 +153,15 @@ TEST(AdmissibleRange, ClosedLoopsStableExactlyOverTheRange) {
   const ControllerConfig c;
   const AdmissibleRanges r = admissible_ranges(m, c);
   constexpr double kStep = 1e-6;  // relative step across a boundary; roots move by O(1e-6)
-  auto max_real = [](const Polynomial& p) {
-    double mr = -1e300;
-    for (auto z : poly_roots(p)) mr = std::max(mr, z.real());
-    return mr;
+  auto max_real = [](const lti::Polynomial& p) {
+    return lti::polynomial_roots(p).real().maxCoeff();
   };
   for (int a : {int(rt::kX), int(rt::kY), int(rt::kTheta)}) {
     const auto& ar = r.axes[static_cast<std::size_t>(a)];
     const AxisModel& ax = m.axes[static_cast<std::size_t>(a)];
-    const TransferFunction pid = pid_transfer_function(c.pid.axes[static_cast<std::size_t>(a)]);
-    const TransferFunction k = published_hinf(a);
+    const lti::TransferFunction pid =
+        pid_transfer_function(c.pid.axes[static_cast<std::size_t>(a)]);
+    const lti::TransferFunction k = published_hinf(a);
     const double glo = ar.pid_g.at(0).lo, ghi = ar.hinf_g.at(0).hi;
     EXPECT_LT(max_real(pid_loop_polynomial(pid, glo * (1 + kStep), ax.c_m, ax.k_m)), 0.0);
     EXPECT_GT(max_real(pid_loop_polynomial(pid, glo * (1 - kStep), ax.c_m, ax.k_m)), 0.0);
@@ -191,8 +171,8 @@ TEST(AdmissibleRange, ClosedLoopsStableExactlyOverTheRange) {
     const GainInterval gi = ar.g.at(0);
     for (int j = 1; j < 200; ++j) {
       const double g = gi.lo * std::pow(gi.hi / gi.lo, j / 200.0);
-      EXPECT_TRUE(is_hurwitz(pid_loop_polynomial(pid, g, ax.c_m, ax.k_m)));
-      EXPECT_TRUE(is_hurwitz(hinf_loop_polynomial(k, g, 90, 0.9)));
+      EXPECT_TRUE(lti::is_hurwitz(pid_loop_polynomial(pid, g, ax.c_m, ax.k_m)));
+      EXPECT_TRUE(lti::is_hurwitz(hinf_loop_polynomial(k, g, 90, 0.9)));
     }
   }
 }
@@ -200,12 +180,12 @@ TEST(AdmissibleRange, ClosedLoopsStableExactlyOverTheRange) {
 // SYSTEM.md: with u_h = K(q_p − q_m) (attenuating), |S(0)| ≈ 0.66 at g ≈ 1760; the opposite
 // sign gives ≈ 2.1.
 TEST(HinfSign, DcSensitivityOfTheErrorLoop) {
-  const TransferFunction k = published_hinf(rt::kX);
+  const lti::TransferFunction k = published_hinf(rt::kX);
   const double g = 2.2 * 800.0;
   EXPECT_NEAR(std::abs(hinf_loop_dc_sensitivity(k, g, 90, HinfSign::kAttenuating)), 0.66, 0.005);
   EXPECT_NEAR(std::abs(hinf_loop_dc_sensitivity(k, g, 90, HinfSign::kAmplifying)), 2.1, 0.05);
   // Eq. 16's DC gain ≈ 2.4 (SYSTEM.md): 50e9/21e9.
-  EXPECT_NEAR(k.num.back() / k.den.back(), 2.38, 0.01);
+  EXPECT_NEAR(lti::dc_gain(k)(0, 0), 2.38, 0.01);
 }
 
 }  // namespace
