@@ -63,6 +63,27 @@ double clamp(double v, double limit) noexcept {
 
 // --- PID ------------------------------------------------------------------------------------
 
+rt::PidConfig realtime_pid_config(const ControllerConfig& config, int axis) {
+  const PidAxisConfig& a = config.pid.axes[static_cast<std::size_t>(axis)];
+  rt::PidConfig p;
+  p.kp = a.kp;
+  p.ki = a.ki;
+  p.kd = a.kd;
+  p.setpoint_weight_p = a.setpoint_weight_p;
+  p.setpoint_weight_d = a.setpoint_weight_d;
+  p.derivative_filter_tf = rt::tf_from_cutoff_hz(a.derivative_filter_hz);
+  p.derivative_method = config.pid.derivative_method == DerivativeMethod::kTustin
+                            ? rt::DerivativeMethod::kTustin
+                            : rt::DerivativeMethod::kBackwardDifference;
+  p.u_min = -config.output_limit_v;
+  p.u_max = config.output_limit_v;
+  p.anti_windup = to_rt(config.pid.anti_windup);
+  p.tracking_tt = config.pid.tracking_time_s > 0.0
+                      ? std::max(config.pid.tracking_time_s, config.sample_time())
+                      : 0.0;
+  return p;
+}
+
 void SixAxisPid::configure(const ManipulatorModel& model, const ControllerConfig& config) {
   validate(model, "SixAxisPid::configure");
   validate(config, "SixAxisPid::configure");
@@ -71,23 +92,7 @@ void SixAxisPid::configure(const ManipulatorModel& model, const ControllerConfig
   feedforward_ = config.pid.feedforward;
   hold_ = config.internal_delay_samples == 1;
   for (std::size_t i = 0; i < kAxes; ++i) {
-    const PidAxisConfig& a = config.pid.axes[i];
-    rt::PidConfig p;
-    p.kp = a.kp;
-    p.ki = a.ki;
-    p.kd = a.kd;
-    p.setpoint_weight_p = a.setpoint_weight_p;
-    p.setpoint_weight_d = a.setpoint_weight_d;
-    p.derivative_filter_tf = rt::tf_from_cutoff_hz(a.derivative_filter_hz);
-    p.derivative_method = config.pid.derivative_method == DerivativeMethod::kTustin
-                              ? rt::DerivativeMethod::kTustin
-                              : rt::DerivativeMethod::kBackwardDifference;
-    p.u_min = -limit_;
-    p.u_max = limit_;
-    p.anti_windup = to_rt(config.pid.anti_windup);
-    p.tracking_tt =
-        config.pid.tracking_time_s > 0.0 ? std::max(config.pid.tracking_time_s, ts_) : 0.0;
-    pid_[i].configure(p, ts_);
+    pid_[i].configure(realtime_pid_config(config, static_cast<int>(i)), ts_);
     const AxisModel& m = model.axes[i];
     ks_[i] = m.k_s;
     ff_a0_[i] = m.k_m;

@@ -43,6 +43,12 @@ class ManipulatorController : public rt::Controller {
   virtual std::string_view name() const noexcept = 0;
 };
 
+/// The realtime PID of one axis as the controllers run it: the axis gains and set-point weights,
+/// the filter constant of derivative_filter_hz, the configured derivative method, anti-windup and
+/// tracking time, and ±output_limit_v. The one translation of ControllerConfig into rt::Pid's
+/// terms, used by SixAxisPid and by the design's discrete PID (design.h).
+rt::PidConfig realtime_pid_config(const ControllerConfig& config, int axis);
+
 /// Table 1's PID on x, y, θ and the designed PIDs on z, ψ, φ, each a realtime rt::Pid in volts:
 ///   u_i = Pid_i(r = K_s,i·p_i, y_i) [+ u_ff,i],  |u_i| ≤ output_limit_v,
 /// with the optional model-inverse feedforward u_ff = (p̈ + a1 ṗ + a0 p)/(b K_a) (eq. 2 solved

@@ -160,6 +160,19 @@ HinfPart synthesised_hinf_part(const ManipulatorModel& model, const ControllerCo
   return h;
 }
 
+lti::StateSpace discrete_pid(const ControllerConfig& config, int axis) {
+  const double h = config.sample_time();
+  const rt::PidConfig p = realtime_pid_config(config, axis);
+  const rt::PidCoefficients c = rt::pid_coefficients(p, h);
+  // C(z) = Kp + bi/(z − 1) + bd (z − 1)/(z − ad), over (z − 1)(z − ad).
+  const lti::Polynomial z_minus_1{{1.0, -1.0}}, z_minus_ad{{1.0, -c.ad}};
+  const lti::Polynomial den = lti::multiply_polynomials(z_minus_1, z_minus_ad);
+  lti::Polynomial num = den * p.kp;
+  num = lti::add_polynomials(num, z_minus_ad * c.bi);
+  num = lti::add_polynomials(num, lti::multiply_polynomials(z_minus_1, z_minus_1) * c.bd);
+  return lti::to_state_space(lti::TransferFunction::siso(num, den, h));
+}
+
 PidAxisConfig design_levitation_pid(const AxisModel& axis, double omega, double zeta,
                                     double integral_pole, double derivative_filter_hz) {
   demand(omega > 0.0 && zeta > 0.0 && integral_pole > 0.0, "design_levitation_pid",
@@ -284,21 +297,6 @@ Json bode_json(const lti::StateSpace& k, const std::vector<double>& w) {
   return Json{{"magnitude_db", mag}, {"phase_deg", ph}};
 }
 
-/// The discrete PID of realtime/pid.h from the error (b = c = 1, no limits): forward-Euler
-/// integral Ki h/(z − 1), backward-difference filtered derivative Kd/(Tf + h)·(z − 1)/(z − a),
-/// a = Tf/(Tf + h). (With c = 0 the derivative acts on −y only; for the loop it is the same.)
-lti::StateSpace discrete_pid(const PidAxisConfig& p, double h) {
-  const double tf = 1.0 / (2.0 * M_PI * p.derivative_filter_hz);
-  const double a = tf / (tf + h), kd = p.kd / (tf + h), ki = p.ki * h;
-  // C(z) = kp + ki/(z − 1) + kd (z − 1)/(z − a), over (z − 1)(z − a).
-  const lti::Polynomial z_minus_1{{1.0, -1.0}}, z_minus_a{{1.0, -a}};
-  const lti::Polynomial den = lti::multiply_polynomials(z_minus_1, z_minus_a);
-  lti::Polynomial num = den * p.kp;
-  num = lti::add_polynomials(num, z_minus_a * ki);
-  num = lti::add_polynomials(num, lti::multiply_polynomials(z_minus_1, z_minus_1) * kd);
-  return lti::to_state_space(lti::TransferFunction::siso(num, den, h));
-}
-
 std::string fmt(double v, int prec = 4) {
   std::ostringstream s;
   s.precision(prec);
@@ -421,7 +419,7 @@ DesignOutput design_all(const ManipulatorModel& model, const ControllerConfig& c
     const PidAxisConfig& pc = config.pid.axes[ui];
     const lti::TransferFunction pid_tf = pid_transfer_function(pc);
     const lti::StateSpace pid_c = lti::to_state_space(pid_tf);
-    const lti::StateSpace pid_d = discrete_pid(pc, ts);
+    const lti::StateSpace pid_d = discrete_pid(config, i);
     ctrl["pid"] = Json{{"kp", pc.kp},
                        {"ki", pc.ki},
                        {"kd", pc.kd},

@@ -72,6 +72,13 @@ HinfPart published_hinf_part(const ManipulatorModel& model, const ControllerConf
 HinfPart synthesised_hinf_part(const ManipulatorModel& model, const ControllerConfig& config,
                                int axis);
 
+/// The discrete PID of one axis from the error e = r − y to u (b = c = 1, no limits), with the
+/// coefficients of realtime/pid.h (rt::pid_coefficients of realtime_pid_config, so the configured
+/// derivative method included): C(z) = Kp + bi/(z − 1) + bd·(z − 1)/(z − ad). Off saturation it
+/// is what rt::Pid::step computes; with c = 0 the derivative acts on −y only, the same for the
+/// loop.
+lti::StateSpace discrete_pid(const ControllerConfig& config, int axis);
+
 /// Pole placement of a levitation axis's PID (docs/manipulator.md): the unfiltered PID on
 /// g/(s² + a1 s + a0) gives s³ + (a1 + g kd) s² + (a0 + g kp) s + g ki; matching it to
 /// (s + p)(s² + 2ζω s + ω²):

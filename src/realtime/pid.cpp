@@ -54,19 +54,28 @@ void Pid::configure(const PidConfig& config, double Ts) {
   reset();
 }
 
-void Pid::compute_coefficients() noexcept {
-  const double h = h_;
-  const double tf = cfg_.derivative_filter_tf;
-  bi_ = cfg_.ki * h;
-  if (cfg_.derivative_method == DerivativeMethod::kBackwardDifference) {
+PidCoefficients pid_coefficients(const PidConfig& config, double h) noexcept {
+  const double tf = config.derivative_filter_tf;
+  PidCoefficients c;
+  c.bi = config.ki * h;
+  if (config.derivative_method == DerivativeMethod::kBackwardDifference) {
     // Backward difference of Tf·Ḋ + D = Kd·ė_d: (Tf/h)(D[k] − D[k−1]) + D[k] = (Kd/h)Δe_d[k].
-    ad_ = tf / (tf + h);
-    bd_ = cfg_.kd / (tf + h);
+    c.ad = tf / (tf + h);
+    c.bd = config.kd / (tf + h);
   } else {
     // Tustin, s = (2/h)(z − 1)/(z + 1): (2Tf/h)(D[k] − D[k−1]) + D[k] + D[k−1] = (2Kd/h)Δe_d[k].
-    ad_ = (2.0 * tf - h) / (2.0 * tf + h);
-    bd_ = 2.0 * cfg_.kd / (2.0 * tf + h);
+    c.ad = (2.0 * tf - h) / (2.0 * tf + h);
+    c.bd = 2.0 * config.kd / (2.0 * tf + h);
   }
+  return c;
+}
+
+void Pid::compute_coefficients() noexcept {
+  const double h = h_;
+  const PidCoefficients c = pid_coefficients(cfg_, h);
+  bi_ = c.bi;
+  ad_ = c.ad;
+  bd_ = c.bd;
   // Tracking time constant, Åström–Hägglund §3.5: Tt = √(Ti·Td), Ti = Kp/Ki, Td = Kd/Kp.
   double tt = cfg_.tracking_tt;
   if (tt <= 0.0) {

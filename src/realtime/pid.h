@@ -72,6 +72,17 @@ struct PidConfig {
 /// Tf for a first-order filter with cut-off frequency f_c (Hz): Tf = 1/(2π f_c).
 double tf_from_cutoff_hz(double cutoff_hz);
 
+/// The coefficients of Pid::step()'s linear difference equations at sample time h (the file
+/// comment derives them; Åström–Hägglund §3.7 names):
+///   I[k+1] = I[k] + bi·e[k] (+ anti-windup),   D[k] = ad·D[k−1] + bd·(e_d[k] − e_d[k−1]).
+/// Unchecked: configure() validates `config` and h first.
+struct PidCoefficients {
+  double bi = 0.0;  ///< Ki·h
+  double ad = 0.0;  ///< derivative filter pole: Tf/(Tf + h), or (2Tf − h)/(2Tf + h) with Tustin
+  double bd = 0.0;  ///< derivative filter gain: Kd/(Tf + h), or 2Kd/(2Tf + h) with Tustin
+};
+PidCoefficients pid_coefficients(const PidConfig& config, double h) noexcept;
+
 /// One PID loop. configure() validates and computes the coefficients; step() is noexcept and
 /// allocation-free (the state is five doubles). Not thread-safe: one owner calls step().
 class Pid {
