@@ -6,6 +6,7 @@
 
 #include "core/checks.h"
 #include "core/errors.h"
+#include "core/number_text.h"
 #include "lti/interconnect.h"
 #include "lti/system_json.h"
 #include "lti/transfer_function.h"
@@ -297,12 +298,8 @@ Json bode_json(const lti::StateSpace& k, const std::vector<double>& w) {
   return Json{{"magnitude_db", mag}, {"phase_deg", ph}};
 }
 
-std::string fmt(double v, int prec = 4) {
-  std::ostringstream s;
-  s.precision(prec);
-  s << v;
-  return s.str();
-}
+/// comparison.md's numbers: four significant digits unless the column says otherwise.
+std::string fmt(double v, int digits = 4) { return significant_text(v, digits); }
 
 }  // namespace
 
@@ -336,7 +333,7 @@ DesignOutput design_all(const ManipulatorModel& model, const ControllerConfig& c
   Json ctrl_axes = Json::object(), cmp_axes = Json::object(), sum_axes = Json::object();
   std::ostringstream md;
   md << "# maglev design: published eq. 16 vs synthesised H-infinity parts\n\n"
-     << "Sample rate " << config.sample_rate_hz << " Hz, discretization "
+     << "Sample rate " << significant_text(config.sample_rate_hz, 6) << " Hz, discretization "
      << to_string(config.discretization)
      << " (prewarped at each error loop's crossover), one sample of computation delay in the "
         "discrete loop. The H-infinity part enters as u = u_r - u_h with u_h = K (q_p - q_m) "
