@@ -1,22 +1,23 @@
 #pragma once
 /// @file Configuration of the manipulator model and of its controllers: plain structs with
-/// defaults (STYLE.md, "Configuration is plain structs"), read from and written to TOML through
-/// toml++. The sections this layer owns are `[model]` (ManipulatorModel) and `[controller]`
-/// (ControllerConfig); other layers compose them into the whole configuration file.
+/// defaults (STYLE.md, "Configuration is plain structs"), read from and written to TOML by their
+/// key tables (core/toml_config.h). The sections this layer owns are `[model]`
+/// (ManipulatorModel) and `[controller]` (ControllerConfig); other layers compose them into the
+/// whole configuration file.
 ///
-/// Every reader refuses unknown keys, wrong types and out-of-range values with InvalidInput whose
-/// message names the file and the dotted key, e.g.
-///   "config.toml: controller.sample_rate_hz: must be in [1000, 20000]".
+/// Every reader refuses unknown keys, wrong types and out-of-range values with InvalidInput in
+/// the one form of core/toml_config.h, e.g.
+///   "value 500 out of range [1000, 20000], controller.sample_rate_hz in config.toml".
 /// A key that is absent keeps its default. Writers emit every key, so that the written file is
 /// the full configuration used and reads back to the same structs.
 ///
 /// Units: SI (m, rad, s, A, V, Hz where the key says _hz). Axis order q = [x y z ψ φ θ]
 /// (PAPER.md), TOML axis names "x", "y", "z", "psi", "phi", "theta".
-#include <toml++/toml.h>
 #include <array>
 #include <string>
 #include <string_view>
 
+#include "core/toml_config.h"
 #include "manipulator/controller_kinds.h"
 #include "realtime/controller.h"
 
@@ -66,20 +67,21 @@ struct ManipulatorModel {
   static std::array<AxisModel, kAxes> default_axes();
 };
 
-/// How the continuous controller parts K(s) are discretised (docs/manipulator.md, item 5).
-enum class Discretisation {
+/// How the continuous controller parts K(s) are discretized (docs/manipulator.md, "Discretization
+/// and delay").
+enum class Discretization {
   kTustin,           ///< bilinear, prewarped at each loop's crossover (default)
   kTustinNoPrewarp,  ///< bilinear without prewarping
   kZoh,              ///< zero-order hold
 };
-std::string_view to_string(Discretisation d);
+std::string_view to_string(Discretization d);
 
 /// realtime/pid.h's strategies: none, back-calculation (tracking time T_t), conditional
 /// integration (clamping).
 enum class AntiWindup { kNone, kBackCalculation, kConditional };
 std::string_view to_string(AntiWindup a);
 
-/// Discretisation of the PID's derivative filter (realtime/pid.h: backward difference is free of
+/// Discretization of the PID's derivative filter (realtime/pid.h: backward difference is free of
 /// ringing for every filter constant, Åström & Hägglund §3.7).
 enum class DerivativeMethod { kBackwardDifference, kTustin };
 std::string_view to_string(DerivativeMethod m);
@@ -176,7 +178,7 @@ struct SafetyConfig {
 struct ControllerConfig {
   ControllerKind kind = ControllerKind::kMrHinf;
   double sample_rate_hz = 10000.0;  ///< [1000, 20000]
-  Discretisation discretisation = Discretisation::kTustin;
+  Discretization discretization = Discretization::kTustin;
   /// Samples of delay inside step(): 0 when the loop applies u[k] at the next sample (the
   /// default: sensor at tick k, actuator at tick k+1, as the loop runner and simulator do); 1
   /// to hold the command one sample inside the controller for a loop that applies immediately.
@@ -193,9 +195,13 @@ struct ControllerConfig {
   double sample_time() const { return 1.0 / sample_rate_hz; }
 };
 
-/// Reads the `[model]` section (the table under key "model"); `source` (the file name) prefixes
-/// messages. `out` keeps its values for absent keys. InvalidInput on unknown keys, wrong types,
-/// out-of-range values.
+/// The key tables of `[model]` and `[controller]`: every key, its member, range, unit and doc.
+const config::KeyTable<ManipulatorModel>& model_keys();
+const config::KeyTable<ControllerConfig>& controller_keys();
+
+/// Reads the `[model]` section (the table under key "model"); `source` (the file name) is the
+/// "in <file>" of messages. `out` keeps its values for absent keys. InvalidInput on unknown keys,
+/// wrong types, out-of-range values.
 void from_toml(const toml::table& model_section, std::string_view source, ManipulatorModel& out);
 /// Reads the `[controller]` section; as above, plus cross-checks against the sample rate.
 void from_toml(const toml::table& controller_section, std::string_view source,
@@ -205,22 +211,23 @@ void from_toml(const toml::table& controller_section, std::string_view source,
 toml::table to_toml(const ManipulatorModel& model);
 toml::table to_toml(const ControllerConfig& config);
 
-/// Validates a configuration built in code (the same checks as from_toml), `where` prefixes the
-/// message. Used by configure() and make_controller().
+/// Validates a configuration built in code (the same checks as from_toml); `where` (the caller)
+/// takes the file's place in the message. Used by configure() and make_controller().
 void validate(const ManipulatorModel& model, std::string_view where);
 void validate(const ControllerConfig& config, std::string_view where);
 
-/// The configuration `maglev design` uses: [model] and [controller]; sections owned by other
-/// layers ("sim", "experiment") are accepted and ignored here.
+/// The configuration `maglev design` uses: [model] and [controller]. The other sections of the
+/// configuration file ([sim], [disturbance], [experiment], [simulate]) belong to the layers
+/// above and are passed over here; experiments::read_configuration checks the whole file.
 struct DesignConfig {
   ManipulatorModel model;
   ControllerConfig controller;
 };
 DesignConfig design_config_from_toml(const toml::table& root, std::string_view source);
-/// Parses a TOML file (InvalidInput naming the file and line on a syntax error).
+/// Parses a TOML file (InvalidInput naming the file, line and column on a syntax error).
 DesignConfig read_design_config(const std::string& path);
 toml::table to_toml(const DesignConfig& config);
-/// TOML text of a table (toml++'s formatter).
+/// TOML text of a table (config::toml_text).
 std::string toml_text(const toml::table& table);
 
 }  // namespace maglev::manipulator

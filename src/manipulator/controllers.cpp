@@ -5,7 +5,7 @@
 #include "core/checks.h"
 #include "core/errors.h"
 #include "manipulator/design.h"
-#include "manipulator/discretisation.h"
+#include "manipulator/discretization.h"
 
 namespace maglev::manipulator {
 
@@ -63,6 +63,27 @@ double clamp(double v, double limit) noexcept {
 
 // --- PID ------------------------------------------------------------------------------------
 
+rt::PidConfig realtime_pid_config(const ControllerConfig& config, int axis) {
+  const PidAxisConfig& a = config.pid.axes[static_cast<std::size_t>(axis)];
+  rt::PidConfig p;
+  p.kp = a.kp;
+  p.ki = a.ki;
+  p.kd = a.kd;
+  p.setpoint_weight_p = a.setpoint_weight_p;
+  p.setpoint_weight_d = a.setpoint_weight_d;
+  p.derivative_filter_tf = rt::tf_from_cutoff_hz(a.derivative_filter_hz);
+  p.derivative_method = config.pid.derivative_method == DerivativeMethod::kTustin
+                            ? rt::DerivativeMethod::kTustin
+                            : rt::DerivativeMethod::kBackwardDifference;
+  p.u_min = -config.output_limit_v;
+  p.u_max = config.output_limit_v;
+  p.anti_windup = to_rt(config.pid.anti_windup);
+  p.tracking_tt = config.pid.tracking_time_s > 0.0
+                      ? std::max(config.pid.tracking_time_s, config.sample_time())
+                      : 0.0;
+  return p;
+}
+
 void SixAxisPid::configure(const ManipulatorModel& model, const ControllerConfig& config,
                            ControllerKind kind) {
   validate(model, "SixAxisPid::configure");
@@ -77,24 +98,10 @@ void SixAxisPid::configure(const ManipulatorModel& model, const ControllerConfig
   const double tau = 1.5 * ts_;  // the middle of the interval the command acts over
   hold_ = config.internal_delay_samples == 1;
   for (std::size_t i = 0; i < kAxes; ++i) {
-    const PidAxisConfig& a = config.pid.axes[i];
-    rt::PidConfig p;
-    p.kp = a.kp;
-    p.ki = a.ki;
-    p.kd = a.kd;
+    rt::PidConfig p = realtime_pid_config(config, static_cast<int>(i));
     // With the feedforward the PID acts on the error alone (b = c = 1): its output vanishes when
     // q follows p, and the feedforward is the reference's whole path to the command.
-    p.setpoint_weight_p = feedforward_ ? 1.0 : a.setpoint_weight_p;
-    p.setpoint_weight_d = feedforward_ ? 1.0 : a.setpoint_weight_d;
-    p.derivative_filter_tf = rt::tf_from_cutoff_hz(a.derivative_filter_hz);
-    p.derivative_method = config.pid.derivative_method == DerivativeMethod::kTustin
-                              ? rt::DerivativeMethod::kTustin
-                              : rt::DerivativeMethod::kBackwardDifference;
-    p.u_min = -limit_;
-    p.u_max = limit_;
-    p.anti_windup = to_rt(config.pid.anti_windup);
-    p.tracking_tt =
-        config.pid.tracking_time_s > 0.0 ? std::max(config.pid.tracking_time_s, ts_) : 0.0;
+    if (feedforward_) p.setpoint_weight_p = p.setpoint_weight_d = 1.0;
     pid_[i].configure(p, ts_);
     const AxisModel& m = model.axes[i];
     ks_[i] = m.k_s;
@@ -160,7 +167,7 @@ void SixAxisMrHinf::configure(const ManipulatorModel& model, const ControllerCon
                " must be a continuous SISO system");
     const double prewarp =
         (h.prewarp_rad_s > 0.0 && h.prewarp_rad_s < 0.9 * M_PI / ts_) ? h.prewarp_rad_s : 0.0;
-    k_discrete_[i] = discretise(h.k, ts_, config.discretisation, prewarp);
+    k_discrete_[i] = discretize(h.k, ts_, config.discretization, prewarp);
     k_[i].configure(k_discrete_[i]);
     mrc_[i] = mrc_gains(m, wn, z);
     const lti::StateSpace rd = c2d_zoh(reference_model(wn, z), ts_);

@@ -43,6 +43,12 @@ class ManipulatorController : public rt::Controller {
   virtual std::string_view name() const noexcept = 0;
 };
 
+/// The realtime PID of one axis as the controllers run it: the axis gains and set-point weights,
+/// the filter constant of derivative_filter_hz, the configured derivative method, anti-windup and
+/// tracking time, and ±output_limit_v. The one translation of ControllerConfig into rt::Pid's
+/// terms, used by SixAxisPid and by the design's discrete PID (design.h).
+rt::PidConfig realtime_pid_config(const ControllerConfig& config, int axis);
+
 /// Table 1's PID on x, y, θ and the designed PIDs on z, ψ, φ, each a realtime rt::Pid in volts:
 ///   u_i = Pid_i(r = K_s,i·p_i, y_i) [+ u_ff,i],  |u_i| ≤ output_limit_v,
 /// with the optional model-inverse feedforward (eq. 2 solved for the input that makes q follow
@@ -96,7 +102,7 @@ struct HinfPart {
 ///   r      = K_s·p                     or, pre-shaped, K_s·(p + (2ζ/ωn) ṗ + p̈/ωn²) (SYSTEM.md)
 ///   q̂, q̂̇  = estimator(y/K_s, u applied over [k−1, k))  (realtime/velocity_estimator.h, SI)
 ///   u_r    = k_q·y + k_v·K_s·q̂̇ + k_r·r                 (eq. 8, model.h mrc_gains)
-///   u_h    = K_d(y − q_m,1)                             (eq. 16 or synthesised, discretised)
+///   u_h    = K_d(y − q_m,1)                             (eq. 16 or synthesised, discretized)
 ///   u      = sat(u_r − u_h)                             (eq. 5)
 ///   q_m   ← Φ_m q_m + Γ_m r                             (eq. 4, exact zoh)
 /// The levitation axes are regulated (the caller's reference for z, ψ, φ is normally 0). On
@@ -105,7 +111,7 @@ struct HinfPart {
 class SixAxisMrHinf final : public ManipulatorController {
  public:
   /// `hinf` per axis (continuous); `preshape` selects the pre-shaped reference; `name` is the
-  /// factory name reported by name(). Validates (InvalidInput naming what), discretises at the
+  /// factory name reported by name(). Validates (InvalidInput naming what), discretizes at the
   /// configured rate and method, configures the estimators and the safety monitor.
   void configure(const ManipulatorModel& model, const ControllerConfig& config,
                  const std::array<HinfPart, kAxes>& hinf, bool preshape, std::string name);

@@ -6,9 +6,11 @@
 
 #include "core/checks.h"
 #include "core/errors.h"
+#include "core/number_text.h"
 #include "lti/interconnect.h"
 #include "lti/system_json.h"
-#include "manipulator/discretisation.h"
+#include "lti/transfer_function.h"
+#include "manipulator/discretization.h"
 #include "norms/hinf_norm.h"
 #include "synthesis/generalized_plant.h"
 #include "synthesis/hinf_synthesis.h"
@@ -139,7 +141,7 @@ HinfPart published_hinf_part(const ManipulatorModel& model, const ControllerConf
                              int axis) {
   const auto i = static_cast<std::size_t>(axis);
   HinfPart h;
-  h.k = tf_to_ss(published_hinf(axis));
+  h.k = lti::to_state_space(published_hinf(axis));
   h.prewarp_rad_s = crossover_of(error_loop(model.axes[i], config.reference_model.omega_n[i],
                                             config.reference_model.zeta[i], h.k));
   return h;
@@ -157,6 +159,19 @@ HinfPart synthesised_hinf_part(const ManipulatorModel& model, const ControllerCo
   h.k = s.K;
   h.prewarp_rad_s = crossover_of(error_loop(model.axes[i], wn, z, h.k));
   return h;
+}
+
+lti::StateSpace discrete_pid(const ControllerConfig& config, int axis) {
+  const double h = config.sample_time();
+  const rt::PidConfig p = realtime_pid_config(config, axis);
+  const rt::PidCoefficients c = rt::pid_coefficients(p, h);
+  // C(z) = Kp + bi/(z − 1) + bd (z − 1)/(z − ad), over (z − 1)(z − ad).
+  const lti::Polynomial z_minus_1{{1.0, -1.0}}, z_minus_ad{{1.0, -c.ad}};
+  const lti::Polynomial den = lti::multiply_polynomials(z_minus_1, z_minus_ad);
+  lti::Polynomial num = den * p.kp;
+  num = lti::add_polynomials(num, z_minus_ad * c.bi);
+  num = lti::add_polynomials(num, lti::multiply_polynomials(z_minus_1, z_minus_1) * c.bd);
+  return lti::to_state_space(lti::TransferFunction::siso(num, den, h));
 }
 
 PidAxisConfig design_levitation_pid(const AxisModel& axis, double omega, double zeta,
@@ -184,6 +199,10 @@ Json complex_list(const std::vector<std::complex<double>>& v) {
   for (const auto& z : v)
     a.push_back(Json::array({number_to_json(z.real()), number_to_json(z.imag())}));
   return a;
+}
+
+Json complex_list(const ComplexVector& v) {
+  return complex_list(std::vector<std::complex<double>>(v.data(), v.data() + v.size()));
 }
 
 Json margins_json(const LoopMargins& m) {
@@ -218,7 +237,8 @@ std::vector<std::complex<double>> eigenvalues(const Matrix& A) {
   return p;
 }
 
-/// One H∞ part assessed on the axis: everything item 3 compares.
+/// One H∞ part assessed on the axis: everything the comparison of published and synthesised
+/// parts reports.
 struct HinfAssessment {
   lti::StateSpace k, kd;
   double prewarp = 0.0;
@@ -230,13 +250,13 @@ struct HinfAssessment {
 };
 
 HinfAssessment assess(const lti::StateSpace& P, const AxisModel& ax, double wn, double z,
-                      const lti::StateSpace& k, double ts, Discretisation method) {
+                      const lti::StateSpace& k, double ts, Discretization method) {
   HinfAssessment a;
   a.k = k;
   const LoopResponse L = error_loop(ax, wn, z, k);
   a.prewarp = crossover_of(L);
   const double pw = a.prewarp < 0.9 * M_PI / ts ? a.prewarp : 0.0;
-  a.kd = discretise(k, ts, method, pw);
+  a.kd = discretize(k, ts, method, pw);
   const lti::StateSpace cl = hinf_closed_loop(P, k);
   norms::HinfNormOptions no;
   no.tol = 1e-8;
@@ -278,27 +298,8 @@ Json bode_json(const lti::StateSpace& k, const std::vector<double>& w) {
   return Json{{"magnitude_db", mag}, {"phase_deg", ph}};
 }
 
-/// The discrete PID of realtime/pid.h from the error (b = c = 1, no limits): forward-Euler
-/// integral Ki h/(z − 1), backward-difference filtered derivative Kd/(Tf + h)·(z − 1)/(z − a),
-/// a = Tf/(Tf + h). (With c = 0 the derivative acts on −y only; for the loop it is the same.)
-lti::StateSpace discrete_pid(const PidAxisConfig& p, double h) {
-  const double tf = 1.0 / (2.0 * M_PI * p.derivative_filter_hz);
-  const double a = tf / (tf + h), kd = p.kd / (tf + h), ki = p.ki * h;
-  // C(z) = kp + ki/(z − 1) + kd (z − 1)/(z − a), over (z − 1)(z − a).
-  const Polynomial den = poly_multiply({1.0, -1.0}, {1.0, -a});
-  Polynomial num = poly_scale(den, p.kp);
-  num = poly_add(num, poly_scale({1.0, -a}, ki));
-  num = poly_add(num, poly_scale(poly_multiply({1.0, -1.0}, {1.0, -1.0}), kd));
-  const lti::StateSpace c = tf_to_ss({num, den});
-  return lti::StateSpace(c.A(), c.B(), c.C(), c.D(), h);
-}
-
-std::string fmt(double v, int prec = 4) {
-  std::ostringstream s;
-  s.precision(prec);
-  s << v;
-  return s.str();
-}
+/// comparison.md's numbers: four significant digits unless the column says otherwise.
+std::string fmt(double v, int digits = 4) { return significant_text(v, digits); }
 
 }  // namespace
 
@@ -332,8 +333,8 @@ DesignOutput design_all(const ManipulatorModel& model, const ControllerConfig& c
   Json ctrl_axes = Json::object(), cmp_axes = Json::object(), sum_axes = Json::object();
   std::ostringstream md;
   md << "# maglev design: published eq. 16 vs synthesised H-infinity parts\n\n"
-     << "Sample rate " << config.sample_rate_hz << " Hz, discretisation "
-     << to_string(config.discretisation)
+     << "Sample rate " << significant_text(config.sample_rate_hz, 6) << " Hz, discretization "
+     << to_string(config.discretization)
      << " (prewarped at each error loop's crossover), one sample of computation delay in the "
         "discrete loop. The H-infinity part enters as u = u_r - u_h with u_h = K (q_p - q_m) "
         "(attenuating sign). gamma = ||F_l(P, K)||_inf on the same generalised plant P "
@@ -383,7 +384,7 @@ DesignOutput design_all(const ManipulatorModel& model, const ControllerConfig& c
     };
     if (has_published_hinf(i)) {
       HinfAssessment a =
-          assess(P, ax, wn, z, tf_to_ss(published_hinf(i)), ts, config.discretisation);
+          assess(P, ax, wn, z, lti::to_state_space(published_hinf(i)), ts, config.discretization);
       ctrl["hinf_published"] =
           Json{{"continuous", lti::system_to_json(a.k)}, {"discrete", lti::system_to_json(a.kd)}};
       Json j = assessment_json(a, ts);
@@ -395,7 +396,7 @@ DesignOutput design_all(const ManipulatorModel& model, const ControllerConfig& c
     const AxisSynthesis s = synthesise_axis(ax, wn, z, config.weights, config.synthesis);
     Json sj{{"status", std::string(to_string(s.status))}, {"message", s.message}};
     if (has_solution(s.status)) {
-      HinfAssessment a = assess(P, ax, wn, z, s.K, ts, config.discretisation);
+      HinfAssessment a = assess(P, ax, wn, z, s.K, ts, config.discretization);
       a.gamma_claimed = s.gamma;
       ctrl["hinf_synthesised"] = Json{{"continuous", lti::system_to_json(a.k)},
                                       {"discrete", lti::system_to_json(a.kd)},
@@ -413,21 +414,22 @@ DesignOutput design_all(const ManipulatorModel& model, const ControllerConfig& c
     cmp["synthesised"] = sj;
     // PID: continuous and discrete; closed-loop poles of the axis.
     const PidAxisConfig& pc = config.pid.axes[ui];
-    const TransferFunction pid_tf = pid_transfer_function(pc);
-    const lti::StateSpace pid_c = tf_to_ss(pid_tf);
-    const lti::StateSpace pid_d = discrete_pid(pc, ts);
+    const lti::TransferFunction pid_tf = pid_transfer_function(pc);
+    const lti::StateSpace pid_c = lti::to_state_space(pid_tf);
+    const lti::StateSpace pid_d = discrete_pid(config, i);
     ctrl["pid"] = Json{{"kp", pc.kp},
                        {"ki", pc.ki},
                        {"kd", pc.kd},
                        {"derivative_filter_hz", pc.derivative_filter_hz},
                        {"continuous", lti::system_to_json(pid_c)},
                        {"discrete", lti::system_to_json(pid_d)}};
-    const auto pid_poles = poly_roots(pid_loop_polynomial(pid_tf, ax.gain(), ax.c_m, ax.k_m));
+    const ComplexVector pid_poles =
+        lti::polynomial_roots(pid_loop_polynomial(pid_tf, ax.gain(), ax.c_m, ax.k_m));
     const auto olp = open_loop_poles(ax);
     sum_axes[an] =
         Json{{"g", ax.gain()},
              {"ka_ks", ax.ka_ks()},
-             {"open_loop_poles", complex_list({olp[0], olp[1]})},
+             {"open_loop_poles", complex_list(std::vector<std::complex<double>>{olp[0], olp[1]})},
              {"reference_model", Json{{"omega_n", wn}, {"zeta", z}, {"regulated", !is_planar(i)}}},
              {"mrc_gains", Json{{"k_q", mg.k_q}, {"k_v", mg.k_v}, {"k_r", mg.k_r}}},
              {"pid", Json{{"kp", pc.kp},
@@ -449,7 +451,7 @@ DesignOutput design_all(const ManipulatorModel& model, const ControllerConfig& c
                          {"axes", ctrl_axes}};
   out.comparison = Json{{"sample_time_s", ts}, {"axes", cmp_axes}};
   out.summary = Json{{"sample_rate_hz", config.sample_rate_hz},
-                     {"discretisation", std::string(to_string(config.discretisation))},
+                     {"discretisation", std::string(to_string(config.discretization))},
                      {"controller", std::string(to_string(config.kind))},
                      {"axes", sum_axes},
                      {"admissible_ka_ks_xy", intervals_json(ranges.ka_ks_xy)},

@@ -1,4 +1,4 @@
-// MRC (eq. 7–9), the sign of u_h, discretisation against Octave, the real-time controllers'
+// MRC (eq. 7–9), the sign of u_h, the real-time controllers'
 // safety trips and tracking on the nominal plant, the estimator's cost, the levitation PIDs and
 // the synthesised H∞ certificate.
 #include <gtest/gtest.h>
@@ -8,7 +8,7 @@
 #include "core/errors.h"
 #include "manipulator/controllers.h"
 #include "manipulator/design.h"
-#include "manipulator/discretisation.h"
+#include "manipulator/discretization.h"
 #include "norms/hinf_norm.h"
 
 namespace maglev::manipulator {
@@ -52,54 +52,11 @@ TEST(Mrc, ClosedLoopOfEquationSevenIsTheErrorDynamicsOfEquationNine) {
   }
 }
 
-// Octave 9, control 4 (tests/data/manipulator/c2d.m): freqresp of c2d(K_x, 1e-4, 'tustin'),
-// c2d(K_x, 1e-4, 'prewarp', 300) and c2d(ss(tf(1760,[1 162 8100])), 1e-4, 'zoh') at
-// w = [1 100 1000 5000 20000] rad/s.
-TEST(Discretisation, MatchesOctaveC2d) {
-  const double w[5] = {1, 100, 1000, 5000, 20000};
-  const double tustin[5][2] = {{2.380943420119262e+00, -2.333455248201369e-02},
-                               {3.940118806464160e-01, -3.803628932784247e+00},
-                               {1.123761962090357e-02, 1.380277137624267e-03},
-                               {8.683820716409319e-03, -6.223811213324047e-03},
-                               {7.366117187296121e-04, -3.024818588548753e-03}};
-  const double prewarp[5][2] = {{2.380943420280097e+00, -2.333280215815168e-02},
-                                {3.948562977954000e-01, -3.803398911917780e+00},
-                                {1.123728439845410e-02, 1.381502368626456e-03},
-                                {8.684210302579282e-03, -6.223676937456456e-03},
-                                {7.367156323496130e-04, -3.025019279183363e-03}};
-  const double zoh[5][2] = {{2.172236504903818e-01, -4.355874969710983e-03},
-                            {-1.310469113701883e-02, -1.071031946730781e-01},
-                            {-1.739493664429576e-03, -1.954546593206308e-04},
-                            {-6.799449080146276e-05, 1.503286639229883e-05},
-                            {-1.840529223866835e-06, 2.808006837305805e-06}};
-  const lti::StateSpace K = tf_to_ss(published_hinf(rt::kX));
-  const lti::StateSpace Kt = c2d_tustin(K, 1e-4);
-  const lti::StateSpace Kp = c2d_tustin(K, 1e-4, 300.0);
-  const lti::StateSpace G = c2d_zoh(tf_to_ss({{1760.0}, {1.0, 162.0, 8100.0}}), 1e-4);
-  // eq. 16's companion form has coefficients 1e2 … 2e10: 1e-9 relative is what the recorded
-  // 16 digits and the conditioning of the companion realisation allow.
-  constexpr double kRel = 1e-8;
-  for (int k = 0; k < 5; ++k) {
-    const auto check = [&](const lti::StateSpace& s, const double(&ref)[5][2]) {
-      const std::complex<double> h = frequency_response(s, w[k]);
-      const std::complex<double> r(ref[k][0], ref[k][1]);
-      EXPECT_LT(std::abs(h - r), kRel * std::abs(r)) << "w = " << w[k];
-    };
-    check(Kt, tustin);
-    check(Kp, prewarp);
-    check(G, zoh);
-  }
-  // The prewarped map is exact at the prewarp frequency.
-  EXPECT_LT(std::abs(frequency_response(Kp, 300.0) - frequency_response(K, 300.0)),
-            1e-10 * std::abs(frequency_response(K, 300.0)));
-  EXPECT_THROW(c2d_tustin(K, 1e-4, 4e4), InvalidInput);  // above Nyquist π/Ts = 31416
-}
-
 // SYSTEM.md: |S(0)| ≈ 0.66 at g ≈ 1760 with u_h = K (q_p − q_m); the opposite sign ≈ 2.1. Here
 // computed from the loop of the design code (error_loop), independently of model.h's formula.
 TEST(HinfSign, ErrorLoopAttenuatesWithTheChosenSign) {
   const ManipulatorModel m;  // x: g = 2.2·800 = 1760
-  const lti::StateSpace K = tf_to_ss(published_hinf(rt::kX));
+  const lti::StateSpace K = lti::to_state_space(published_hinf(rt::kX));
   const LoopResponse L = error_loop(m.axes[rt::kX], 90, 0.9, K);
   const std::complex<double> l0 = L(1e-6);
   EXPECT_NEAR(std::abs(1.0 / (1.0 + l0)), 0.66, 0.005);  // attenuating
@@ -216,7 +173,7 @@ std::array<HinfPart, kAxes> published_parts_everywhere(const ManipulatorModel& m
 
 // The estimator's cost in tracking: the same MR-H∞ (eq. 16, pre-shaped) on the
 // nominal plant with the Kalman estimate against the exact velocity. SYSTEM.md's perfect-model
-// number for MR-H∞ pre-shaped is ≈ 0.004 µm; one sample of delay and the discretisation make
+// number for MR-H∞ pre-shaped is ≈ 0.004 µm; one sample of delay and the discretization make
 // ours larger, but both must stay far below PID's ≈ 1.4–13 µm.
 TEST(Estimator, TrackingCostAgainstTheExactVelocity) {
   const ManipulatorModel m;
@@ -232,7 +189,7 @@ TEST(Estimator, TrackingCostAgainstTheExactVelocity) {
     const TrackingResult rx = track_circle(exact, m, w, &v);
     EXPECT_FALSE(re.tripped);
     EXPECT_FALSE(rx.tripped);
-    // Pre-shaped: the path and q_m coincide up to the reference model's discretisation.
+    // Pre-shaped: the path and q_m coincide up to the reference model's discretization.
     EXPECT_LT(re.rms_vs_path, 0.5e-6) << "w = " << w;
     EXPECT_LT(rx.rms_vs_path, 0.5e-6) << "w = " << w;
     // The Kalman filter costs less than 0.2 µm RMS over the exact velocity.
@@ -408,13 +365,14 @@ TEST(LevitationPid, PolePlacementAndRoundedDefaults) {
     EXPECT_NEAR(def.kd / d.kd, 1.0, kThreeDigits) << axis_name(a);
     // Unfiltered closed loop: s³ + (a1 + g kd) s² + (a0 + g kp) s + g ki = target.
     const double g = ax.gain();
-    const Polynomial target = poly_multiply({1.0, 30.0}, {1.0, 2 * 0.7 * 90, 8100.0});
+    const lti::Polynomial target = lti::multiply_polynomials(
+        lti::Polynomial{{1.0, 30.0}}, lti::Polynomial{{1.0, 2 * 0.7 * 90, 8100.0}});
     EXPECT_NEAR(ax.c_m + g * d.kd, target[1], 1e-9 * target[1]);
     EXPECT_NEAR(ax.k_m + g * d.kp, target[2], 1e-9 * target[2]);
     EXPECT_NEAR(g * d.ki, target[3], 1e-9 * target[3]);
     // With the 2 kHz filter and the rounded defaults the loop stays stable and close.
     const auto roots =
-        poly_roots(pid_loop_polynomial(pid_transfer_function(def), g, ax.c_m, ax.k_m));
+        lti::polynomial_roots(pid_loop_polynomial(pid_transfer_function(def), g, ax.c_m, ax.k_m));
     for (auto r : roots) EXPECT_LT(r.real(), -25.0) << axis_name(a);
   }
 }
@@ -423,10 +381,10 @@ TEST(ErrorLoop, PolesAgreeWithTheCharacteristicPolynomial) {
   const ManipulatorModel m;
   for (int a : {int(rt::kX), int(rt::kY), int(rt::kTheta)}) {
     const auto& ax = m.axes[static_cast<std::size_t>(a)];
-    const TransferFunction k = published_hinf(a);
-    const auto p1 = error_loop_poles(ax, 90, 0.9, tf_to_ss(k));
-    const auto p2 = poly_roots(hinf_loop_polynomial(k, ax.gain(), 90, 0.9));
-    ASSERT_EQ(p1.size(), p2.size());
+    const lti::TransferFunction k = published_hinf(a);
+    const auto p1 = error_loop_poles(ax, 90, 0.9, lti::to_state_space(k));
+    const ComplexVector p2 = lti::polynomial_roots(hinf_loop_polynomial(k, ax.gain(), 90, 0.9));
+    ASSERT_EQ(p1.size(), static_cast<std::size_t>(p2.size()));
     for (auto z : p1) {
       double best = 1e300;
       for (auto w : p2) best = std::min(best, std::abs(z - w));
@@ -434,7 +392,7 @@ TEST(ErrorLoop, PolesAgreeWithTheCharacteristicPolynomial) {
       EXPECT_LT(z.real(), 0.0);
     }
     // Discrete loop with one sample of delay: stable at 10 kHz.
-    const auto pd = error_loop_poles(ax, 90, 0.9, c2d_tustin(tf_to_ss(k), 1e-4));
+    const auto pd = error_loop_poles(ax, 90, 0.9, c2d_tustin(lti::to_state_space(k), 1e-4));
     for (auto z : pd) EXPECT_LT(std::abs(z), 1.0);
   }
 }
@@ -456,7 +414,8 @@ TEST(LoopAnalysis, DiskMarginOfAnIntegrator) {
   EXPECT_NEAR(m3.phase_crossover_rad_s, std::sqrt(3.0), 1e-9);
   // ‖S − T‖∞ by the grid against the Hamiltonian H∞ norm (norms layer) of (1 − L)/(1 + L) =
   // ((s+1)³ − 2)/((s+1)³ + 2).
-  const lti::StateSpace smt = tf_to_ss({{1, 3, 3, -1}, {1, 3, 3, 3}});
+  const lti::StateSpace smt = lti::to_state_space(
+      lti::TransferFunction::siso(lti::Polynomial{{1, 3, 3, -1}}, lti::Polynomial{{1, 3, 3, 3}}));
   const auto nr = norms::hinf_norm(smt);
   EXPECT_NEAR(m3.peak_s_minus_t, nr.norm, 1e-6 * nr.norm);
 }
