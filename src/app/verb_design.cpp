@@ -9,6 +9,7 @@
 #include "app/verb_registry.h"
 #include "core/atomic_file.h"
 #include "core/errors.h"
+#include "experiments/config.h"
 #include "manipulator/config.h"
 #include "manipulator/design.h"
 
@@ -28,15 +29,16 @@ static const bool registered = maglev::app::register_verb(
      [](CLI::App& cmd) {
        auto opts = std::make_shared<Opts>();
        cmd.add_option("--config", opts->config,
-                      "configuration (TOML with [model] and [controller]; default: built-in)");
+                      "configuration (the full TOML of config/default.toml; design uses [model] "
+                      "and [controller], checks every section; default: built-in)");
        cmd.add_option("--out", opts->out,
                       "directory for design.json, controllers.json, comparison.json, "
                       "comparison.md, admissible_ranges.json, config.toml");
        return [opts](maglev::app::Output& out) {
          using namespace maglev;
-         const manipulator::DesignConfig cfg = opts->config.empty()
-                                                   ? manipulator::DesignConfig{}
-                                                   : manipulator::read_design_config(opts->config);
+         const manipulator::DesignConfig cfg =
+             opts->config.empty() ? manipulator::DesignConfig{}
+                                  : experiments::read_design_configuration(opts->config);
          const manipulator::DesignOutput d = manipulator::design_all(cfg.model, cfg.controller);
          if (opts->out.empty()) {
            out.stdout_text = app::json_output(d.summary);

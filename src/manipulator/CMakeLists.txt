@@ -1,1 +1,1 @@
-maglev_layer(manipulator DEPS core lti norms realtime synthesis EXTERNAL tomlplusplus::tomlplusplus)
+maglev_layer(manipulator DEPS core lti norms realtime synthesis)

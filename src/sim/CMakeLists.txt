@@ -1,1 +1,1 @@
-maglev_layer(sim DEPS core realtime TEST_DEPS lti test_support EXTERNAL tomlplusplus::tomlplusplus)
+maglev_layer(sim DEPS core realtime TEST_DEPS lti test_support)

@@ -65,4 +65,19 @@ TEST(DesignVerb, RefusesBadConfigurationsNamingTheKey) {
   EXPECT_EQ(r4.exit_code, 2);
 }
 
+// One configuration file serves every verb: design reads [model] and [controller] of the shipped
+// files and of a run's config_used.toml, and still checks the sections it does not use.
+TEST(DesignVerb, AcceptsEveryShippedConfigurationAndChecksTheWholeFile) {
+  for (const char* f : {"config/default.toml", "config/taut_strings.toml"}) {
+    const auto r = run_maglev({"design", "--config", std::string(MAGLEV_SOURCE_DIR) + "/" + f});
+    EXPECT_EQ(r.exit_code, 0) << f << ": " << r.err;
+    EXPECT_FALSE(r.out.empty()) << f;
+  }
+  const auto bad = temp_file("bad_sim.toml", "[sim]\nbogus = 1\n");
+  const auto r = run_maglev({"design", "--config", bad});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(r.out.empty());
+  EXPECT_NE(r.err.find("unknown key, sim.bogus in "), std::string::npos) << r.err;
+}
+
 }  // namespace
