@@ -8,7 +8,6 @@
 #include <new>
 
 #include "manipulator/controllers.h"
-#include "manipulator/design.h"
 
 namespace {
 std::atomic<bool> g_counting{false};
@@ -81,27 +80,16 @@ TEST(Allocation, CounterSeesAnAllocation) {
   EXPECT_EQ(n, 1);  // the counter works: the zero below means something
 }
 
-TEST(Allocation, PidStepAllocatesNothingOverAMillionSteps) {
+// Every row of the kinds table (controller_kinds.h), built as the verbs build it: a kind added
+// to the table is covered here without a new test.
+TEST(Allocation, EveryControllerKindsStepAllocatesNothingOverAMillionSteps) {
   const ManipulatorModel m;
-  ControllerConfig c;
-  c.kind = ControllerKind::kPid;
-  auto ctl = make_controller(c, m);
-  EXPECT_EQ(allocations_over_steps(*ctl, m), 0);
-}
-
-TEST(Allocation, MrHinfStepAllocatesNothingOverAMillionSteps) {
-  const ManipulatorModel m;
-  ControllerConfig c;
-  c.kind = ControllerKind::kMrHinfPreshaped;
-  // The published eq. 16 on x, y, θ; the levitation axes with eq. 16's x controller too when
-  // the synthesis is not in this build (the step's work is the same).
-  std::array<HinfPart, kAxes> parts;
-  for (int i = 0; i < kAxes; ++i)
-    parts[static_cast<std::size_t>(i)] =
-        published_hinf_part(m, c, has_published_hinf(i) ? i : int(rt::kX));
-  SixAxisMrHinf ctl;
-  ctl.configure(m, c, parts, true, "mrhinf_preshaped");
-  EXPECT_EQ(allocations_over_steps(ctl, m), 0);
+  for (const ControllerKindTraits& kind : kControllerKinds) {
+    ControllerConfig c;
+    c.kind = kind.kind;
+    auto ctl = make_controller(c, m);
+    EXPECT_EQ(allocations_over_steps(*ctl, m), 0) << kind.name;
+  }
 }
 
 }  // namespace
