@@ -1,6 +1,7 @@
 #include "synthesis/hinf_synthesis.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <optional>
 #include <sstream>
@@ -139,23 +140,347 @@ HinfResult fail(Status s, std::string msg, int iterations = 0) {
   return r;
 }
 
-}  // namespace
+// A solved result: controller K certified at `gamma`, designed at the γ of `at` (whose Riccati
+// solutions are returned), with the closed-loop figures of its certificate `c`.
+HinfResult solved(const NormalizedPlant& N, const GammaTest& at, lti::StateSpace K, double gamma,
+                  const ClosedLoopCertificate& c, std::string message) {
+  HinfResult r;
+  r.status = Status::kSolved;
+  r.K = std::move(K);
+  r.gamma = gamma;
+  r.X = unscale_x(N, at.X);
+  r.Y = unscale_y(N, at.Y);
+  r.closed_loop_norm = c.hinf_norm;
+  r.closed_loop_max_pole_real = c.max_pole_real;
+  r.closed_loop_stable = true;
+  r.message = std::move(message);
+  return r;
+}
 
-HinfResult hinf_synthesis(const GeneralizedPlant& P, const HinfOptions& opt) {
+// Step 1: the continuous plant the synthesis works on (P itself, or its bilinear image); nullopt
+// when the bilinear map is undefined (a pole at z = -1).
+std::optional<GeneralizedPlant> bilinear_image(const GeneralizedPlant& P) {
+  auto c = bilinear_to_continuous(P.system());
+  if (!c) return std::nullopt;
+  return GeneralizedPlant(std::move(*c), P.ny(), P.nu());
+}
+
+// Step 5: the central controller at a feasible γ by both evaluations (descriptor and explicit),
+// transformed back to P's inputs, outputs and time domain; nullopt where one is not realisable.
+std::array<std::optional<lti::StateSpace>, 2> controllers_at(const GeneralizedPlant& P,
+                                                             const NormalizedPlant& N,
+                                                             const GammaTest& at) {
+  std::array<std::optional<lti::StateSpace>, 2> K;
+  for (int form = 0; form < 2; ++form) {
+    const std::optional<lti::StateSpace> K0 =
+        form == 0 ? std::optional<lti::StateSpace>(central_controller(N.plant, at))
+                  : central_controller_explicit(N.plant, at);
+    if (!K0) continue;
+    K[form] = recover_controller(N, *K0);
+    if (K[form] && P.is_discrete()) K[form] = bilinear_to_discrete(*K[form], P.Ts());
+  }
+  return K;
+}
+
+// Why certificate `c` of a controller designed at γ fails; empty when it holds.
+std::string certificate_failure(const ClosedLoopCertificate& c, double gamma) {
+  if (!c.well_posed) return "closed loop not well-posed";
+  if (!c.stable)
+    return "closed loop unstable (max pole real part " + significant_text(c.max_pole_real, 10) +
+           ")";
+  if (!c.below_level)
+    return "closed-loop norm not certified below gamma " + significant_text(gamma, 10) + ": " +
+           c.level_message;
+  if (!(c.hinf_norm < gamma))
+    return "closed-loop norm " + significant_text(c.hinf_norm, 10) + " not below gamma " +
+           significant_text(gamma, 10) + " (the level test did not see the peak)";
+  return {};
+}
+
+// The controller of one γ and its certificate: the first candidate that certifies, else the one
+// whose failure is reported (a stable closed loop in preference to an unstable one).
+struct CertifiedController {
+  std::optional<lti::StateSpace> K;
+  std::optional<ClosedLoopCertificate> cert;
+  std::string why;  // empty: certified
+};
+
+// Step 6: certificate on the original plant, the candidate with the smaller ‖A_K‖ first, the
+// other if that fails. Next to the optimum one of them can carry a pole near infinity that the
+// other does not (chain60 of the benchmark: ‖A‖ of the closed loop 3.5e9 against 1.7e5), whose
+// stiff closed loop is both the worse controller and the costlier certificate (refined readings
+// by dense LU). A certificate is: stable, ‖F_l(P, K)‖∞ < γ by the level test, and the norm
+// (computed for the result) below γ as well: two computations of the peak that fail differently
+// on an ill-conditioned closed loop. The norm also when the level test failed by a σ̄ within tol
+// of γ (the controller's own norm may then end the search as a bound); not when σ̄ was found
+// farther above (random30u: five such failures, each norm on a stiff closed loop as dear as the
+// level test).
+CertifiedController certify_controllers(const GeneralizedPlant& P,
+                                        std::array<std::optional<lti::StateSpace>, 2> candidates,
+                                        double gamma, double tol) {
+  CertifiedController best;
+  if (!candidates[0] && !candidates[1])
+    best.why = "controller not realisable (loop shift ill-posed or pole at s = 1)";
+  auto size = [](const std::optional<lti::StateSpace>& k) {
+    return k ? k->A().norm() : std::numeric_limits<double>::infinity();
+  };
+  const int first = size(candidates[1]) < size(candidates[0]) ? 1 : 0;
+  for (int form : {first, 1 - first}) {
+    if (!candidates[form]) continue;
+    ClosedLoopCertificate c = certify_closed_loop(P, *candidates[form], gamma);
+    if (c.stable && (c.below_level || !(c.level_sigma_found > gamma * (1.0 + tol))))
+      add_closed_loop_norm(c, kReportedNormTol);
+    std::string why = certificate_failure(c, gamma);
+    const bool certified = why.empty();
+    if (!best.cert || certified || !best.cert->stable) {
+      best.why = std::move(why);
+      best.K = std::move(candidates[form]);
+      best.cert = std::move(c);
+    }
+    if (certified) break;
+  }
+  return best;
+}
+
+// Step 4 and the loop of steps 4–6: the γ-iteration on the normalised plant, each feasible upper
+// end's controller certified; a γ whose controller fails the certificate becomes the new lower
+// end and the search resumes above it.
+class GammaIteration {
+ public:
+  GammaIteration(const GeneralizedPlant& P, const NormalizedPlant& N, const HinfOptions& opt)
+      : P_(P), N_(N), opt_(opt), search_(N.plant, opt) {}
+
+  HinfResult run(double parrott) {
+    if (std::optional<HinfResult> r = find_upper_end(parrott)) return std::move(*r);
+    if (std::optional<HinfResult> r = find_lower_end(parrott)) return std::move(*r);
+    for (;;) {
+      if (std::optional<HinfResult> r = close_bracket()) return std::move(*r);
+      const GammaTest& best = *b_.hi;
+      CertifiedController c =
+          certify_controllers(P_, controllers_at(P_, N_, best), best.gamma, opt_.tol);
+      // Whether a failure of this controller ends the search (certificate failures exhausted, or
+      // no feasible γ above it left to resume from).
+      const bool last_try =
+          certificate_failures_ + 1 > kMaxCertificateFailures || b_.displaced.empty();
+      if (!c.why.empty()) offer_own_norm_bound(best, c, last_try);
+      if (c.why.empty()) {
+        if (alternative_ && alternative_->gamma < best.gamma) return finish(*alternative_);
+        return finish(solved_at(best, std::move(c)));
+      }
+      if (opt_.on_certificate_failure) opt_.on_certificate_failure(best.gamma, c.why);
+      ++certificate_failures_;
+      // A certified bound ends the search when it lies within the tolerance of the γ whose
+      // controller just failed: the search would go on only above that γ, where no controller
+      // can beat the bound by more than tol (typically a controller within 1e-5 of the optimum
+      // whose closed-loop norm reads above γ in the 9th digit; random30u of the benchmark, whose
+      // controllers fail the certificate over 3e-4 above the Riccati boundary). Or when this was
+      // the last try.
+      if (alternative_ && (last_try || alternative_->gamma <= best.gamma * (1.0 + opt_.tol)))
+        return finish(*alternative_);
+      if (last_try)
+        return fail(Status::kNumericalFailure,
+                    "no certified controller: at gamma = " + significant_text(best.gamma, 10) +
+                        ", " + c.why,
+                    search_.iterations());
+      resume_above(best.gamma);
+    }
+  }
+
+ private:
+  // Step 4a: the upper end, gmax (infeasible there: no answer) or decades upward from twice the
+  // lower end until feasible. Returns the outcome when the search ends here.
+  std::optional<HinfResult> find_upper_end(double parrott) {
+    b_.lo = std::max(opt_.gmin, parrott);
+    if (std::isfinite(opt_.gmax)) {
+      GammaTest t = search_.test(opt_.gmax);
+      if (!t.feasible())
+        return fail(Status::kInfeasible,
+                    "no gamma <= gmax = " + significant_text(opt_.gmax, 10) +
+                        " is feasible: at gmax, " + t.message,
+                    search_.iterations());
+      GammaSearch::record(b_, std::move(t));
+      return std::nullopt;
+    }
+    const double first = b_.lo > 0.0 ? 2.0 * b_.lo : 1.0;
+    for (double g = first; !b_.hi; g *= 10.0) {
+      if (g > first * kUpperSearchRatio || !search_.budget_left())
+        return fail(Status::kInfeasible,
+                    "no feasible gamma found up to " + significant_text(g / 10.0, 10) +
+                        " although the assumptions hold (numerically unresolved problem)",
+                    search_.iterations());
+      GammaSearch::record(b_, search_.test(g));
+    }
+    return std::nullopt;
+  }
+
+  // Step 4b: the lower end, max(gmin, Parrott bound), infeasible by (a) at the Parrott bound,
+  // tested when gmin lies above it (gmin itself feasible: the answer is gmin). Without a lower
+  // bound (0): decades downward until infeasible, or to the degenerate floor, where the optimum
+  // is a candidate for γ = 0.
+  std::optional<HinfResult> find_lower_end(double parrott) {
+    b_.infeasible = b_.lo;      // the Parrott bound (or gmin) is a lower bound
+    if (opt_.gmin > parrott) {  // gmin above the Parrott bound: it may itself be feasible
+      GammaTest t = search_.test(b_.lo);
+      const bool feasible = t.feasible();
+      GammaSearch::record(b_, std::move(t));
+      if (feasible) b_.lo = b_.hi->gamma;  // the answer is gmin itself
+    }
+    if (b_.lo != 0.0) return std::nullopt;
+    const double floor = b_.hi->gamma * kDegenerateFloorRatio;
+    while (b_.lo == 0.0) {
+      if (!search_.budget_left())
+        return fail(Status::kNumericalFailure, "iteration limit reached", search_.iterations());
+      const double g = b_.hi->gamma / 10.0;
+      if (g < floor) {
+        degenerate_candidate_ = true;
+        break;
+      }
+      GammaSearch::record(b_, search_.test(g));
+    }
+    return std::nullopt;
+  }
+
+  // Step 4c: the bracket closed to half the tolerance, leaving the other half for a controller
+  // whose certified closed-loop norm, rather than the γ it was computed at, is the bound
+  // returned. Brent's safeguard: a bisection when three steps together did not halve the bracket
+  // (never two in a row on that account: a bisection halves it up to rounding).
+  std::optional<HinfResult> close_bracket() {
+    while (!degenerate_candidate_ && b_.lo < b_.hi->gamma &&
+           std::log(b_.hi->gamma) - std::log(b_.lo) > tol_log_) {
+      if (!search_.budget_left())
+        return fail(Status::kNumericalFailure,
+                    "iteration limit reached with gamma in [" + significant_text(b_.lo, 10) + ", " +
+                        significant_text(b_.hi->gamma, 10) + "]",
+                    search_.iterations());
+      const double before = std::log(b_.hi->gamma) - std::log(b_.lo);
+      GammaSearch::record(b_, search_.test(search_.next(b_, bisect_)));
+      bisect_ = !bisect_ && std::log(b_.hi->gamma) - std::log(b_.lo) > 0.5 * width_back_[1];
+      width_back_[1] = width_back_[0];
+      width_back_[0] = before;
+    }
+    return std::nullopt;
+  }
+
+  // A stable closed loop whose norm slightly exceeds the γ of its controller (rounding in the
+  // controller next to the optimum) still certifies its own norm as an achievable bound: the
+  // norm computed, then proved by the level test just above it; kept as the alternative answer
+  // when below the one kept so far. (Skipped when an earlier controller already certified a bound
+  // at or below this γ: its own norm bound would not be smaller, up to rounding.)
+  void offer_own_norm_bound(const GammaTest& best, CertifiedController& failed, bool last_try) {
+    if (!failed.cert || !failed.cert->well_posed || !failed.cert->stable ||
+        (alternative_ && alternative_->gamma <= best.gamma))
+      return;
+    ClosedLoopCertificate& c = *failed.cert;
+    // The norm not computed by the certificate: now, if this is the last controller the search
+    // will try.
+    if (std::isnan(c.hinf_norm_upper) && !alternative_ && last_try)
+      add_closed_loop_norm(c, kReportedNormTol);
+    const double bound = c.hinf_norm_upper * (1.0 + kOwnNormMargin);
+    if (std::isfinite(bound) && (!alternative_ || bound < alternative_->gamma) &&
+        certify_closed_loop(P_, *failed.K, bound).certified())
+      alternative_ = solved(N_, best, *failed.K, bound, c,
+                            "solved: gamma = " + significant_text(bound, 10) +
+                                " (the certified closed-loop norm of the controller designed at "
+                                "gamma = " +
+                                significant_text(best.gamma, 10) + ")");
+  }
+
+  // The result of a certified controller at its design γ; at the degenerate floor, γ = 0 when
+  // its closed loop is zero to working accuracy.
+  HinfResult solved_at(const GammaTest& best, CertifiedController c) {
+    const ClosedLoopCertificate& cert = *c.cert;
+    HinfResult r = solved(N_, best, std::move(*c.K), best.gamma, cert,
+                          "solved: gamma = " + significant_text(best.gamma, 10) +
+                              ", closed-loop norm " + significant_text(cert.hinf_norm, 10));
+    if (!degenerate_candidate_) return r;
+    const lti::StateSpace& S = P_.system();
+    const double scale = S.D().norm() + S.C().norm() + S.B().norm() + P_.A().norm();
+    if (r.closed_loop_norm <= kZeroClosedLoopRelative * scale) {
+      r.degenerate = true;
+      r.gamma = 0.0;
+      r.message = "solved: degenerate optimum gamma = 0 (closed loop numerically zero, norm " +
+                  significant_text(r.closed_loop_norm, 10) + ")";
+    } else {
+      r.message +=
+          " (optimum below " + significant_text(best.gamma, 10) + ", not resolved further)";
+    }
+    return r;
+  }
+
+  // A solved result with the search's count and the lower end of the answer, named in the
+  // message when certificate failures left a gap wider than the tolerance between it and the γ
+  // returned.
+  HinfResult finish(HinfResult r) const {
+    r.iterations = search_.iterations();
+    r.gamma_infeasible = r.degenerate ? 0.0 : b_.infeasible;
+    if (!r.degenerate && b_.infeasible > 0.0 && r.gamma > b_.infeasible * (1.0 + opt_.tol))
+      r.message +=
+          "; the Riccati conditions fail at gamma = " + significant_text(b_.infeasible, 10) +
+          " (controllers in between failed the certificate)";
+    return r;
+  }
+
+  // Resume above the failed γ: the next controller is the one a step above it, the step (in
+  // log γ) 0.9·tol_log after the first failure and doubling with each further one, so that a
+  // band of failing controllers (random30u: 3e-4 wide) costs a few certificates, not one per
+  // tol/2. Every γ above a feasible one is feasible, so the test there only supplies X and Y; lo
+  // is set just under it so that the bracket counts as closed (lo is no longer an infeasibility
+  // bound after a certificate failure: b_.infeasible keeps that).
+  void resume_above(double failed) {
+    degenerate_candidate_ = false;
+    b_.lo_kind = GammaFailure::kParrott;  // no indicator: bisect
+    width_back_[0] = width_back_[1] = std::numeric_limits<double>::infinity();
+    const double step = 0.9 * tol_log_ * std::ldexp(1.0, certificate_failures_ - 1);
+    const double target = failed * std::exp(step);
+    if (target < b_.displaced.back().gamma && search_.budget_left()) {
+      GammaTest t = search_.test(target);
+      if (t.feasible()) {
+        b_.history.push_back(scalars_of(t));
+        b_.hi = std::move(t);
+        b_.lo = std::max(failed, target * std::exp(-0.9 * tol_log_));
+        return;
+      }
+    }
+    b_.lo = failed;
+    b_.hi = std::move(b_.displaced.back());
+    b_.displaced.pop_back();
+  }
+
+  const GeneralizedPlant& P_;
+  const NormalizedPlant& N_;
+  const HinfOptions& opt_;
+  GammaSearch search_;
+  // The bracket is closed to log(1 + tol/2) in log γ (close_bracket).
+  const double tol_log_ = std::log1p(0.5 * opt_.tol);
+  Bracket b_;
+  bool degenerate_candidate_ = false;
+  int certificate_failures_ = 0;
+  std::optional<HinfResult> alternative_;  // best bound certified by a controller's own norm
+  bool bisect_ = false;
+  double width_back_[2] = {std::numeric_limits<double>::infinity(),
+                           std::numeric_limits<double>::infinity()};
+};
+
+void check_options(const HinfOptions& opt) {
   constexpr std::string_view where = "hinf_synthesis";
   demand(opt.tol > 0.0 && opt.tol < 1.0, where, "tol must be in (0, 1)");
   demand(std::isfinite(opt.gmin) && opt.gmin >= 0.0, where, "gmin must be finite and >= 0");
   demand(!(opt.gmax <= opt.gmin) && !std::isnan(opt.gmax), where, "gmax must exceed gmin");
   demand(opt.max_iterations >= 1, where, "max_iterations must be >= 1");
+}
+
+}  // namespace
+
+HinfResult hinf_synthesis(const GeneralizedPlant& P, const HinfOptions& opt) {
+  check_options(opt);
 
   // 1. Discrete plants through the bilinear map.
   std::optional<GeneralizedPlant> continuous;
   if (P.is_discrete()) {
-    auto c = bilinear_to_continuous(P.system());
-    if (!c)
+    continuous = bilinear_image(P);
+    if (!continuous)
       return fail(Status::kNumericalFailure,
                   "the plant has a pole at z = -1, where the bilinear map is undefined");
-    continuous.emplace(std::move(*c), P.ny(), P.nu());
   }
   const GeneralizedPlant& Pc = continuous ? *continuous : P;
 
@@ -171,259 +496,9 @@ HinfResult hinf_synthesis(const GeneralizedPlant& P, const HinfOptions& opt) {
   if (const AssumptionReport a = check_rank_assumptions(Pc); !a.ok()) return refuse(a);
   const NormalizedPlant N = normalize_plant(Pc, opt.balance);
   if (const AssumptionReport a = check_hinf_assumptions(N.plant); !a.ok()) return refuse(a);
-  const double parrott = parrott_bound(N.plant);
 
-  // 4. γ-iteration.
-  GammaSearch search(N.plant, opt);
-  Bracket b;
-  b.lo = std::max(opt.gmin, parrott);
-  bool lo_tested = opt.gmin <= parrott;  // the Parrott bound itself is infeasible by (a)
-  if (std::isfinite(opt.gmax)) {
-    GammaTest t = search.test(opt.gmax);
-    if (!t.feasible())
-      return fail(Status::kInfeasible,
-                  "no gamma <= gmax = " + significant_text(opt.gmax, 10) +
-                      " is feasible: at gmax, " + t.message,
-                  search.iterations());
-    GammaSearch::record(b, std::move(t));
-  } else {
-    const double first = b.lo > 0.0 ? 2.0 * b.lo : 1.0;
-    for (double g = first; !b.hi; g *= 10.0) {
-      if (g > first * kUpperSearchRatio || !search.budget_left())
-        return fail(Status::kInfeasible,
-                    "no feasible gamma found up to " + significant_text(g / 10.0, 10) +
-                        " although the assumptions hold (numerically unresolved problem)",
-                    search.iterations());
-      GammaSearch::record(b, search.test(g));
-    }
-  }
-  b.infeasible = b.lo;  // the Parrott bound (or gmin) is a lower bound
-  if (!lo_tested) {     // gmin above the Parrott bound: it may itself be feasible
-    GammaTest t = search.test(b.lo);
-    if (t.feasible()) {
-      GammaSearch::record(b, std::move(t));
-      b.lo = b.hi->gamma;  // the answer is gmin itself
-    } else {
-      GammaSearch::record(b, std::move(t));
-    }
-  }
-  // Without a lower bound: decades downward until infeasible or the degenerate floor.
-  bool degenerate_candidate = false;
-  if (b.lo == 0.0) {
-    const double floor = b.hi->gamma * kDegenerateFloorRatio;
-    while (b.lo == 0.0) {
-      if (!search.budget_left())
-        return fail(Status::kNumericalFailure, "iteration limit reached", search.iterations());
-      const double g = b.hi->gamma / 10.0;
-      if (g < floor) {
-        degenerate_candidate = true;
-        break;
-      }
-      GammaSearch::record(b, search.test(g));
-    }
-  }
-
-  // Refinement and certification: a γ whose controller fails the certificate becomes the new
-  // lower end and the search resumes above it.
-  int certificate_failures = 0;
-  // The bracket is closed to half the tolerance, leaving the other half for a controller whose
-  // certified closed-loop norm, rather than the γ it was computed at, is the bound returned.
-  const double tol_log = std::log1p(0.5 * opt.tol);
-  std::optional<HinfResult> alternative;  // best bound certified by a controller's own norm
-  // Brent's safeguard: a bisection when three steps together did not halve the bracket (never
-  // two in a row on that account: a bisection halves it up to rounding).
-  bool bisect = false;
-  double width_back[2] = {std::numeric_limits<double>::infinity(),
-                          std::numeric_limits<double>::infinity()};
-  for (;;) {
-    while (!degenerate_candidate && b.lo < b.hi->gamma &&
-           std::log(b.hi->gamma) - std::log(b.lo) > tol_log) {
-      if (!search.budget_left())
-        return fail(Status::kNumericalFailure,
-                    "iteration limit reached with gamma in [" + significant_text(b.lo, 10) + ", " +
-                        significant_text(b.hi->gamma, 10) + "]",
-                    search.iterations());
-      const double before = std::log(b.hi->gamma) - std::log(b.lo);
-      GammaSearch::record(b, search.test(search.next(b, bisect)));
-      bisect = !bisect && std::log(b.hi->gamma) - std::log(b.lo) > 0.5 * width_back[1];
-      width_back[1] = width_back[0];
-      width_back[0] = before;
-    }
-    // 5. Controllers at hi by both evaluations (descriptor and explicit), transformed back; the
-    // one with the smaller ‖A_K‖ is certified first, the other if that fails. Next to the optimum
-    // one of them can carry a pole near infinity that the other does not (chain60 of the
-    // benchmark: ‖A‖ of the closed loop 3.5e9 against 1.7e5), whose stiff closed loop is both
-    // the worse controller and the costlier certificate (refined readings by dense LU).
-    const GammaTest& best = *b.hi;
-    std::string why;
-    std::optional<lti::StateSpace> K;
-    std::optional<ClosedLoopCertificate> cert;
-    std::optional<lti::StateSpace> candidates[2];
-    for (int form = 0; form < 2; ++form) {
-      std::optional<lti::StateSpace> K0;
-      if (form == 0)
-        K0 = central_controller(N.plant, best);
-      else
-        K0 = central_controller_explicit(N.plant, best);
-      if (!K0) continue;
-      candidates[form] = recover_controller(N, *K0);
-      if (candidates[form] && P.is_discrete())
-        candidates[form] = bilinear_to_discrete(*candidates[form], P.Ts());
-    }
-    if (!candidates[0] && !candidates[1])
-      why = "controller not realisable (loop shift ill-posed or pole at s = 1)";
-    auto size = [](const std::optional<lti::StateSpace>& k) {
-      return k ? k->A().norm() : std::numeric_limits<double>::infinity();
-    };
-    const int first = size(candidates[1]) < size(candidates[0]) ? 1 : 0;
-    for (int form : {first, 1 - first}) {
-      if (!candidates[form]) continue;
-      std::optional<lti::StateSpace>& Kf = candidates[form];
-      // 6. Certificate on the original plant: stable, ‖F_l(P, K)‖∞ < γ by the level test, and
-      // the norm (computed for the result) below γ as well: two computations of the peak that
-      // fail differently on an ill-conditioned closed loop. The norm also when the level test
-      // failed by a σ̄ within tol of γ (the controller's own norm may then end the search as a
-      // bound); not when σ̄ was found farther above (random30u: five such failures, each norm on
-      // a stiff closed loop as dear as the level test).
-      ClosedLoopCertificate c = certify_closed_loop(P, *Kf, best.gamma);
-      if (c.stable && (c.below_level || !(c.level_sigma_found > best.gamma * (1.0 + opt.tol))))
-        add_closed_loop_norm(c, kReportedNormTol);
-      std::string w;
-      if (!c.well_posed)
-        w = "closed loop not well-posed";
-      else if (!c.stable)
-        w = "closed loop unstable (max pole real part " + significant_text(c.max_pole_real, 10) +
-            ")";
-      else if (!c.below_level)
-        w = "closed-loop norm not certified below gamma " + significant_text(best.gamma, 10) +
-            ": " + c.level_message;
-      else if (!(c.hinf_norm < best.gamma))
-        w = "closed-loop norm " + significant_text(c.hinf_norm, 10) + " not below gamma " +
-            significant_text(best.gamma, 10) + " (the level test did not see the peak)";
-      if (!cert || w.empty() || !cert->stable) {
-        why = w;
-        K = std::move(Kf);
-        cert = std::move(c);
-      }
-      if (w.empty()) break;
-    }
-    // A stable closed loop whose norm slightly exceeds the γ of its controller (rounding in the
-    // controller next to the optimum) still certifies its own norm as an achievable bound: the
-    // norm computed, then proved by the level test just above it.
-    // (Skipped when an earlier controller already certified a bound at or below this γ: its own
-    // norm bound would not be smaller, up to rounding.)
-    // Whether a failure of this controller ends the search (certificate failures exhausted, or
-    // no feasible γ above it left to resume from).
-    const bool last_try = certificate_failures + 1 > kMaxCertificateFailures || b.displaced.empty();
-    if (!why.empty() && cert && cert->well_posed && cert->stable &&
-        !(alternative && alternative->gamma <= best.gamma)) {
-      // The norm not computed above: now, if this is the last controller the search will try.
-      if (std::isnan(cert->hinf_norm_upper) && !alternative && last_try)
-        add_closed_loop_norm(*cert, kReportedNormTol);
-      const ClosedLoopCertificate& c = *cert;
-      const double bound = c.hinf_norm_upper * (1.0 + kOwnNormMargin);
-      if (std::isfinite(bound) && (!alternative || bound < alternative->gamma) &&
-          certify_closed_loop(P, *K, bound).certified()) {
-        HinfResult r;
-        r.status = Status::kSolved;
-        r.K = *K;
-        r.gamma = bound;
-        r.X = unscale_x(N, best.X);
-        r.Y = unscale_y(N, best.Y);
-        r.closed_loop_norm = c.hinf_norm;
-        r.closed_loop_max_pole_real = c.max_pole_real;
-        r.closed_loop_stable = true;
-        r.message = "solved: gamma = " + significant_text(r.gamma, 10) +
-                    " (the certified closed-loop norm of the controller designed at gamma = " +
-                    significant_text(best.gamma, 10) + ")";
-        alternative = std::move(r);
-      }
-    }
-    // The lower end of the answer; named in the message when certificate failures left a gap
-    // wider than the tolerance between it and the γ returned.
-    auto finish = [&b, &opt](HinfResult r) {
-      r.gamma_infeasible = r.degenerate ? 0.0 : b.infeasible;
-      if (!r.degenerate && b.infeasible > 0.0 && r.gamma > b.infeasible * (1.0 + opt.tol))
-        r.message +=
-            "; the Riccati conditions fail at gamma = " + significant_text(b.infeasible, 10) +
-            " (controllers in between failed the certificate)";
-      return r;
-    };
-    if (why.empty() && alternative && alternative->gamma < best.gamma) {
-      alternative->iterations = search.iterations();
-      return finish(*alternative);
-    }
-    if (why.empty()) {
-      const ClosedLoopCertificate& c = *cert;
-      HinfResult r;
-      r.status = Status::kSolved;
-      r.K = std::move(*K);
-      r.gamma = best.gamma;
-      r.X = unscale_x(N, best.X);
-      r.Y = unscale_y(N, best.Y);
-      r.closed_loop_norm = c.hinf_norm;
-      r.closed_loop_max_pole_real = cert->max_pole_real;
-      r.closed_loop_stable = true;
-      r.iterations = search.iterations();
-      r.message = "solved: gamma = " + significant_text(r.gamma, 10) + ", closed-loop norm " +
-                  significant_text(r.closed_loop_norm, 10);
-      if (degenerate_candidate) {
-        const double scale =
-            P.system().D().norm() + P.system().C().norm() + P.system().B().norm() + P.A().norm();
-        if (r.closed_loop_norm <= kZeroClosedLoopRelative * scale) {
-          r.degenerate = true;
-          r.gamma = 0.0;
-          r.message = "solved: degenerate optimum gamma = 0 (closed loop numerically zero, norm " +
-                      significant_text(r.closed_loop_norm, 10) + ")";
-        } else {
-          r.message +=
-              " (optimum below " + significant_text(best.gamma, 10) + ", not resolved further)";
-        }
-      }
-      return finish(std::move(r));
-    }
-    if (opt.on_certificate_failure) opt.on_certificate_failure(best.gamma, why);
-    ++certificate_failures;
-    // A certified bound ends the search when it lies within the tolerance of the γ whose
-    // controller just failed: the search would go on only above that γ, where no controller can
-    // beat the bound by more than tol (typically a controller within 1e-5 of the optimum whose
-    // closed-loop norm reads above γ in the 9th digit; random30u of the benchmark, whose
-    // controllers fail the certificate over 3e-4 above the Riccati boundary). Or when this was
-    // the last try.
-    if (alternative && (last_try || alternative->gamma <= best.gamma * (1.0 + opt.tol))) {
-      alternative->iterations = search.iterations();
-      return finish(*alternative);
-    }
-    if (last_try)
-      return fail(
-          Status::kNumericalFailure,
-          "no certified controller: at gamma = " + significant_text(best.gamma, 10) + ", " + why,
-          search.iterations());
-    // Resume above the failed γ: the next controller is the one a step above it, the step
-    // (in log γ) 0.9·tol_log after the first failure and doubling with each further one, so that
-    // a band of failing controllers (random30u: 3e-4 wide) costs a few certificates, not one per
-    // tol/2. Every γ above a feasible one is feasible, so the test there only supplies X and Y;
-    // lo is set just under it so that the bracket counts as closed (lo is no longer an
-    // infeasibility bound after a certificate failure: b.infeasible keeps that).
-    degenerate_candidate = false;
-    const double failed = best.gamma;
-    b.lo_kind = GammaFailure::kParrott;  // no indicator: bisect
-    width_back[0] = width_back[1] = std::numeric_limits<double>::infinity();
-    const double step = 0.9 * tol_log * std::ldexp(1.0, certificate_failures - 1);
-    const double target = failed * std::exp(step);
-    if (target < b.displaced.back().gamma && search.budget_left()) {
-      GammaTest t = search.test(target);
-      if (t.feasible()) {
-        b.history.push_back(scalars_of(t));
-        b.hi = std::move(t);
-        b.lo = std::max(failed, target * std::exp(-0.9 * tol_log));
-        continue;
-      }
-    }
-    b.lo = failed;
-    b.hi = std::move(b.displaced.back());
-    b.displaced.pop_back();
-  }
+  // 4–6. γ-iteration, controllers and their certificates.
+  return GammaIteration(P, N, opt).run(parrott_bound(N.plant));
 }
 
 }  // namespace maglev::synthesis
