@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <optional>
 #include <utility>
 #include <vector>
 
@@ -199,101 +200,35 @@ namespace {
 // the check at the end would only send the pass round again.
 constexpr double kRefineAlways = 1e-4;
 
-// One pass of the level-set iteration; `refined`: every σ̄ by the accurate evaluation.
-// `disagrees` (when not null) is set when the fast evaluation at the peak found differs from the
-// accurate one by more than tol/2: the caller then repeats the pass refined, with `seed` the
-// peak frequency of the first pass: the initial lower bound is then σ̄ there and at ω = 0
-// instead of at one frequency per pole (any σ̄ is a valid lower bound; the level-set iteration
-// converges from it as from the pole candidates, and n/2 accurate readings are saved).
-HinfNormResult hinf_norm_pass(const lti::StateSpace& sys, const HinfNormOptions& options,
-                              bool refined, bool* disagrees, const double* seed = nullptr) {
-  constexpr std::string_view where = "hinf_norm";
-  demand(options.tol > 0.0 && options.tol <= 0.1, where,
-         "tol must lie in (0, 0.1], got " + fixed_text(options.tol, 6));
-  demand(options.max_iterations >= 1, where, "max_iterations must be >= 1");
-
+// A norm without the level-set iteration: no inputs or no outputs, or no dynamics reaching the
+// output (G ≡ D whatever the poles, as AB13DD does for B = 0, C = 0); nullopt otherwise.
+std::optional<HinfNormResult> trivial_norm(const lti::StateSpace& sys, double sigma_d) {
   HinfNormResult r;
-  const bool discrete = sys.is_discrete();
-  const double Ts = sys.Ts();
-  const auto n = sys.nx(), m = sys.nu(), p = sys.ny();
-  const double sigma_d = detail::sigma_max(sys.D().cast<Complex>());
-
-  if (m == 0 || p == 0) {
-    r.status = Status::kSolved;
+  r.status = Status::kSolved;
+  r.frequency = 0.0;
+  if (sys.nu() == 0 || sys.ny() == 0) {
     r.message = "empty system: no inputs or no outputs";
     r.norm = 0.0;
-    r.frequency = 0.0;
     return r;
   }
-  if (n == 0 || sys.B().isZero(0.0) || sys.C().isZero(0.0)) {
-    // No dynamics reach the output: G ≡ D whatever the poles (as AB13DD does for B = 0, C = 0).
-    r.status = Status::kSolved;
+  if (sys.nx() == 0 || sys.B().isZero(0.0) || sys.C().isZero(0.0)) {
     r.message = "static gain";
     r.norm = sigma_d;
-    r.frequency = 0.0;
     return r;
   }
+  return std::nullopt;
+}
 
-  // Balance the state coordinates (does not change G), then reduce A to Hessenberg form once.
-  thread_local Workspace ws;
-  lti::balance_states(sys.A(), sys.B(), sys.C(), ws.bal);
-  const lti::BalancedStates& bal = ws.bal;
-  ws.eval.reset(bal.A, bal.B, bal.C, sys.D(), discrete);
-  ws.eval.set_refined(refined);
-  detail::FrequencyEvaluator& eval = ws.eval;
-
-  // Poles from the Hessenberg form.
-  const ComplexVector poles =
-      detail::hessenberg_eigenvalues(eval.hessenberg(), ws.hess_scratch, ws.hess_work);
-  if (poles.size() != n) {
-    r.status = Status::kNumericalFailure;
-    r.message = "the QR iteration for the poles did not converge";
-    return r;
-  }
-  const double a_norm = std::max(matrix_norm1(bal.A), std::numeric_limits<double>::min());
-  const double pole_tol = kPoleOnAxisFactor * kEps * a_norm;
-  bool check_zero = true;
-  if (!refined && !discrete) {
-    // The Hessenberg form carries rounding of order eps·‖A‖, which moves a pole λ by up to that
-    // much: relative eps·‖A‖/|λ|. Where that is large (kRefineAlways; the DC motor's −2e-7 …
-    // −3e6) σ̄ near such a pole is off beyond any tolerance, so every σ̄ is evaluated the
-    // accurate way. Continuous time only: the discrete norm keeps the fast evaluation.
-    double smallest = kInf;
-    for (Eigen::Index i = 0; i < n; ++i) smallest = std::min(smallest, std::abs(poles(i)));
-    if (kEps * a_norm > kRefineAlways * smallest) eval.set_refined(true);
-    // Short of that, the peak found and ω = 0 (where slow poles weigh most) are checked the
-    // accurate way at the end (disagrees; O(n²) evaluations), and the pass repeated accurately
-    // if they differ. The peak always: eps·‖A‖/min|λ| does not see a non-normal A (the closed
-    // loop of chain60's controller 5e-5 above its optimum, eps·‖A‖/min|λ| = 0.02·tol, read σ̄
-    // 13.34 where it is 12.91). The check at ω = 0 only where slow poles can matter
-    // (eps·‖A‖/min|λ| > tol/10; the Skogestad mixed-sensitivity loop: 2e4·tol).
-    check_zero = kEps * a_norm > 0.1 * options.tol * smallest;
-  }
-  r.stable = true;
-  for (Eigen::Index i = 0; i < n; ++i) {
-    const Complex lam = poles(i);
-    const double margin = discrete ? 1.0 - std::abs(lam) : -lam.real();
-    if (!(margin > 0.0)) r.stable = false;
-    if (std::abs(margin) <=
-        (discrete ? kPoleOnAxisFactor * kEps * std::max(1.0, a_norm) : pole_tol)) {
-      r.status = Status::kSolved;
-      r.stable = false;
-      r.norm = kInf;
-      const double theta = std::abs(std::arg(lam));
-      r.frequency = discrete ? theta / Ts : std::abs(lam.imag());
-      r.message = std::string("a pole on the ") + (discrete ? "unit circle" : "imaginary axis") +
-                  ": the peak gain is infinite";
-      return r;
-    }
-  }
-
-  // Initial lower bound from the Bruinsma–Steinbuch candidate set: ω = 0, one frequency per pole
-  // and ω = ∞ (π/Ts). For a pole pair of natural frequency ω_n and damping ζ the candidate is
-  // the resonance ω_n·√(1 − 2ζ²) of the standard second-order mode (ω_n for ζ ≥ 1/√2 and for real
-  // poles); a discrete pole is taken through s = log(z)/Ts.
+// The Bruinsma–Steinbuch candidate set of the initial lower bound: ω = 0, one frequency per pole
+// (or only `seed`, when given) and, discrete, ω = π/Ts; in the evaluator's frequency (θ = ωTs
+// when discrete), ascending, without repeats. For a pole pair of natural frequency ω_n and
+// damping ζ the candidate is the resonance ω_n·√(1 − 2ζ²) of the standard second-order mode (ω_n
+// for ζ ≥ 1/√2 and for real poles); a discrete pole is taken through s = log(z)/Ts.
+std::vector<double> candidate_frequencies(const ComplexVector& poles, bool discrete, double Ts,
+                                          const double* seed) {
   std::vector<double> cand{0.0};
   if (seed != nullptr && std::isfinite(*seed)) cand.push_back(discrete ? *seed * Ts : *seed);
-  for (Eigen::Index i = 0; i < n && seed == nullptr; ++i) {
+  for (Eigen::Index i = 0; i < poles.size() && seed == nullptr; ++i) {
     Complex s = poles(i);
     if (s.imag() < 0.0) continue;  // its conjugate gives the same frequency
     if (discrete) {
@@ -312,162 +247,256 @@ HinfNormResult hinf_norm_pass(const lti::StateSpace& sys, const HinfNormOptions&
   if (discrete) cand.push_back(kPi);
   std::sort(cand.begin(), cand.end());
   cand.erase(std::unique(cand.begin(), cand.end()), cand.end());
+  return cand;
+}
 
-  double gamma_lb = -1.0, w_peak = 0.0;
-  for (double w : cand) {
-    const double g = eval.sigma_max(w);
-    if (g > gamma_lb) {
-      gamma_lb = g;
-      w_peak = w;
+// One pass of the level-set iteration on a system with dynamics (trivial_norm found none of its
+// cases), in the thread's workspace: balance, poles, the initial lower bound γ_lb, the iteration
+// on the eigenvalues of H((1 + tol)γ_lb), the polish of the peak, the check of its reading.
+class LevelSetPass {
+ public:
+  LevelSetPass(const lti::StateSpace& sys, const HinfNormOptions& options, double sigma_d,
+               Workspace& ws)
+      : sys_(sys),
+        options_(options),
+        discrete_(sys.is_discrete()),
+        Ts_(sys.Ts()),
+        n_(sys.nx()),
+        sigma_d_(sigma_d),
+        ws_(ws),
+        eval_(ws.eval) {}
+
+  HinfNormResult run(bool refined, bool* disagrees, const double* seed) {
+    if (!balance_and_find_poles(refined)) return r_;
+    const bool check_zero = choose_evaluation(refined);
+    if (pole_on_axis()) return r_;
+    if (!initial_lower_bound(seed)) return r_;
+    iterate();
+    if (has_solution(r_.status) && std::isfinite(w_peak_)) polish();
+    r_.norm = gamma_lb_;
+    r_.frequency = discrete_ ? w_peak_ / Ts_ : w_peak_;
+    if (!r_.stable) r_.message += " (unstable: the peak gain on the axis, not an H∞ norm)";
+    if (disagrees != nullptr && !eval_.refined() && has_solution(r_.status) &&
+        std::isfinite(gamma_lb_) && gamma_lb_ > 0.0)
+      *disagrees = peak_reading_disagrees(check_zero);
+    return r_;
+  }
+
+ private:
+  // Balances the state coordinates (does not change G), reduces A to Hessenberg form once and
+  // takes the poles from it; false (r_ says why) when their QR iteration fails.
+  bool balance_and_find_poles(bool refined) {
+    lti::balance_states(sys_.A(), sys_.B(), sys_.C(), ws_.bal);
+    eval_.reset(ws_.bal.A, ws_.bal.B, ws_.bal.C, sys_.D(), discrete_);
+    eval_.set_refined(refined);
+    poles_ = detail::hessenberg_eigenvalues(eval_.hessenberg(), ws_.hess_scratch, ws_.hess_work);
+    if (poles_.size() != n_) {
+      r_.status = Status::kNumericalFailure;
+      r_.message = "the QR iteration for the poles did not converge";
+      return false;
+    }
+    a_norm_ = std::max(matrix_norm1(ws_.bal.A), std::numeric_limits<double>::min());
+    return true;
+  }
+
+  // Whether the peak's reading is checked at ω = 0 too (peak_reading_disagrees); switches the
+  // evaluator to the accurate readings where the fast ones cannot be trusted.
+  bool choose_evaluation(bool refined) {
+    if (refined || discrete_) return true;
+    // The Hessenberg form carries rounding of order eps·‖A‖, which moves a pole λ by up to that
+    // much: relative eps·‖A‖/|λ|. Where that is large (kRefineAlways; the DC motor's −2e-7 …
+    // −3e6) σ̄ near such a pole is off beyond any tolerance, so every σ̄ is evaluated the
+    // accurate way. Continuous time only: the discrete norm keeps the fast evaluation.
+    double smallest = kInf;
+    for (Eigen::Index i = 0; i < n_; ++i) smallest = std::min(smallest, std::abs(poles_(i)));
+    if (kEps * a_norm_ > kRefineAlways * smallest) eval_.set_refined(true);
+    // Short of that, the peak found and ω = 0 (where slow poles weigh most) are checked the
+    // accurate way at the end (disagrees; O(n²) evaluations), and the pass repeated accurately
+    // if they differ. The peak always: eps·‖A‖/min|λ| does not see a non-normal A (the closed
+    // loop of chain60's controller 5e-5 above its optimum, eps·‖A‖/min|λ| = 0.02·tol, read σ̄
+    // 13.34 where it is 12.91). The check at ω = 0 only where slow poles can matter
+    // (eps·‖A‖/min|λ| > tol/10; the Skogestad mixed-sensitivity loop: 2e4·tol).
+    return kEps * a_norm_ > 0.1 * options_.tol * smallest;
+  }
+
+  // Sets r_.stable; true (r_ complete: an infinite peak gain) when a pole is on the axis (circle)
+  // to the accuracy of the QR iteration (kPoleOnAxisFactor).
+  bool pole_on_axis() {
+    const double pole_tol = kPoleOnAxisFactor * kEps * a_norm_;
+    r_.stable = true;
+    for (Eigen::Index i = 0; i < n_; ++i) {
+      const Complex lam = poles_(i);
+      const double margin = discrete_ ? 1.0 - std::abs(lam) : -lam.real();
+      if (!(margin > 0.0)) r_.stable = false;
+      if (std::abs(margin) <=
+          (discrete_ ? kPoleOnAxisFactor * kEps * std::max(1.0, a_norm_) : pole_tol)) {
+        r_.status = Status::kSolved;
+        r_.stable = false;
+        r_.norm = kInf;
+        const double theta = std::abs(std::arg(lam));
+        r_.frequency = discrete_ ? theta / Ts_ : std::abs(lam.imag());
+        r_.message = std::string("a pole on the ") +
+                     (discrete_ ? "unit circle" : "imaginary axis") + ": the peak gain is infinite";
+        return true;
+      }
+    }
+    return false;
+  }
+
+  // Raises (γ_lb, ω_peak) to σ̄ at ω when higher.
+  void raise_lower_bound(double w) {
+    const double g = eval_.sigma_max(w);
+    if (g > gamma_lb_) {
+      gamma_lb_ = g;
+      w_peak_ = w;
     }
   }
-  if (!discrete && sigma_d > gamma_lb) {
-    gamma_lb = sigma_d;
-    w_peak = kInf;
-  }
-  if (!std::isfinite(gamma_lb)) {
-    // A candidate hit a pole within the evaluator's singularity test though no pole is on the
-    // axis by the test above: report what was found.
-    r.status = Status::kSolved;
-    r.stable = false;
-    r.norm = kInf;
-    r.frequency = discrete ? w_peak / Ts : w_peak;
-    r.message = "σ̄ is unbounded at a pole next to the axis";
-    return r;
-  }
-  if (gamma_lb <= 0.0) {
+
+  // γ_lb and its frequency from the candidate set (and σ̄(D) at ω = ∞); false (r_ complete) when
+  // that already decides the norm: unbounded, or G zero at every test frequency.
+  bool initial_lower_bound(const double* seed) {
+    gamma_lb_ = -1.0;
+    w_peak_ = 0.0;
+    for (double w : candidate_frequencies(poles_, discrete_, Ts_, seed)) raise_lower_bound(w);
+    if (!discrete_ && sigma_d_ > gamma_lb_) {
+      gamma_lb_ = sigma_d_;
+      w_peak_ = kInf;
+    }
+    if (!std::isfinite(gamma_lb_)) {
+      // A candidate hit a pole within the evaluator's singularity test though no pole is on the
+      // axis by the test above: report what was found.
+      r_.status = Status::kSolved;
+      r_.stable = false;
+      r_.norm = kInf;
+      r_.frequency = discrete_ ? w_peak_ / Ts_ : w_peak_;
+      r_.message = "σ̄ is unbounded at a pole next to the axis";
+      return false;
+    }
+    if (gamma_lb_ > 0.0) return true;
     // G vanishes at every candidate: try a few more frequencies spread over the poles' range
     // before calling G identically zero.
-    const double wmax = discrete ? kPi : std::max(1.0, poles.cwiseAbs().maxCoeff());
-    for (int k = 1; k <= 16 && gamma_lb <= 0.0; ++k) {
-      const double w = std::min(wmax * std::pow(10.0, -8.0 + 0.5 * k), discrete ? kPi : kInf);
-      const double g = eval.sigma_max(w);
-      if (g > gamma_lb) {
-        gamma_lb = g;
-        w_peak = w;
-      }
+    const double wmax = discrete_ ? kPi : std::max(1.0, poles_.cwiseAbs().maxCoeff());
+    for (int k = 1; k <= 16 && gamma_lb_ <= 0.0; ++k)
+      raise_lower_bound(std::min(wmax * std::pow(10.0, -8.0 + 0.5 * k), discrete_ ? kPi : kInf));
+    if (gamma_lb_ > 0.0) return true;
+    r_.status = Status::kSolved;
+    r_.message = "G is zero at every test frequency: the norm is 0";
+    r_.norm = 0.0;
+    r_.frequency = 0.0;
+    return false;
+  }
+
+  // The level-set iteration: raise γ_lb until H((1 + tol)γ_lb) has no crossing interval above
+  // the level, nor a near-axis frequency whose σ̄ exceeds it.
+  void iterate() {
+    ws_.level_set.reset(ws_.bal.A, ws_.bal.B, ws_.bal.C, sys_.D());
+    if (discrete_) {
+      ws_.Lm.setZero(2 * n_, 2 * n_);
+      ws_.Mm.setZero(2 * n_, 2 * n_);
     }
-    if (gamma_lb <= 0.0) {
-      r.status = Status::kSolved;
-      r.message = "G is zero at every test frequency: the norm is 0";
-      r.norm = 0.0;
-      r.frequency = 0.0;
-      return r;
+    ws_.axis.clear();
+    ws_.axis.reserve(static_cast<std::size_t>(2 * n_));
+    ws_.near.clear();
+    ws_.near.reserve(static_cast<std::size_t>(2 * n_));
+    bracket_lo_ = bracket_hi_ = w_peak_;
+    r_.status = Status::kSolvedInaccurately;
+    r_.message = "no convergence within max_iterations";
+    for (int it = 0; it < options_.max_iterations; ++it) {
+      const double gamma = (1.0 + options_.tol) * gamma_lb_;
+      const bool ok = crossings(gamma);
+      r_.iterations = it + 1;
+      if (!ok) {
+        r_.status = Status::kNumericalFailure;
+        r_.message = "the QR/QZ iteration for the level-set eigenvalues did not converge";
+        return;
+      }
+      if (!ws_.axis.empty() && raise_by_midpoints(gamma)) continue;
+      // No interval above γ (none, or the axis eigenvalues were spurious or a tangency): the
+      // norm lies in [γ_lb, γ], unless a near-axis frequency says otherwise.
+      if (restart_from_near(gamma)) continue;
+      r_.status = Status::kSolved;
+      r_.message = "converged";
+      return;
     }
   }
 
-  HamiltonianLevelSet& level_set = ws.level_set;
-  level_set.reset(bal.A, bal.B, bal.C, sys.D());
-  detail::GeneralizedEigenvalues& gen_eig = ws.gen_eig;
-  Matrix &Lm = ws.Lm, &Mm = ws.Mm;
-  if (discrete) {
-    Lm.setZero(2 * n, 2 * n);
-    Mm.setZero(2 * n, 2 * n);
+  // The crossings of level γ: the frequencies of the eigenvalues of H(γ) (continuous) or of the
+  // symplectic pencil (discrete) on the axis (circle), into ws_.axis, and those near it into
+  // ws_.near; false when the eigenvalue iteration fails.
+  bool crossings(double gamma) {
+    ws_.level_set.build(gamma);  // the blocks of H(γ), or of the pencil below
+    ws_.axis.clear();
+    ws_.near.clear();
+    return discrete_ ? pencil_crossings() : hamiltonian_crossings();
   }
-  std::vector<double>& axis = ws.axis;
-  axis.clear();
-  axis.reserve(static_cast<std::size_t>(2 * n));
-  std::vector<double>& near = ws.near;
-  near.clear();
-  near.reserve(static_cast<std::size_t>(2 * n));
+
+  // Van Loan's method: jω is an eigenvalue of H(γ) iff ν = −ω² is one of H1 (a real negative ν
+  // stays real under the real QR iteration, see hamiltonian_eigenvalues.h).
+  bool hamiltonian_crossings() {
+    HamiltonianLevelSet& level_set = ws_.level_set;
+    if (!level_set.compute_squared_eigenvalues()) return false;
+    const double abs_tol = level_set.nu_abs_tol();
+    for (Eigen::Index i = 0; i < n_; ++i) {
+      const Complex nu = level_set.nu(i);
+      if (nu.imag() < 0.0) continue;  // its conjugate gives the same frequency
+      const bool on_axis = level_set.nu_on_axis(nu);
+      if (on_axis) ws_.axis.push_back(std::sqrt(std::max(0.0, -nu.real())));
+      if (nu.real() < 0.0 && std::abs(nu.imag()) <= 2.0 * kNearAxisRel * std::abs(nu) &&
+          std::abs(nu.imag()) <= kNearAxisSplit * std::sqrt(abs_tol * std::abs(nu)) &&
+          (!on_axis || std::abs(nu.imag()) > 2.0 * kLevelAxisRelTol * std::abs(nu))) {
+        const Complex mu = std::sqrt(nu);
+        add_near(std::abs(mu.imag()), std::abs(mu.real()), kInf);
+      }
+    }
+    return true;
+  }
+
+  // The symplectic pencil L − zM of the discrete level set; its eigenvalues through s = log z.
+  bool pencil_crossings() {
+    const HamiltonianLevelSet& level_set = ws_.level_set;
+    const Matrix &F = level_set.F(), &G12 = level_set.G12(), &G21 = level_set.G21();
+    Matrix &Lm = ws_.Lm, &Mm = ws_.Mm;
+    Lm.topLeftCorner(n_, n_) = F;
+    Lm.topRightCorner(n_, n_) = G12;
+    Lm.bottomRightCorner(n_, n_).setIdentity();
+    Mm.topLeftCorner(n_, n_).setIdentity();
+    Mm.bottomLeftCorner(n_, n_) = -G21;
+    Mm.bottomRightCorner(n_, n_) = F.transpose();
+    const double scale = std::max({1.0, matrix_norm1(Lm), matrix_norm1(Mm)});
+    if (!ws_.gen_eig.compute(Lm, Mm)) return false;
+    const double abs_tol = kLevelAxisAbsFactor * kEps * scale;
+    for (Eigen::Index i = 0; i < 2 * n_; ++i) {
+      const Complex z = ws_.gen_eig.eigenvalue(i);
+      if (!std::isfinite(z.real()) || !std::isfinite(z.imag()) || std::abs(z) == 0.0) continue;
+      if (z.imag() < 0.0) continue;
+      const Complex s = std::log(z);  // Re s = log|z|, Im s = θ ∈ [0, π]
+      const bool on_axis = on_imaginary_axis(s, abs_tol);
+      if (on_axis) ws_.axis.push_back(s.imag());
+      if (std::abs(s.real()) <= kNearAxisRel * std::abs(s) &&
+          std::abs(s.real()) <= kNearAxisSplit * std::sqrt(abs_tol * std::abs(s)) &&
+          (!on_axis || std::abs(s.real()) > kLevelAxisRelTol * std::abs(s))) {
+        add_near(s.imag(), std::abs(s.real()), kPi);
+      }
+    }
+    return true;
+  }
+
   // μ = a + jω off the axis by rounding: the crossing it stands for lies within a few |a| of ω
   // (kNearAxisRel); frequencies kept in [0, top].
-  auto add_near = [&near](double w, double a, double top) {
+  void add_near(double w, double a, double top) {
     for (const double k : {-2.0, -1.0, 0.0, 1.0, 2.0})
-      if (w + k * a >= 0.0 && w + k * a <= top) near.push_back(w + k * a);
-  };
+      if (w + k * a >= 0.0 && w + k * a <= top) ws_.near.push_back(w + k * a);
+  }
 
-  // The crossing interval [lo, hi] whose midpoint last raised γ_lb: σ̄ exceeded the level there,
-  // so it holds a local maximum, polished at the end.
-  double bracket_lo = w_peak, bracket_hi = w_peak;
-
-  r.status = Status::kSolvedInaccurately;
-  r.message = "no convergence within max_iterations";
-  for (int it = 0; it < options.max_iterations; ++it) {
-    const double gamma = (1.0 + options.tol) * gamma_lb;
-    level_set.build(gamma);  // the blocks of H(γ), or of the pencil below
-    const Matrix &F = level_set.F(), &G12 = level_set.G12(), &G21 = level_set.G21();
-    axis.clear();
-    near.clear();
-    bool ok = true;
-    if (!discrete) {
-      // Van Loan's method: jω is an eigenvalue of H(γ) iff ν = −ω² is one of H1 (a real negative
-      // ν stays real under the real QR iteration, see hamiltonian_eigenvalues.h).
-      ok = level_set.compute_squared_eigenvalues();
-      if (ok) {
-        const double abs_tol = level_set.nu_abs_tol();
-        for (Eigen::Index i = 0; i < n; ++i) {
-          const Complex nu = level_set.nu(i);
-          if (nu.imag() < 0.0) continue;  // its conjugate gives the same frequency
-          const bool on_axis = level_set.nu_on_axis(nu);
-          if (on_axis) axis.push_back(std::sqrt(std::max(0.0, -nu.real())));
-          if (nu.real() < 0.0 && std::abs(nu.imag()) <= 2.0 * kNearAxisRel * std::abs(nu) &&
-              std::abs(nu.imag()) <= kNearAxisSplit * std::sqrt(abs_tol * std::abs(nu)) &&
-              (!on_axis || std::abs(nu.imag()) > 2.0 * kLevelAxisRelTol * std::abs(nu))) {
-            const Complex mu = std::sqrt(nu);
-            add_near(std::abs(mu.imag()), std::abs(mu.real()), kInf);
-          }
-        }
-      }
-    } else {
-      Lm.topLeftCorner(n, n) = F;
-      Lm.topRightCorner(n, n) = G12;
-      Lm.bottomRightCorner(n, n).setIdentity();
-      Mm.topLeftCorner(n, n).setIdentity();
-      Mm.bottomLeftCorner(n, n) = -G21;
-      Mm.bottomRightCorner(n, n) = F.transpose();
-      const double scale = std::max({1.0, matrix_norm1(Lm), matrix_norm1(Mm)});
-      ok = gen_eig.compute(Lm, Mm);
-      if (ok) {
-        const double abs_tol = kLevelAxisAbsFactor * kEps * scale;
-        for (Eigen::Index i = 0; i < 2 * n; ++i) {
-          const Complex z = gen_eig.eigenvalue(i);
-          if (!std::isfinite(z.real()) || !std::isfinite(z.imag()) || std::abs(z) == 0.0) continue;
-          if (z.imag() < 0.0) continue;
-          const Complex s = std::log(z);  // Re s = log|z|, Im s = θ ∈ [0, π]
-          const bool on_axis = on_imaginary_axis(s, abs_tol);
-          if (on_axis) axis.push_back(s.imag());
-          if (std::abs(s.real()) <= kNearAxisRel * std::abs(s) &&
-              std::abs(s.real()) <= kNearAxisSplit * std::sqrt(abs_tol * std::abs(s)) &&
-              (!on_axis || std::abs(s.real()) > kLevelAxisRelTol * std::abs(s))) {
-            add_near(s.imag(), std::abs(s.real()), kPi);
-          }
-        }
-      }
-    }
-    r.iterations = it + 1;
-    if (!ok) {
-      r.status = Status::kNumericalFailure;
-      r.message = "the QR/QZ iteration for the level-set eigenvalues did not converge";
-      break;
-    }
-    // The near-axis frequencies (kNearAxisRel): a σ̄ above γ at one of them restarts the
-    // iteration from it.
-    auto restart_from_near = [&]() {
-      double g_near = gamma, w_near = 0.0;
-      for (const double w : near) {
-        double g = eval.sigma_max(w);
-        // Next to a lightly damped pole the Hessenberg reading can be high in the 5th digit
-        // (chain16's closed loop of the synthesis benchmark: 2e-5): a value above γ counts only
-        // as its refined reading.
-        if (g > g_near && !eval.refined()) g = eval.sigma_max_refined(w);
-        if (g > g_near) g_near = g, w_near = w;
-      }
-      if (!(g_near > gamma)) return false;
-      gamma_lb = g_near;
-      w_peak = bracket_lo = bracket_hi = w_near;
-      return true;
-    };
-    if (axis.empty()) {
-      if (restart_from_near()) continue;
-      r.status = Status::kSolved;
-      r.message = "converged";
-      break;
-    }
+  // σ̄ at the midpoint of every crossing interval (at the one crossing if single); the best raises
+  // γ_lb, with its interval kept as the polish bracket. True when it lies above γ: the iteration
+  // goes on from it.
+  bool raise_by_midpoints(double gamma) {
+    std::vector<double>& axis = ws_.axis;
     std::sort(axis.begin(), axis.end());
     double best = -1.0, w_best = 0.0, lo_best = 0.0, hi_best = 0.0;
     auto try_frequency = [&](double w, double lo, double hi) {
-      const double g = eval.sigma_max(w);
+      const double g = eval_.sigma_max(w);
       if (g > best) {
         best = g;
         w_best = w;
@@ -478,62 +507,103 @@ HinfNormResult hinf_norm_pass(const lti::StateSpace& sys, const HinfNormOptions&
     if (axis.size() == 1) try_frequency(axis.front(), axis.front(), axis.front());
     for (std::size_t k = 0; k + 1 < axis.size(); ++k)
       try_frequency(0.5 * (axis[k] + axis[k + 1]), axis[k], axis[k + 1]);
-    if (best > gamma_lb) {
-      gamma_lb = best;
-      w_peak = w_best;
-      bracket_lo = lo_best;
-      bracket_hi = hi_best;
+    if (best > gamma_lb_) {
+      gamma_lb_ = best;
+      w_peak_ = w_best;
+      bracket_lo_ = lo_best;
+      bracket_hi_ = hi_best;
     }
-    if (!(best > gamma)) {
-      if (restart_from_near()) continue;
-      // No interval above γ: the axis eigenvalues were spurious or a tangency, so the norm lies
-      // in [γ_lb, γ].
-      r.status = Status::kSolved;
-      r.message = "converged";
-      break;
-    }
+    return best > gamma;
   }
-  if (has_solution(r.status) && std::isfinite(w_peak)) {
-    // Polish: the stopping test only brackets the norm in [γ_lb, (1 + tol) γ_lb]; a golden-
-    // section search for the local maximum of σ̄ next to the peak found usually closes the gap to
-    // rounding level at the price of a few O(n²) evaluations. It can only raise γ_lb (every value
-    // is a σ̄ at some frequency), so the bound above still holds.
-    const bool crossing_bracket = bracket_hi > bracket_lo;
-    if (!crossing_bracket) {
-      const double half = kPolishHalfWidth * std::max(std::abs(w_peak), kPolishMinWidth);
-      bracket_lo = w_peak - half;
-      bracket_hi = w_peak + half;
+
+  // The near-axis frequencies (kNearAxisRel): a σ̄ above γ at one of them restarts the iteration
+  // from it (true).
+  bool restart_from_near(double gamma) {
+    double g_near = gamma, w_near = 0.0;
+    for (const double w : ws_.near) {
+      double g = eval_.sigma_max(w);
+      // Next to a lightly damped pole the Hessenberg reading can be high in the 5th digit
+      // (chain16's closed loop of the synthesis benchmark: 2e-5): a value above γ counts only
+      // as its refined reading.
+      if (g > g_near && !eval_.refined()) g = eval_.sigma_max_refined(w);
+      if (g > g_near) g_near = g, w_near = w;
     }
-    bracket_lo = std::max(bracket_lo, 0.0);
-    if (discrete) bracket_hi = std::min(bracket_hi, kPi);
+    if (!(g_near > gamma)) return false;
+    gamma_lb_ = g_near;
+    w_peak_ = bracket_lo_ = bracket_hi_ = w_near;
+    return true;
+  }
+
+  // Polish: the stopping test only brackets the norm in [γ_lb, (1 + tol) γ_lb]; a golden-section
+  // search for the local maximum of σ̄ next to the peak found usually closes the gap to rounding
+  // level at the price of a few O(n²) evaluations. It can only raise γ_lb (every value is a σ̄ at
+  // some frequency), so the bound above still holds.
+  void polish() {
+    const bool crossing_bracket = bracket_hi_ > bracket_lo_;
+    if (!crossing_bracket) {
+      const double half = kPolishHalfWidth * std::max(std::abs(w_peak_), kPolishMinWidth);
+      bracket_lo_ = w_peak_ - half;
+      bracket_hi_ = w_peak_ + half;
+    }
+    bracket_lo_ = std::max(bracket_lo_, 0.0);
+    if (discrete_) bracket_hi_ = std::min(bracket_hi_, kPi);
     // A peak at ω = 0 without a crossing interval: σ̄ is even in ω (G(−jω) = conj G(jω)), so
     // ω = 0 is stationary and σ̄(ω) ≈ σ̄(0) + ½σ̄''(0)ω² next to it; one evaluation inside the
     // polish interval tells a maximum at 0 (nothing to polish) from a peak beside it.
-    const bool flat_at_zero = w_peak == 0.0 && bracket_lo == 0.0 && !crossing_bracket &&
-                              eval.sigma_max(0.5 * bracket_hi) <= gamma_lb * (1.0 + kPolishGain);
-    if (!flat_at_zero) {
-      const auto [w_max, g_max] = golden_section_max(eval, bracket_lo, bracket_hi);
-      // Gains within rounding of γ_lb are not an improvement (a flat peak at ω = 0 stays at 0).
-      if (g_max > gamma_lb * (1.0 + kPolishGain)) {
-        gamma_lb = g_max;
-        w_peak = w_max;
-      }
+    const bool flat_at_zero = w_peak_ == 0.0 && bracket_lo_ == 0.0 && !crossing_bracket &&
+                              eval_.sigma_max(0.5 * bracket_hi_) <= gamma_lb_ * (1.0 + kPolishGain);
+    if (flat_at_zero) return;
+    const auto [w_max, g_max] = golden_section_max(eval_, bracket_lo_, bracket_hi_);
+    // Gains within rounding of γ_lb are not an improvement (a flat peak at ω = 0 stays at 0).
+    if (g_max > gamma_lb_ * (1.0 + kPolishGain)) {
+      gamma_lb_ = g_max;
+      w_peak_ = w_max;
     }
   }
-  r.norm = gamma_lb;
-  r.frequency = discrete ? w_peak / Ts : w_peak;
-  if (!r.stable) r.message += " (unstable: the peak gain on the axis, not an H∞ norm)";
-  if (disagrees != nullptr && !eval.refined() && has_solution(r.status) &&
-      std::isfinite(gamma_lb) && gamma_lb > 0.0) {
-    // The lower bound γ_lb is a σ̄ the fast evaluator computed: check it once the accurate way.
-    const double check = eval.sigma_max_refined(w_peak);
-    *disagrees = !(std::abs(check - gamma_lb) <= 0.5 * options.tol * gamma_lb);
-    if (!*disagrees && w_peak != 0.0 && check_zero) {
-      const double at_zero = eval.sigma_max_refined(0.0);
-      *disagrees = !(at_zero <= gamma_lb * (1.0 + 0.5 * options.tol));
-    }
+
+  // The lower bound γ_lb is a σ̄ the fast evaluator computed: checked once the accurate way (and
+  // σ̄ at ω = 0 against it when `check_zero`); true when they differ by more than tol/2.
+  bool peak_reading_disagrees(bool check_zero) {
+    const double check = eval_.sigma_max_refined(w_peak_);
+    if (!(std::abs(check - gamma_lb_) <= 0.5 * options_.tol * gamma_lb_)) return true;
+    if (w_peak_ == 0.0 || !check_zero) return false;
+    const double at_zero = eval_.sigma_max_refined(0.0);
+    return !(at_zero <= gamma_lb_ * (1.0 + 0.5 * options_.tol));
   }
-  return r;
+
+  const lti::StateSpace& sys_;
+  const HinfNormOptions& options_;
+  const bool discrete_;
+  const double Ts_;
+  const Eigen::Index n_;
+  const double sigma_d_;
+  Workspace& ws_;
+  detail::FrequencyEvaluator& eval_;
+  ComplexVector poles_;
+  double a_norm_ = 0.0;
+  // The lower bound and where σ̄ reaches it; the crossing interval [lo, hi] whose midpoint last
+  // raised γ_lb: σ̄ exceeded the level there, so it holds a local maximum, polished at the end.
+  double gamma_lb_ = -1.0, w_peak_ = 0.0;
+  double bracket_lo_ = 0.0, bracket_hi_ = 0.0;
+  HinfNormResult r_;
+};
+
+// One pass of the level-set iteration; `refined`: every σ̄ by the accurate evaluation.
+// `disagrees` (when not null) is set when the fast evaluation at the peak found differs from the
+// accurate one by more than tol/2: the caller then repeats the pass refined, with `seed` the
+// peak frequency of the first pass: the initial lower bound is then σ̄ there and at ω = 0
+// instead of at one frequency per pole (any σ̄ is a valid lower bound; the level-set iteration
+// converges from it as from the pole candidates, and n/2 accurate readings are saved).
+HinfNormResult hinf_norm_pass(const lti::StateSpace& sys, const HinfNormOptions& options,
+                              bool refined, bool* disagrees, const double* seed = nullptr) {
+  constexpr std::string_view where = "hinf_norm";
+  demand(options.tol > 0.0 && options.tol <= 0.1, where,
+         "tol must lie in (0, 0.1], got " + fixed_text(options.tol, 6));
+  demand(options.max_iterations >= 1, where, "max_iterations must be >= 1");
+  const double sigma_d = detail::sigma_max(sys.D().cast<Complex>());
+  if (std::optional<HinfNormResult> r = trivial_norm(sys, sigma_d)) return std::move(*r);
+  thread_local Workspace ws;
+  return LevelSetPass(sys, options, sigma_d, ws).run(refined, disagrees, seed);
 }
 
 }  // namespace
