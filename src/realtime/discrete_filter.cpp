@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <string>
 #include <utility>
 
@@ -37,6 +38,70 @@ Matrix from_row_major(const std::vector<double>& v, std::size_t rows, std::size_
   return m;
 }
 
+// The realisation scaled by lti's state balancing (a diagonal similarity).
+void scale_states(Matrix& a, Matrix& b, Matrix& c) {
+  const Vector t = lti::balancing_scaling(a, b, c);
+  a = t.cwiseInverse().asDiagonal() * a * t.asDiagonal();
+  b = t.cwiseInverse().asDiagonal() * b;
+  c = c * t.asDiagonal();
+}
+
+// The balanced realisation of `sys` (n ≥ 1), both Gramians equal to the Hankel singular values;
+// a, b, c on entry are sys's own matrices.
+void balance_realisation(const lti::StateSpace& sys, Matrix& a, Matrix& b, Matrix& c) {
+  const Eigen::Index n = sys.nx();
+  // Gramians: P = A P Aᵀ + B Bᵀ (controllability), Q = Aᵀ Q A + Cᵀ C (observability), by
+  // mateq's Stein solver (Bartels–Stewart); they are the Gramians only for a stable A.
+  demand(lti::is_stable(sys), kWhere, "kBalanced needs a stable system (|eigenvalues of A| < 1)");
+  // The state balancing first (exact, powers of 2): the Schur-form solver's error grows
+  // with the conditioning of A's eigenvectors, which a badly scaled realisation inflates.
+  {
+    lti::BalancedStates scaled = lti::balance_states(a, b, c);
+    a = std::move(scaled.A);
+    b = std::move(scaled.B);
+    c = std::move(scaled.C);
+  }
+  const mateq::LyapunovResult gp = mateq::solve_discrete_lyapunov(a, b * b.transpose());
+  const mateq::LyapunovResult gq = mateq::solve_discrete_lyapunov(a.transpose(), c.transpose() * c);
+  demand(gp.status == Status::kSolved && gq.status == Status::kSolved, kWhere,
+         "kBalanced: the Gramians were not computed (" + gp.message + gq.message + ")");
+  const Matrix p = 0.5 * (gp.X + gp.X.transpose());
+  const Matrix q = 0.5 * (gq.X + gq.X.transpose());
+  // Square-root balancing (Laub, Heath, Paige, Ward 1987): P = R Rᵀ, Q = L Lᵀ,
+  // Lᵀ R = U Σ Vᵀ, T = R V Σ^{-1/2}, T⁻¹ = Σ^{-1/2} Uᵀ Lᵀ; then both Gramians equal Σ.
+  Eigen::LLT<Matrix> pc(p), qc(q);
+  demand(pc.info() == Eigen::Success && qc.info() == Eigen::Success, kWhere,
+         "kBalanced needs a minimal system (a Gramian is singular)");
+  const Matrix r = pc.matrixL();
+  const Matrix l = qc.matrixL();
+  Eigen::JacobiSVD<Matrix> svd(l.transpose() * r, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  const Vector& hsv = svd.singularValues();  // Hankel singular values
+  // A Hankel singular value below n·ε·σ₁ means a (numerically) uncontrollable or
+  // unobservable mode: balancing would divide by it.
+  demand(hsv(n - 1) > static_cast<double>(n) * std::numeric_limits<double>::epsilon() * hsv(0),
+         kWhere,
+         "kBalanced needs a minimal system (Hankel singular value ratio " +
+             fixed_text(hsv(n - 1) / hsv(0), 6) + ")");
+  const Vector s_inv_sqrt = hsv.cwiseSqrt().cwiseInverse();
+  const Matrix t = r * svd.matrixV() * s_inv_sqrt.asDiagonal();
+  const Matrix t_inv = s_inv_sqrt.asDiagonal() * svd.matrixU().transpose() * l.transpose();
+  a = t_inv * a * t;
+  b = t_inv * b;
+  c = c * t;
+}
+
+// (I − A)⁻¹B; nullopt when I − A is singular to working accuracy (kSteadyStateMinRcond) or
+// the solve overflows.
+std::optional<Matrix> steady_state_gain(const Matrix& a, const Matrix& b) {
+  const Eigen::Index n = a.rows();
+  if (n == 0) return Matrix(0, b.cols());
+  Eigen::PartialPivLU<Matrix> lu(Matrix::Identity(n, n) - a);
+  if (!(lu.rcond() > kSteadyStateMinRcond)) return std::nullopt;
+  Matrix s = lu.solve(b);
+  if (!s.allFinite()) return std::nullopt;
+  return s;
+}
+
 }  // namespace
 
 void DiscreteFilter::configure(const lti::StateSpace& sys, const DiscreteFilterOptions& options) {
@@ -49,58 +114,12 @@ void DiscreteFilter::configure(const lti::StateSpace& sys, const DiscreteFilterO
   switch (options.realisation) {
     case Realisation::kAsGiven:
       break;
-    case Realisation::kScaled: {
-      if (n == 0) break;
-      const Vector t = lti::balancing_scaling(a, b, c);
-      a = t.cwiseInverse().asDiagonal() * a * t.asDiagonal();
-      b = t.cwiseInverse().asDiagonal() * b;
-      c = c * t.asDiagonal();
+    case Realisation::kScaled:
+      if (n > 0) scale_states(a, b, c);
       break;
-    }
-    case Realisation::kBalanced: {
-      if (n == 0) break;
-      // Gramians: P = A P Aᵀ + B Bᵀ (controllability), Q = Aᵀ Q A + Cᵀ C (observability), by
-      // mateq's Stein solver (Bartels–Stewart); they are the Gramians only for a stable A.
-      demand(lti::is_stable(sys), kWhere,
-             "kBalanced needs a stable system (|eigenvalues of A| < 1)");
-      // The state balancing first (exact, powers of 2): the Schur-form solver's error grows
-      // with the conditioning of A's eigenvectors, which a badly scaled realisation inflates.
-      {
-        lti::BalancedStates scaled = lti::balance_states(a, b, c);
-        a = std::move(scaled.A);
-        b = std::move(scaled.B);
-        c = std::move(scaled.C);
-      }
-      const mateq::LyapunovResult gp = mateq::solve_discrete_lyapunov(a, b * b.transpose());
-      const mateq::LyapunovResult gq =
-          mateq::solve_discrete_lyapunov(a.transpose(), c.transpose() * c);
-      demand(gp.status == Status::kSolved && gq.status == Status::kSolved, kWhere,
-             "kBalanced: the Gramians were not computed (" + gp.message + gq.message + ")");
-      const Matrix p = 0.5 * (gp.X + gp.X.transpose());
-      const Matrix q = 0.5 * (gq.X + gq.X.transpose());
-      // Square-root balancing (Laub, Heath, Paige, Ward 1987): P = R Rᵀ, Q = L Lᵀ,
-      // Lᵀ R = U Σ Vᵀ, T = R V Σ^{-1/2}, T⁻¹ = Σ^{-1/2} Uᵀ Lᵀ; then both Gramians equal Σ.
-      Eigen::LLT<Matrix> pc(p), qc(q);
-      demand(pc.info() == Eigen::Success && qc.info() == Eigen::Success, kWhere,
-             "kBalanced needs a minimal system (a Gramian is singular)");
-      const Matrix r = pc.matrixL();
-      const Matrix l = qc.matrixL();
-      Eigen::JacobiSVD<Matrix> svd(l.transpose() * r, Eigen::ComputeFullU | Eigen::ComputeFullV);
-      const Vector& hsv = svd.singularValues();  // Hankel singular values
-      // A Hankel singular value below n·ε·σ₁ means a (numerically) uncontrollable or
-      // unobservable mode: balancing would divide by it.
-      demand(hsv(n - 1) > static_cast<double>(n) * std::numeric_limits<double>::epsilon() * hsv(0),
-             kWhere,
-             "kBalanced needs a minimal system (Hankel singular value ratio " +
-                 fixed_text(hsv(n - 1) / hsv(0), 6) + ")");
-      const Vector s_inv_sqrt = hsv.cwiseSqrt().cwiseInverse();
-      const Matrix t = r * svd.matrixV() * s_inv_sqrt.asDiagonal();
-      const Matrix t_inv = s_inv_sqrt.asDiagonal() * svd.matrixU().transpose() * l.transpose();
-      a = t_inv * a * t;
-      b = t_inv * b;
-      c = c * t;
+    case Realisation::kBalanced:
+      if (n > 0) balance_realisation(sys, a, b, c);
       break;
-    }
     default:
       throw InvalidInput(std::string(kWhere) + ": unknown realisation");
   }
@@ -118,21 +137,11 @@ void DiscreteFilter::configure(const lti::StateSpace& sys, const DiscreteFilterO
   c_ = row_major(c);
   d_ = row_major(d);
 
-  has_steady_state_ = false;
-  ss_.assign(n_ * m_, 0.0);
-  if (n == 0) {
-    has_steady_state_ = true;
-  } else {
-    const Matrix i_minus_a = Matrix::Identity(n, n) - a;
-    Eigen::PartialPivLU<Matrix> lu(i_minus_a);
-    if (lu.rcond() > kSteadyStateMinRcond) {
-      const Matrix s = lu.solve(b);
-      if (s.allFinite()) {
-        ss_ = row_major(s);
-        has_steady_state_ = true;
-      }
-    }
-  }
+  // (I − A)⁻¹B, the state's steady state per unit input; none when I − A is singular to working
+  // accuracy (an empty state has one trivially).
+  const std::optional<Matrix> s = steady_state_gain(a, b);
+  has_steady_state_ = s.has_value();
+  ss_ = s ? row_major(*s) : std::vector<double>(n_ * m_, 0.0);
   xs_.assign(2 * n_, 0.0);
   cur_ = 0;
   y_delayed_.assign(p_, 0.0);

@@ -107,6 +107,47 @@ void prefault_stack() noexcept {
   (void)buf[0];
 }
 
+/// Records one cycle's compute time (wake to end), wake-up latency (real time) and period (since
+/// the previous wake-up, if any); true when it woke after the next deadline.
+bool record_timing(LoopJob& job, bool realtime, std::int64_t deadline, std::int64_t wake,
+                   std::int64_t end, std::int64_t last_wake) noexcept {
+  const std::int64_t compute = end - wake;
+  const std::int64_t idx = job.cycles_run;
+  job.acc_compute.add(static_cast<double>(compute));
+  if (idx < job.capacity) job.compute[idx] = static_cast<float>(compute);
+  job.recorded_compute = std::min(idx + 1, job.capacity);
+  bool late = false;
+  if (realtime) {
+    const std::int64_t latency = std::max<std::int64_t>(wake - deadline, 0);
+    job.acc_latency.add(static_cast<double>(latency));
+    if (idx < job.capacity) job.latency[idx] = static_cast<float>(latency);
+    job.recorded_latency = std::min(idx + 1, job.capacity);
+    late = latency > job.period_ns;  // woke after the next deadline
+  }
+  if (last_wake >= 0) {
+    const std::int64_t p = wake - last_wake;
+    const std::int64_t pidx = job.acc_period.count;
+    job.acc_period.add(static_cast<double>(p));
+    if (pidx < job.capacity) job.period[pidx] = static_cast<float>(p);
+    job.recorded_period = std::min(pidx + 1, job.capacity);
+  }
+  return late;
+}
+
+/// The cycle after k in real time: deadlines already behind us (at `end`) are skipped, not run
+/// back to back: the loop continues with the latest deadline that has passed (it runs at once,
+/// less than one period late); the skipped ones count as missed.
+std::int64_t next_due_cycle(LoopJob& job, std::int64_t k, std::int64_t t0,
+                            std::int64_t end) noexcept {
+  std::int64_t next = k + 1;
+  const std::int64_t latest = std::min((end - t0) / job.period_ns, job.cycles);
+  if (latest > next) {
+    job.missed += latest - next;
+    next = latest;
+  }
+  return next;
+}
+
 void loop_body(LoopJob& job) noexcept {
   prefault_stack();
   // A normal (SCHED_OTHER) thread's timers are coalesced by up to 50 µs of "timer slack"; a
@@ -142,25 +183,7 @@ void loop_body(LoopJob& job) noexcept {
 
     const std::int64_t end = now_ns();
     const std::int64_t compute = end - wake;
-    const std::int64_t idx = job.cycles_run;
-    job.acc_compute.add(static_cast<double>(compute));
-    if (idx < job.capacity) job.compute[idx] = static_cast<float>(compute);
-    job.recorded_compute = std::min(idx + 1, job.capacity);
-    bool late = false;
-    if (realtime) {
-      const std::int64_t latency = std::max<std::int64_t>(wake - deadline, 0);
-      job.acc_latency.add(static_cast<double>(latency));
-      if (idx < job.capacity) job.latency[idx] = static_cast<float>(latency);
-      job.recorded_latency = std::min(idx + 1, job.capacity);
-      late = latency > period;  // woke after the next deadline
-    }
-    if (last_wake >= 0) {
-      const std::int64_t p = wake - last_wake;
-      const std::int64_t pidx = job.acc_period.count;
-      job.acc_period.add(static_cast<double>(p));
-      if (pidx < job.capacity) job.period[pidx] = static_cast<float>(p);
-      job.recorded_period = std::min(pidx + 1, job.capacity);
-    }
+    const bool late = record_timing(job, realtime, deadline, wake, end, last_wake);
     last_wake = wake;
 
     const bool compute_overrun = compute > period;
@@ -177,17 +200,7 @@ void loop_body(LoopJob& job) noexcept {
       if (cfg.stop_on_trip) break;
     }
 
-    std::int64_t next = k + 1;
-    if (realtime) {
-      // Deadlines already behind us are skipped, not run back to back: continue with the latest
-      // deadline that has passed (it runs at once, less than one period late).
-      const std::int64_t latest = std::min((end - t0) / period, job.cycles);
-      if (latest > next) {
-        job.missed += latest - next;
-        next = latest;
-      }
-    }
-    k = next;
+    k = realtime ? next_due_cycle(job, k, t0, end) : k + 1;
   }
   job.interrupted = k < job.cycles && stop_requested();
   job.wall_ns = now_ns() - wall_start;
@@ -202,6 +215,73 @@ void* loop_trampoline(void* arg) {
 void warn(LoopReport& report, bool print, std::string message) {
   if (print) std::fprintf(stderr, "warning: %s\n", message.c_str());
   report.warnings.push_back(std::move(message));
+}
+
+/// Locks the process's memory (no page faults in the loop); false, with a warning, when refused.
+/// Skipped under sanitizers, whose shadow memory is terabytes of reserved address space.
+bool lock_memory(LoopReport& report, bool print) {
+#ifdef MAGLEV_SANITIZED
+  warn(report, print, "mlockall skipped in a sanitizer build");
+  return false;
+#else
+  if (mlockall(MCL_CURRENT | MCL_FUTURE) == 0) return true;
+  warn(
+      report, print,
+      std::string("mlockall refused (") + std::strerror(errno) + "): running with pageable memory");
+  return false;
+#endif
+}
+
+/// Starts the loop thread on `job`: SCHED_FIFO when asked and permitted and on the configured
+/// CPU, else (with a warning) with the default policy. Sets report.priority and
+/// report.realtime_scheduling; returns pthread_create's code (0: started).
+int start_loop_thread(LoopJob& job, LoopReport& report, pthread_t& thread) {
+  const LoopConfig& cfg = *job.cfg;
+  pthread_attr_t attr;
+  pthread_attr_init(&attr);
+  bool want_fifo = cfg.pacing == Pacing::kRealTime && cfg.realtime_priority > 0;
+  if (want_fifo) {
+    sched_param sp{};
+    sp.sched_priority = std::clamp(cfg.realtime_priority, sched_get_priority_min(SCHED_FIFO),
+                                   sched_get_priority_max(SCHED_FIFO));
+    pthread_attr_setinheritsched(&attr, PTHREAD_EXPLICIT_SCHED);
+    pthread_attr_setschedpolicy(&attr, SCHED_FIFO);
+    pthread_attr_setschedparam(&attr, &sp);
+    report.priority = sp.sched_priority;
+  }
+  if (cfg.cpu >= 0) {
+    cpu_set_t set;
+    CPU_ZERO(&set);
+    CPU_SET(cfg.cpu, &set);
+    pthread_attr_setaffinity_np(&attr, sizeof(set), &set);
+  }
+  int rc = pthread_create(&thread, &attr, loop_trampoline, &job);
+  if (rc != 0 && (want_fifo || cfg.cpu >= 0)) {
+    warn(report, cfg.print_warnings,
+         std::string("real-time scheduling") + (cfg.cpu >= 0 ? " or CPU affinity" : "") +
+             " refused (" + std::strerror(rc) + "): running the loop as a normal thread");
+    pthread_attr_destroy(&attr);
+    pthread_attr_init(&attr);
+    want_fifo = false;
+    report.priority = 0;
+    rc = pthread_create(&thread, &attr, loop_trampoline, &job);
+  }
+  pthread_attr_destroy(&attr);
+  report.realtime_scheduling = want_fifo;
+  return rc;
+}
+
+/// The loop thread's counts into the report.
+void add_results(const LoopJob& job, LoopReport& report) {
+  report.cycles_run = job.cycles_run;
+  report.interrupted = job.interrupted;
+  report.missed_cycles = job.missed;
+  report.overruns = job.overruns;
+  report.compute_overruns = job.compute_overruns;
+  report.late_wakeups = job.late_wakeups;
+  report.tripped_cycles = job.tripped_cycles;
+  report.first_trip_cycle = job.first_trip_cycle;
+  report.wall_time_s = static_cast<double>(job.wall_ns) * 1e-9;
 }
 
 }  // namespace
@@ -249,22 +329,7 @@ LoopReport LoopRunner::run(Controller& controller, IoPort& io) {
          "the controller was discretized for Ts = " + fixed_text(ts, 6) +
              " s but the loop runs at " + fixed_text(report.period_s, 6) + " s");
 
-  // Locked memory: no page faults in the loop. Skipped under sanitizers, whose shadow memory
-  // is terabytes of reserved address space.
-  bool locked = false;
-  if (cfg_.lock_memory && realtime) {
-#ifdef MAGLEV_SANITIZED
-    warn(report, cfg_.print_warnings, "mlockall skipped in a sanitizer build");
-#else
-    if (mlockall(MCL_CURRENT | MCL_FUTURE) == 0) {
-      locked = true;
-    } else {
-      warn(report, cfg_.print_warnings,
-           std::string("mlockall refused (") + std::strerror(errno) +
-               "): running with pageable memory");
-    }
-#endif
-  }
+  const bool locked = cfg_.lock_memory && realtime && lock_memory(report, cfg_.print_warnings);
   report.memory_locked = locked;
 
   LoopJob job;
@@ -281,57 +346,18 @@ LoopReport LoopRunner::run(Controller& controller, IoPort& io) {
   job.capacity = static_cast<std::int64_t>(compute_ns_.size());
   stop_.store(false, std::memory_order_relaxed);
 
-  // The loop thread: SCHED_FIFO when asked and permitted, else the default policy.
-  pthread_attr_t attr;
-  pthread_attr_init(&attr);
-  bool want_fifo = realtime && cfg_.realtime_priority > 0;
-  if (want_fifo) {
-    sched_param sp{};
-    sp.sched_priority = std::clamp(cfg_.realtime_priority, sched_get_priority_min(SCHED_FIFO),
-                                   sched_get_priority_max(SCHED_FIFO));
-    pthread_attr_setinheritsched(&attr, PTHREAD_EXPLICIT_SCHED);
-    pthread_attr_setschedpolicy(&attr, SCHED_FIFO);
-    pthread_attr_setschedparam(&attr, &sp);
-    report.priority = sp.sched_priority;
-  }
-  if (cfg_.cpu >= 0) {
-    cpu_set_t set;
-    CPU_ZERO(&set);
-    CPU_SET(cfg_.cpu, &set);
-    pthread_attr_setaffinity_np(&attr, sizeof(set), &set);
-  }
   pthread_t thread{};
-  int rc = pthread_create(&thread, &attr, loop_trampoline, &job);
-  if (rc != 0 && (want_fifo || cfg_.cpu >= 0)) {
-    warn(report, cfg_.print_warnings,
-         std::string("real-time scheduling") + (cfg_.cpu >= 0 ? " or CPU affinity" : "") +
-             " refused (" + std::strerror(rc) + "): running the loop as a normal thread");
-    pthread_attr_destroy(&attr);
-    pthread_attr_init(&attr);
-    want_fifo = false;
-    report.priority = 0;
-    rc = pthread_create(&thread, &attr, loop_trampoline, &job);
-  }
-  pthread_attr_destroy(&attr);
+  const int rc = start_loop_thread(job, report, thread);
   if (rc != 0) {
     if (locked) munlockall();
     throw InvalidInput(std::string("LoopRunner::run: cannot start the loop thread (") +
                        std::strerror(rc) + ")");
   }
-  report.realtime_scheduling = want_fifo;
   pthread_join(thread, nullptr);
   if (locked) munlockall();
 
-  report.cycles_run = job.cycles_run;
-  report.interrupted = job.interrupted;
-  report.missed_cycles = job.missed;
-  report.overruns = job.overruns;
-  report.compute_overruns = job.compute_overruns;
-  report.late_wakeups = job.late_wakeups;
-  report.tripped_cycles = job.tripped_cycles;
-  report.first_trip_cycle = job.first_trip_cycle;
+  add_results(job, report);
   report.trip_reason = controller.trip_reason();
-  report.wall_time_s = static_cast<double>(job.wall_ns) * 1e-9;
   report.compute = summarise(job.acc_compute, compute_ns_, job.recorded_compute);
   report.wakeup_latency = summarise(job.acc_latency, latency_ns_, job.recorded_latency);
   report.period = summarise(job.acc_period, period_ns_, job.recorded_period);
