@@ -11,7 +11,7 @@
 #include "core/number_text.h"
 #include "synthesis/bilinear.h"
 #include "synthesis/closed_loop_certificate.h"
-#include "synthesis/hinf_gamma_test.h"
+#include "synthesis/hinf_gamma_feasibility.h"
 #include "synthesis/hinf_normalization.h"
 
 namespace maglev::synthesis {
@@ -90,8 +90,8 @@ class GammaSearch {
   }
 
   // Next γ inside (lo, hi): a secant step in t = log γ on the indicator of lo's failing
-  // condition (hinf_gamma_test.h `indicator`; nearly linear in t near the optimum, so the step
-  // converges superlinearly from either side), the geometric midpoint when that root falls
+  // condition (hinf_gamma_feasibility.h `indicator`; nearly linear in t near the optimum, so the
+  // step converges superlinearly from either side), the geometric midpoint when that root falls
   // outside the bracket or `bisect` is set (Brent's safeguard: after three steps that together
   // did not halve the bracket). Kept at least `margin` inside either end: once the estimate is
   // accurate the next test lands just across the root and the bracket closes.

@@ -8,9 +8,9 @@
 ///   2. assumptions (A1)–(A4) (synthesis/hinf_assumptions.h), the failing one named;
 ///   3. normalisation of D12, D21, loop shift of D22, state balancing
 ///      (synthesis/hinf_normalization.h);
-///   4. γ-iteration on the feasibility test (a)–(d) of synthesis/hinf_gamma_test.h: bracket the
-///      optimum, then a safeguarded secant in log γ on the indicator of the failing condition
-///      (hinf_gamma_test.h `indicator`) with bisection fallback;
+///   4. γ-iteration on the feasibility test (a)–(d) of synthesis/hinf_gamma_feasibility.h:
+///      bracket the optimum, then a safeguarded secant in log γ on the indicator of the failing
+///      condition (hinf_gamma_feasibility.h `indicator`) with bisection fallback;
 ///   5. the central controller at the smallest feasible γ tested, by both evaluations
 ///      (descriptor and explicit), transformed back, the better balanced one first;
 ///   6. the certificate, computed on the original plant (synthesis/closed_loop_certificate.h):
@@ -29,7 +29,7 @@
 #include "lti/state_space.h"
 #include "synthesis/generalized_plant.h"
 #include "synthesis/hinf_assumptions.h"
-#include "synthesis/hinf_gamma_test.h"
+#include "synthesis/hinf_gamma_feasibility.h"
 
 namespace maglev::synthesis {
 

@@ -1,14 +1,14 @@
 // The certificate step (synthesis/closed_loop_certificate.h): the level test ‖T‖∞ < γ against
 // analytic peak gains, on both sides of the peak, including a lightly damped resonance and a
 // system with slow and fast poles together; and the explicit central controller against the
-// descriptor one (synthesis/hinf_gamma_test.h), and on a strongly unstable plant where only the
-// explicit one gives a stable loop.
+// descriptor one (synthesis/hinf_gamma_feasibility.h), and on a strongly unstable plant where only
+// the explicit one gives a stable loop.
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "synthesis/closed_loop_certificate.h"
-#include "synthesis/hinf_gamma_test.h"
+#include "synthesis/hinf_gamma_feasibility.h"
 #include "synthesis/hinf_normalization.h"
 #include "synthesis/test/hinf_certificate_support.h"
 #include "test_support/hinf_plants.h"

@@ -10,7 +10,7 @@
 #include "core/errors.h"
 #include "norms/eigenvalues.h"
 #include "norms/hinf_norm.h"
-#include "synthesis/hinf_gamma_test.h"
+#include "synthesis/hinf_gamma_feasibility.h"
 #include "synthesis/hinf_normalization.h"
 #include "synthesis/hinf_synthesis.h"
 #include "test_support/hinf_plants.h"

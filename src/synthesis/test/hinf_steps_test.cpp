@@ -11,7 +11,7 @@
 #include "lti/analysis.h"
 #include "synthesis/bilinear.h"
 #include "synthesis/hinf_assumptions.h"
-#include "synthesis/hinf_gamma_test.h"
+#include "synthesis/hinf_gamma_feasibility.h"
 #include "synthesis/hinf_normalization.h"
 #include "synthesis/test/hinf_certificate_support.h"
 

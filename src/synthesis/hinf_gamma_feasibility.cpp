@@ -1,4 +1,4 @@
-#include "synthesis/hinf_gamma_test.h"
+#include "synthesis/hinf_gamma_feasibility.h"
 
 #include <algorithm>
 #include <cmath>

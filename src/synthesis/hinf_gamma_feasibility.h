@@ -1,5 +1,5 @@
 #pragma once
-/// @file Step 3 of H∞ synthesis: the feasibility test at one γ, and step 4, the central
+/// @file Step 4 of H∞ synthesis: the feasibility test at one γ, and step 5, the central
 /// controller at a feasible γ. Both work on a normalised plant (synthesis/hinf_normalization.h:
 /// D12 = [0; I], D21 = [0 I], D22 = 0) and allow D11 ≠ 0.
 ///
