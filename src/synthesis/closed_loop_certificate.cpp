@@ -37,7 +37,7 @@ constexpr double kMinGridRatio = 1e-10;
 constexpr double kGridStep = 2.1544346900318838;  // 10^(1/3)
 // The checks at the poles' frequencies and on the dense grid read σ̄ from one Hessenberg form
 // (O(n²) a point); one that comes within this fraction of the level is re-read the refined way
-// (norms::sigma_max_refined_at, also O(n²)) before it counts. The Hessenberg reading was seen
+// (norms::sigma_max_refined_at, also O(n²)) before it counts. The Hessenberg reading is
 // 2e-5 high next to a lightly damped pole of the closed loop (chain16 of
 // test_support/hinf_plants.h at γ 1e-5 above its optimum): the screen's margin is fifty times
 // that.
