@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "area_table.h"
 #include "lti/state_space.h"
 #include "mateq/blas_threads.h"
 #include "norms/hinf_norm.h"
@@ -137,6 +138,8 @@ int main(int argc, char** argv) {
   // of the per-round ratios; the robust figure on a shared machine (--benchmark_filter=^$ runs
   // only this table).
   double plog = 0.0;
+  maglev::bench::AreaTable table("H∞ norm", "AB13DD", "µs",
+                                 "paired CPU time, median of 15 alternated rounds");
   for (const auto& pl : ps) {
     const auto pr = maglev::bench::paired_ratio(
         [&pl] {
@@ -146,9 +149,11 @@ int main(int argc, char** argv) {
     std::printf("paired maglev/AB13DD %-12s %10.1f us %10.1f us %.3f\n", pl.name.c_str(), pr.a_us,
                 pr.b_us, pr.ratio);
     plog += std::log(pr.ratio);
+    table.add(pl.name, static_cast<long>(pl.sys.nx()), pr.a_us, pr.b_us, pr.ratio);
   }
   std::printf("paired geometric mean %.3f over %zu plants\n",
               std::exp(plog / static_cast<double>(ps.size())), ps.size());
+  table.print();
   benchmark::Shutdown();
   return 0;
 }

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "area_table.h"
 #include "mateq/blas_threads.h"
 #include "paired_timing.h"
 #include "slicot_hinf.h"
@@ -119,6 +120,8 @@ int main(int argc, char** argv) {
   std::printf("\npaired (alternating calls, median of %d rounds)\n", kPairedRounds);
   double log_paired = 0.0;
   int paired = 0;
+  maglev::bench::AreaTable table("H∞ synthesis", "SB10AD", "ms",
+                                 "paired CPU time of single calls, median of 7 alternated rounds");
   for (const auto& p : plants()) {
     if (std::isnan(gamma_slicot[p.name]) || gamma_maglev.count(p.name) == 0) continue;
     maglev::bench::SlicotWork w;
@@ -133,10 +136,12 @@ int main(int argc, char** argv) {
                 1e-3 * pr.a_us, 1e-3 * pr.b_us, pr.ratio);
     log_paired += std::log(pr.ratio);
     ++paired;
+    table.add(p.name, static_cast<long>(p.plant.nx()), 1e-3 * pr.a_us, 1e-3 * pr.b_us, pr.ratio);
   }
   if (paired > 0)
     std::printf("paired geometric mean maglev/SB10AD over %d plants: %.3f\n", paired,
                 std::exp(log_paired / paired));
+  table.print();
   benchmark::Shutdown();
   return 0;
 }

@@ -5,13 +5,16 @@
 //    integral by Padé), followed by the product with B.
 // Systems: random stable, 2 inputs, 2 outputs, 10 to 100 states.
 // Run:  OPENBLAS_NUM_THREADS=1 build/bin/bench_lti --benchmark_counters_tabular=true
-// Compare the CPU times of the maglev_* and slicot_* lines with the same state count.
+// It ends with the table of the maglev_* and slicot_* CPU times of the same state count.
 #include <benchmark/benchmark.h>
 
 #include <complex>
+#include <map>
 #include <random>
+#include <string>
 #include <vector>
 
+#include "area_table.h"
 #include "lti/discretize.h"
 #include "lti/frequency_response.h"
 #include "lti/state_space.h"
@@ -110,4 +113,47 @@ BENCHMARK(maglev_freqresp)->Arg(10)->Arg(20)->Arg(50)->Arg(100)->MeasureProcessC
 BENCHMARK(slicot_freqresp)->Arg(10)->Arg(20)->Arg(50)->Arg(100)->MeasureProcessCPUTime();
 BENCHMARK(maglev_zoh)->Arg(10)->Arg(20)->Arg(50)->Arg(100)->MeasureProcessCPUTime();
 BENCHMARK(slicot_zoh)->Arg(10)->Arg(20)->Arg(50)->Arg(100)->MeasureProcessCPUTime();
-BENCHMARK_MAIN();
+
+namespace {
+
+// CPU time per iteration (µs) of every run, by name ("maglev_zoh/50"); with
+// --benchmark_repetitions the median of the repetitions.
+struct Collector : benchmark::ConsoleReporter {
+  std::map<std::string, double> us;
+  void ReportRuns(const std::vector<Run>& runs) override {
+    for (const auto& r : runs) {
+      if (r.run_type == Run::RT_Aggregate) {
+        if (r.aggregate_name == "median") us[r.run_name.str()] = cpu_us(r);
+      } else if (r.repetitions <= 1) {
+        us[r.benchmark_name()] = cpu_us(r);
+      }
+    }
+    ConsoleReporter::ReportRuns(runs);
+  }
+  static double cpu_us(const Run& r) {
+    return r.GetAdjustedCPUTime() * benchmark::GetTimeUnitMultiplier(benchmark::kMicrosecond) /
+           benchmark::GetTimeUnitMultiplier(r.time_unit);
+  }
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  Collector rep;
+  benchmark::RunSpecifiedBenchmarks(&rep);
+  maglev::bench::AreaTable table("Linear systems (frequency response at 100 frequencies; zoh)",
+                                 "TB05AD, MB05ND", "µs", "Google Benchmark CPU time");
+  for (const char* op : {"freqresp", "zoh"})
+    for (const int n : {10, 20, 50, 100}) {
+      const std::string arg = "/" + std::to_string(n) + "/process_time";
+      const auto a = rep.us.find(std::string("maglev_") + op + arg);
+      const auto b = rep.us.find(std::string("slicot_") + op + arg);
+      if (a == rep.us.end() || b == rep.us.end()) continue;
+      table.add(std::string(op) + (op[0] == 'f' ? " (TB05AD)" : " (MB05ND)"), n, a->second,
+                b->second, a->second / b->second);
+    }
+  table.print();
+  benchmark::Shutdown();
+  return 0;
+}

@@ -27,6 +27,7 @@
 #include <string>
 #include <vector>
 
+#include "area_table.h"
 #include "mateq/blas_threads.h"
 #include "mateq/riccati.h"
 #include "paired_timing.h"
@@ -251,6 +252,8 @@ int main(int argc, char** argv) {
   // Paired measurement (bench/paired_timing.h): batches of maglev and SB02OD alternated, median
   // of the per-round ratios; the robust figure on a shared machine. A filter that matches no
   // benchmark (--benchmark_filter=^$) runs only this table.
+  maglev::bench::AreaTable table("Riccati equations (CARE, DARE; default options)", "SB02OD", "µs",
+                                 "paired CPU time, median of 15 alternated rounds");
   std::printf("\npaired (alternating batches, median of 15 rounds)\n");
   std::printf("%-5s %-7s %4s %12s %12s %12s %9s %9s\n", "eq", "plant", "n", "full_us", "lean_us",
               "sb02od_us", "full/sb", "lean/sb");
@@ -284,10 +287,12 @@ int main(int argc, char** argv) {
         pf += std::log(rf.ratio);
         pl += std::log(rl.ratio);
         ++pc;
+        table.add(std::string(eq) + " " + kind, n, rf.a_us, rf.b_us, rf.ratio);
       }
     std::printf("%s paired geometric mean maglev/SB02OD: full %.3f, lean %.3f (%d plants)\n", eq,
                 std::exp(pf / pc), std::exp(pl / pc), pc);
   }
+  table.print();
   benchmark::Shutdown();
   return 0;
 }
