@@ -63,6 +63,14 @@ add_subdirectory(src/app)
 # The include check's own tests (a fake tree of layers).
 add_subdirectory(cmake/test/include_check)
 
+# Every command the README, CONTRIBUTING.md and docs/ show runs as written
+# (tests/docs/run_doc_commands.py; its skip list names what takes minutes).
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME docs.CommandsRunAsWritten
+         COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/tests/docs/run_doc_commands.py
+                 ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+set_tests_properties(docs.CommandsRunAsWritten PROPERTIES LABELS docs TIMEOUT 600)
+
 if(MAGLEV_BENCH AND NOT MAGLEV_SANITIZE)
   add_subdirectory(bench)
 endif()
