@@ -25,17 +25,25 @@ std::vector<double> decimate(const std::vector<double>& v, std::size_t factor) {
 
 namespace {
 
+/// The colour map 0 of every figure: index → RGB (0 the background, 9 the grid).
+constexpr int kPalette[10][3] = {{255, 255, 255}, {0, 0, 0},      {31, 119, 180},  {214, 39, 40},
+                                 {44, 160, 44},   {255, 127, 14}, {148, 103, 189}, {127, 127, 127},
+                                 {23, 190, 207},  {200, 200, 200}};
+/// Bands use these indices: a translucent copy of a palette colour each.
+constexpr int kFirstBandColor = 10;
+constexpr double kBandAlpha = 0.18;
+
 void set_palette(plstream& p) {
-  p.scol0(0, 255, 255, 255);  // background
-  p.scol0(1, 0, 0, 0);
-  p.scol0(2, 31, 119, 180);
-  p.scol0(3, 214, 39, 40);
-  p.scol0(4, 44, 160, 44);
-  p.scol0(5, 255, 127, 14);
-  p.scol0(6, 148, 103, 189);
-  p.scol0(7, 127, 127, 127);
-  p.scol0(8, 23, 190, 207);
-  p.scol0(9, 200, 200, 200);  // grid
+  p.scmap0n(16);
+  for (int i = 0; i < 10; ++i) p.scol0(i, kPalette[i][0], kPalette[i][1], kPalette[i][2]);
+}
+
+/// The translucent colour index of `band`-th band drawn in `color` (set here, used at once).
+int band_color(plstream& p, int band, int color) {
+  const int index = kFirstBandColor + band % 6;
+  const auto& c = kPalette[std::clamp(color, 0, 9)];
+  p.scol0a(index, c[0], c[1], c[2], kBandAlpha);
+  return index;
 }
 
 struct Range {
@@ -65,14 +73,30 @@ std::vector<std::pair<double, std::string>> log_ticks(const Range& r) {
 }
 bool usable(double v, bool log) { return std::isfinite(v) && (!log || v > 0); }
 
-void draw_legend(plstream& p, const Panel& panel, double chr, PLINT position, double size);
+/// A panel's place on the page, in normalised page coordinates.
+struct Cell {
+  double x0 = 0, x1 = 1, y0 = 0, y1 = 1;
+  /// The viewport at the fractions (a, b) of the width and (c, d) of the height.
+  void viewport(plstream& p, double a, double b, double c, double d) const {
+    p.vpor(x0 + a * (x1 - x0), x0 + b * (x1 - x0), y0 + c * (y1 - y0), y0 + d * (y1 - y0));
+  }
+};
 
-void draw_panel(plstream& p, const Panel& panel, double chr) {
+/// The text sizes of a figure: PLplot's defaults scaled as its subpages would scale them
+/// (1/√rows), times the figure's own factor.
+struct TextSize {
+  double scale = 1;  ///< of symbols and ticks
+  double chr = 1;    ///< of characters
+};
+
+void draw_legend(plstream& p, const std::vector<Series>& series, const std::vector<Band>& bands,
+                 const TextSize& text, PLINT position, double size, int columns);
+
+void draw_panel(plstream& p, const Panel& panel, const TextSize& text, const Cell& cell) {
   if (panel.legend_only) {
-    p.adv(0);
-    p.vpor(0.05, 0.95, 0.05, 0.95);
+    cell.viewport(p, 0.05, 0.95, 0.05, 0.95);
     p.wind(0, 1, 0, 1);
-    draw_legend(p, panel, chr, PL_POSITION_TOP | PL_POSITION_INSIDE, 1.3);
+    draw_legend(p, panel.series, panel.bands, text, PL_POSITION_TOP | PL_POSITION_INSIDE, 1.3, 1);
     return;
   }
   Range xr, yr;
@@ -82,6 +106,11 @@ void draw_panel(plstream& p, const Panel& panel, double chr) {
         xr.add(tx(s.x[i], panel.log_x));
         yr.add(tx(s.y[i], panel.log_y));
       }
+  for (const auto& b : panel.bands)
+    for (double v : {b.lo, b.hi})
+      if (usable(v, panel.log_y)) yr.add(tx(v, panel.log_y));
+  for (const auto& r : panel.y_rules)
+    if (usable(r.at, panel.log_y)) yr.add(tx(r.at, panel.log_y));
   if (!xr.valid()) xr = {0, 1};
   if (!yr.valid()) yr = {0, 1};
   if (xr.hi - xr.lo < 1e-12) xr = {xr.lo - 0.5, xr.hi + 0.5};
@@ -92,8 +121,10 @@ void draw_panel(plstream& p, const Panel& panel, double chr) {
   const double pad = 0.05 * (yr.hi - yr.lo);
   yr.lo -= pad;
   yr.hi += pad;
+  if (panel.y_range)
+    yr = {tx(panel.y_range->first, panel.log_y), tx(panel.y_range->second, panel.log_y)};
   bool markers = false;
-  for (const auto& s : panel.series) markers = markers || s.markers;
+  for (const auto& s : panel.series) markers = markers || !s.marker.empty();
   if (markers) {  // a symbol on the frame would be cut in half
     const double xpad = 0.04 * (xr.hi - xr.lo);
     xr.lo -= xpad;
@@ -102,11 +133,25 @@ void draw_panel(plstream& p, const Panel& panel, double chr) {
   const auto x_ticks = panel.x_ticks.empty() && panel.log_x ? log_ticks(xr) : panel.x_ticks;
   const auto y_ticks = panel.y_ticks.empty() && panel.log_y ? log_ticks(yr) : panel.y_ticks;
   const bool own_x = !x_ticks.empty(), own_y = !y_ticks.empty();
-  p.adv(0);
   // A legend goes outside, right of the axes, so that it never hides data; the left margin
   // leaves room for the y label in narrow multi-panel figures.
-  p.vpor(0.20, panel.legend_outside ? 0.56 : 0.95, 0.15, 0.88);
+  cell.viewport(p, 0.20, panel.legend_place == LegendPlace::kOutsideRight ? 0.56 : 0.95, 0.15,
+                0.88);
   p.wind(xr.lo, xr.hi, yr.lo, yr.hi);
+  // Bands under everything else.
+  for (std::size_t k = 0; k < panel.bands.size(); ++k) {
+    const Band& b = panel.bands[k];
+    if (!usable(b.lo, panel.log_y) || !usable(b.hi, panel.log_y)) continue;
+    const double x0 = b.x_lo ? tx(*b.x_lo, panel.log_x) : xr.lo;
+    const double x1 = b.x_hi ? tx(*b.x_hi, panel.log_x) : xr.hi;
+    const double y0 = std::clamp(tx(b.lo, panel.log_y), yr.lo, yr.hi);
+    const double y1 = std::clamp(tx(b.hi, panel.log_y), yr.lo, yr.hi);
+    PLFLT bx[4] = {std::max(x0, xr.lo), std::min(x1, xr.hi), std::min(x1, xr.hi),
+                   std::max(x0, xr.lo)};
+    PLFLT by[4] = {y0, y0, y1, y1};
+    p.col0(band_color(p, static_cast<int>(k), b.color));
+    p.fill(4, bx, by);
+  }
   p.col0(9);
   p.width(0.5);
   p.box(own_x         ? ""
@@ -118,21 +163,21 @@ void draw_panel(plstream& p, const Panel& panel, double chr) {
                       : "g",
         0, 0);
   // Own ticks: a grid line and a label at each chosen value.
-  for (const auto& [v, text] : x_ticks) {
+  for (const auto& [v, label] : x_ticks) {
     const double x = tx(v, panel.log_x);
     if (!(x >= xr.lo && x <= xr.hi)) continue;
     p.col0(9);
     p.join(x, yr.lo, x, yr.hi);
     p.col0(1);
-    p.mtex("b", 1.6, (x - xr.lo) / (xr.hi - xr.lo), 0.5, text.c_str());
+    p.mtex("b", 1.6, (x - xr.lo) / (xr.hi - xr.lo), 0.5, label.c_str());
   }
-  for (const auto& [v, text] : y_ticks) {
+  for (const auto& [v, label] : y_ticks) {
     const double y = tx(v, panel.log_y);
     if (!(y >= yr.lo && y <= yr.hi)) continue;
     p.col0(9);
     p.join(xr.lo, y, xr.hi, y);
     p.col0(1);
-    p.mtex("lv", 0.6, (y - yr.lo) / (yr.hi - yr.lo), 1.0, text.c_str());
+    p.mtex("lv", 0.6, (y - yr.lo) / (yr.hi - yr.lo), 1.0, label.c_str());
   }
   p.col0(1);
   p.width(1.0);
@@ -145,6 +190,33 @@ void draw_panel(plstream& p, const Panel& panel, double chr) {
                       : "bcnstv",
         0, 0);
   p.lab(panel.xlabel.c_str(), panel.ylabel.c_str(), panel.title.c_str());
+  // Rules: a line across the axes and its label beside it, in the rule's colour.
+  p.schr(0, 0.8 * text.chr);
+  for (const auto& r : panel.x_rules) {
+    const double x = tx(r.at, panel.log_x);
+    if (!usable(r.at, panel.log_x) || x < xr.lo || x > xr.hi) continue;
+    p.col0(r.color);
+    p.lsty(static_cast<PLINT>(r.style));
+    p.width(1.2);
+    p.join(x, yr.lo, x, yr.hi);
+    p.ptex(x - 0.008 * (xr.hi - xr.lo), yr.hi - 0.03 * (yr.hi - yr.lo), 0, 1, 1.0,
+           r.label.c_str());  // up the line
+  }
+  for (const auto& r : panel.y_rules) {
+    const double y = tx(r.at, panel.log_y);
+    if (!usable(r.at, panel.log_y) || y < yr.lo || y > yr.hi) continue;
+    p.col0(r.color);
+    p.lsty(static_cast<PLINT>(r.style));
+    p.width(1.2);
+    p.join(xr.lo, y, xr.hi, y);
+    p.ptex(xr.hi - 0.01 * (xr.hi - xr.lo), y + 0.012 * (yr.hi - yr.lo), 1, 0, 1.0, r.label.c_str());
+  }
+  p.lsty(1);
+  for (std::size_t k = 0; k < panel.notes.size(); ++k) {
+    p.col0(3);
+    p.mtex("t", -1.5 - 1.3 * static_cast<double>(k), 0.02, 0.0, panel.notes[k].c_str());
+  }
+  p.schr(0, text.chr);
   for (const auto& s : panel.series) {
     std::vector<PLFLT> x, y;
     for (std::size_t i = 0; i < std::min(s.x.size(), s.y.size()); ++i)
@@ -157,44 +229,81 @@ void draw_panel(plstream& p, const Panel& panel, double chr) {
     p.lsty(static_cast<PLINT>(s.style));
     p.width(1.6);
     p.line(static_cast<PLINT>(x.size()), x.data(), y.data());
-    if (s.markers) p.poin(static_cast<PLINT>(x.size()), x.data(), y.data(), 17);
+    if (!s.marker.empty()) {
+      std::vector<PLFLT> mx, my;
+      const auto every = static_cast<std::size_t>(std::max(1, s.marker_every));
+      // Series k's glyphs start k/(k+1) of a step later, so that coinciding curves show both.
+      for (std::size_t i = std::min(x.size() - 1, every * s.marker_phase / 8); i < x.size();
+           i += every)
+        if (y[i] >= yr.lo && y[i] <= yr.hi) {
+          mx.push_back(x[i]);
+          my.push_back(y[i]);
+        }
+      if (!mx.empty())
+        p.string(static_cast<PLINT>(mx.size()), mx.data(), my.data(), s.marker.c_str());
+    }
   }
   p.lsty(1);
   p.width(1.0);
-  if (panel.legend && !panel.series.empty())
-    draw_legend(p, panel, chr,
-                panel.legend_outside ? PL_POSITION_RIGHT | PL_POSITION_OUTSIDE
-                                     : PL_POSITION_TOP | PL_POSITION_LEFT | PL_POSITION_INSIDE,
-                0.55);
+  if (panel.legend && (!panel.series.empty() || !panel.bands.empty())) {
+    PLINT place = PL_POSITION_INSIDE;
+    switch (panel.legend_place) {
+      case LegendPlace::kTopLeft:
+        place |= PL_POSITION_TOP | PL_POSITION_LEFT;
+        break;
+      case LegendPlace::kTopRight:
+        place |= PL_POSITION_TOP | PL_POSITION_RIGHT;
+        break;
+      case LegendPlace::kBottomLeft:
+        place |= PL_POSITION_BOTTOM | PL_POSITION_LEFT;
+        break;
+      case LegendPlace::kBottomRight:
+        place |= PL_POSITION_BOTTOM | PL_POSITION_RIGHT;
+        break;
+      case LegendPlace::kOutsideRight:
+        place = PL_POSITION_RIGHT | PL_POSITION_OUTSIDE;
+        break;
+    }
+    draw_legend(p, panel.series, panel.bands, text, place, 0.55, 1);
+  }
 }
 
-void draw_legend(plstream& p, const Panel& panel, double chr, PLINT position, double size) {
-  if (panel.series.empty()) return;
-  const auto n = static_cast<PLINT>(panel.series.size());
-  std::vector<PLINT> opt(static_cast<std::size_t>(n)), colors(static_cast<std::size_t>(n)),
-      styles(static_cast<std::size_t>(n)), sym_colors(static_cast<std::size_t>(n)),
-      sym_numbers(static_cast<std::size_t>(n));
-  std::vector<PLFLT> widths(static_cast<std::size_t>(n), 1.6),
-      sym_scales(static_cast<std::size_t>(n), 1.0);
-  std::vector<const char*> text(static_cast<std::size_t>(n)), symbols(static_cast<std::size_t>(n));
-  for (PLINT i = 0; i < n; ++i) {
-    const auto k = static_cast<std::size_t>(i);
-    const Series& s = panel.series[k];
-    opt[k] = PL_LEGEND_LINE | (s.markers ? PL_LEGEND_SYMBOL : 0);
+void draw_legend(plstream& p, const std::vector<Series>& series, const std::vector<Band>& bands,
+                 const TextSize& text, PLINT position, double size, int columns) {
+  const std::size_t n = series.size() + bands.size();
+  if (n == 0) return;
+  std::vector<PLINT> opt(n), colors(n), styles(n), sym_colors(n), sym_numbers(n, 1), box_colors(n),
+      box_patterns(n, 0);
+  std::vector<PLFLT> widths(n, 1.6), sym_scales(n, 0.7), box_scales(n, 0.8), box_widths(n, 1.0);
+  std::vector<const char*> labels(n), symbols(n, "");
+  for (std::size_t k = 0; k < series.size(); ++k) {
+    const Series& s = series[k];
+    opt[k] = PL_LEGEND_LINE | (s.marker.empty() ? 0 : PL_LEGEND_SYMBOL);
     colors[k] = s.color;
     styles[k] = static_cast<PLINT>(s.style);
     sym_colors[k] = s.color;
-    sym_numbers[k] = 1;
-    text[k] = s.label.c_str();
-    symbols[k] = "#(728)";
+    labels[k] = s.label.c_str();
+    symbols[k] = s.marker.c_str();
   }
+  for (std::size_t j = 0; j < bands.size(); ++j) {
+    const std::size_t k = series.size() + j;
+    opt[k] = PL_LEGEND_COLOR_BOX;
+    colors[k] = bands[j].color;
+    box_colors[k] = band_color(p, static_cast<int>(j), bands[j].color);
+    labels[k] = bands[j].label.c_str();
+  }
+  const auto count = static_cast<PLINT>(n);
+  const PLINT ncol = std::clamp<PLINT>(columns, 1, count);
+  const PLINT nrow = (count + ncol - 1) / ncol;
   PLFLT w = 0, h = 0;
-  p.schr(0, size);
-  p.legend(&w, &h, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX, position, 0.02, 0.02, 0.05, 0, 1,
-           1, 0, 0, n, opt.data(), 0.6, 0.5, 1.5, 0.0, colors.data(), text.data(), nullptr, nullptr,
-           nullptr, nullptr, colors.data(), styles.data(), widths.data(), sym_colors.data(),
+  p.schr(0, size * text.chr);
+  p.legend(&w, &h,
+           PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX | (ncol > 1 ? PL_LEGEND_ROW_MAJOR : 0),
+           position, 0.02, 0.02, 0.05, 0, 1, 1, nrow, ncol, count, opt.data(), 0.6, 0.5, 1.5, 0.0,
+           colors.data(), labels.data(), box_colors.data(), box_patterns.data(), box_scales.data(),
+           box_widths.data(), colors.data(), styles.data(), widths.data(), sym_colors.data(),
            sym_scales.data(), sym_numbers.data(), symbols.data());
-  p.schr(0, chr);
+  p.schr(0, text.chr);
 }
 
 void render(const Figure& f, const char* device, const std::string& file) {
@@ -205,10 +314,31 @@ void render(const Figure& f, const char* device, const std::string& file) {
   p->setopt("geometry", geometry.c_str());
   set_palette(*p);
   p->init();
-  p->ssub(f.cols, f.rows);
-  const double chr = f.rows > 2 || f.cols > 2 ? 0.8 : 1.0;
-  p->schr(0, chr);
-  for (const Panel& panel : f.panels) draw_panel(*p, panel, chr);
+  p->adv(0);
+  // One page, the panels placed by hand (so that a legend band can sit above them), with the
+  // sizes PLplot gives rows·cols subpages.
+  TextSize text;
+  text.scale = f.rows > 1 ? 1.0 / std::sqrt(static_cast<double>(f.rows)) : 1.0;
+  text.chr = (f.rows > 2 || f.cols > 2 ? 0.8 : 1.0) * text.scale;
+  p->ssym(0, text.scale);
+  p->smaj(0, text.scale);
+  p->smin(0, text.scale);
+  p->schr(0, text.chr);
+  const double band =
+      f.legend.empty() ? 0.0 : std::min(0.3, f.legend_band_px / static_cast<double>(f.height_px));
+  const double h = (1.0 - band) / f.rows, w = 1.0 / f.cols;
+  for (std::size_t i = 0; i < f.panels.size(); ++i) {
+    const int r = static_cast<int>(i) / f.cols, c = static_cast<int>(i) % f.cols;
+    draw_panel(*p, f.panels[i], text,
+               {c * w, (c + 1) * w, 1.0 - band - (r + 1) * h, 1.0 - band - r * h});
+  }
+  if (!f.legend.empty()) {
+    const Cell top{0.02, 0.98, 1.0 - band, 1.0};
+    top.viewport(*p, 0, 1, 0, 1);
+    p->wind(0, 1, 0, 1);
+    draw_legend(*p, f.legend, {}, text, PL_POSITION_TOP | PL_POSITION_INSIDE, 0.8,
+                f.legend_columns > 0 ? f.legend_columns : static_cast<int>(f.legend.size()));
+  }
   p.reset();  // plend1: the file is flushed and closed here
 }
 

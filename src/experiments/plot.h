@@ -2,32 +2,64 @@
 /// @file Line figures drawn with PLplot (cairo devices): each figure is written as PNG
 /// (pngcairo) and SVG (svgcairo), through a temporary name and a rename, so a figure appears
 /// whole or not at all. PLplot keeps global state: call from one thread at a time.
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
 namespace maglev::experiments {
 
-enum class LineStyle { kSolid = 1, kDashed = 3, kDotted = 2 };
+enum class LineStyle { kSolid = 1, kDashed = 3, kDotted = 2, kDashDot = 6 };
 
 struct Series {
   std::string label;
   std::vector<double> x, y;
   int color = 1;  ///< 1 black, 2 blue, 3 red, 4 green, 5 orange, 6 purple, 7 grey, 8 cyan
   LineStyle style = LineStyle::kSolid;
-  bool markers = false;  ///< a symbol at every point (for short series, e.g. RMS against ω)
+  /// A glyph (UTF-8, e.g. "●", "▲") at every `marker_every`-th point and in the legend; empty:
+  /// none. Curves that coincide stay apart by style and glyph.
+  std::string marker;
+  int marker_every = 1;
+  int marker_phase = 0;  ///< the first glyph at marker_every·phase/8 (0–7): curves that coincide
+                         ///< show their glyphs side by side
 };
+
+/// A shaded range of y (e.g. a range the paper gives), over the x range [x_lo, x_hi] (the
+/// whole panel when unset); a colour box in the legend.
+struct Band {
+  double lo = 0, hi = 0;
+  std::optional<double> x_lo, x_hi;
+  std::string label;
+  int color = 7;
+};
+
+/// A straight line across the panel at a value of x (vertical) or of y (horizontal), with a
+/// short label beside it (e.g. the Nyquist frequency, ratio 1, a saturation limit).
+struct Rule {
+  double at = 0;
+  std::string label;
+  int color = 1;
+  LineStyle style = LineStyle::kDashed;
+};
+
+enum class LegendPlace { kTopLeft, kTopRight, kBottomLeft, kBottomRight, kOutsideRight };
 
 struct Panel {
   std::string title, xlabel, ylabel;
   bool log_x = false, log_y = false;
   std::vector<Series> series;
+  std::vector<Band> bands;
+  std::vector<Rule> x_rules, y_rules;  ///< y_rules widen the y range to show themselves
+  /// The y range (in data units), clipping what lies outside; unset: from the data.
+  std::optional<std::pair<double, double>> y_range;
+  /// Lines of text inside the axes, top left, in red (e.g. points not drawn and why).
+  std::vector<std::string> notes;
   bool legend = true;
-  /// Axes narrowed to leave room right of them for the legend (set on every panel of a figure
-  /// so that all keep one width); otherwise the legend sits inside, top left.
-  bool legend_outside = false;
-  /// No axes, no data: only the legend of `series`, centred in the panel (a figure's shared
-  /// legend in a grid cell of its own, so that it hides nothing).
+  /// Where the legend sits: inside the axes in a corner the data leave free, or outside, right
+  /// of the axes (narrowed for it: set on every panel of a figure so that all keep one width).
+  LegendPlace legend_place = LegendPlace::kTopLeft;
+  /// No axes, no data: only the legend of `series` and `bands`, centred in the panel (a
+  /// figure's shared legend in a grid cell of its own, so that it hides nothing).
   bool legend_only = false;
   /// Tick labels at chosen data values (e.g. ω = π/2, π, 2π, 4π) instead of the automatic ones;
   /// empty: automatic. A log axis spanning at most three decades gets 1–2–5 labels by itself.
@@ -39,6 +71,11 @@ struct Figure {
   int rows = 1, cols = 1;
   std::vector<Panel> panels;  ///< row-major, rows·cols
   int width_px = 1400, height_px = 1000;
+  /// A legend shared by every panel, in a band across the top of the figure, outside the
+  /// axes (entries side by side); empty: none.
+  std::vector<Series> legend;
+  int legend_columns = 0;  ///< entries per line of the band; 0: all on one line
+  int legend_band_px = 60;
 };
 
 /// Writes `stem`.png and `stem`.svg. Non-positive values on a log axis are left out.

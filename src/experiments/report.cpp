@@ -1,10 +1,12 @@
 #include "experiments/report.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
 #include <sstream>
 
+#include "core/markdown_table.h"
 #include "core/number_text.h"
 #include "experiments/figures.h"
 #include "experiments/reproduce.h"
@@ -29,6 +31,47 @@ std::string range_text(const ClaimTolerance& t) {
 double gap_gain(const sim::SimConfig& s, double delta) {
   const double x = delta / s.gap_nominal_m;
   return 0.5 * (std::pow(1 - x, -s.gap_force_exponent) + std::pow(1 + x, -s.gap_force_exponent));
+}
+
+/// A column of a table: its header and one cell per row.
+struct Column {
+  std::string header;
+  std::vector<std::string> cells;
+};
+
+/// A table of `lead` columns, then `data` columns, then `trail` columns. A data column whose
+/// cells equal an earlier data column's in every row is printed once: the note below the table
+/// names both.
+std::string table_without_repeats(const std::vector<Column>& lead, const std::vector<Column>& data,
+                                  const std::vector<Column>& trail) {
+  std::vector<const Column*> shown;
+  std::vector<std::pair<std::string, std::string>> repeats;  // (repeat, the column shown)
+  for (const Column& c : data) {
+    const Column* same = nullptr;
+    for (const Column* s : shown)
+      if (s->cells == c.cells) same = same != nullptr ? same : s;
+    if (same != nullptr)
+      repeats.emplace_back(c.header, same->header);
+    else
+      shown.push_back(&c);
+  }
+  std::vector<const Column*> all;
+  for (const Column& c : lead) all.push_back(&c);
+  all.insert(all.end(), shown.begin(), shown.end());
+  for (const Column& c : trail) all.push_back(&c);
+  std::vector<std::string> header;
+  for (const Column* c : all) header.push_back(c->header);
+  MarkdownTable t(header);
+  const std::size_t rows = all.empty() ? 0 : all.front()->cells.size();
+  for (std::size_t i = 0; i < rows; ++i) {
+    std::vector<std::string> row;
+    for (const Column* c : all) row.push_back(c->cells[i]);
+    t.row(std::move(row));
+  }
+  std::string out = t.text();
+  for (const auto& [repeat, kept] : repeats)
+    out += "\n" + repeat + ": the same as " + kept + " in every row (to the digits shown).\n";
+  return out + "\n";
 }
 
 }  // namespace
@@ -60,6 +103,7 @@ class ReportWriter {
 
   std::string text() {
     title();
+    verdict();
     what_was_run();
     ratios_beside_paper();
     claim_table();
@@ -77,6 +121,7 @@ class ReportWriter {
 
  private:
   void title();
+  void verdict();
   void what_was_run();
   void ratios_beside_paper();
   void claim_table();
@@ -107,11 +152,42 @@ class ReportWriter {
 
   /// The strings' stretch at rest is less than the circle's radius: they slacken in turn.
   bool strings_slacken() const { return cfg.disturbance.pretension_m < e.radius_m; }
+  /// The ratio of `ms` to PID at speed index w.
+  double ratio(const Measure& ms, int w, bool d) const {
+    return measure_rms(m, ms, w, d) / measure_rms(m, pid, w, d);
+  }
+  /// "slow → fast" of `ms`'s ratio to PID.
+  std::string ratio_span(const Measure& ms, bool d) const {
+    return fmt(ratio(ms, 0, d), 2) + " → " + fmt(ratio(ms, nw - 1, d), 2);
+  }
+  /// "lo to hi" of `ms`'s disturbed / undisturbed RMS over ω.
+  std::string growth_span(const Measure& ms) const;
+  /// PID's disturbed / undisturbed RMS within kDisturbanceGrowthPid at every ω.
+  bool pid_growth_holds() const;
   /// Every K_a·K_s of the sweep inside the admissible set.
   bool inside_admissible() const;
   /// The admissible set of K_a·K_s on x, y, "≈[lo, hi]" to whole numbers.
   std::string admissible_text() const;
 };
+
+std::string ReportWriter::growth_span(const Measure& ms) const {
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (int w = 0; w < nw; ++w) {
+    const double g = measure_rms(m, ms, w, true) / measure_rms(m, ms, w, false);
+    if (std::isfinite(g)) lo = std::min(lo, g), hi = std::max(hi, g);
+  }
+  if (!(lo <= hi)) return "—";
+  return fmt(lo, 2) == fmt(hi, 2) ? fmt(lo, 2) : fmt(lo, 2) + " to " + fmt(hi, 2);
+}
+
+bool ReportWriter::pid_growth_holds() const {
+  bool holds = both;
+  for (int w = 0; w < nw && both; ++w) {
+    const double g = measure_rms(m, pid, w, true) / measure_rms(m, pid, w, false);
+    holds = holds && kDisturbanceGrowthPid.contains(g);
+  }
+  return holds;
+}
 
 bool ReportWriter::inside_admissible() const {
   for (double g : e.sweep_ka_ks) {
@@ -132,15 +208,67 @@ std::string ReportWriter::admissible_text() const {
 }
 
 void ReportWriter::title() {
-  r << "# Reproduction of Choi, Kim, Kwak: circle tracking, PID against MR-H∞\n\n"
-    << "Produced by `maglev reproduce` from " << cfg.source
-    << " (the full configuration used is `config_used.toml`, every number is in `results.json`, "
-       "every run's time series in `runs/*.csv`). The same configuration gives the same numbers "
-       "on every run: all randomness comes from the seeded streams listed in `results.json`.\n\n";
+  r << "# Reproduction of Choi, Kim, Kwak: circle tracking, PID against MR-H∞\n\n";
+}
+
+void ReportWriter::verdict() {
+  r << "## Verdict\n\n";
+  if (measures.empty()) {
+    r << "No MR-H∞ controller was run: there is nothing to compare with the paper's claims.\n\n";
+    return;
+  }
+  std::size_t best = 0;
+  for (std::size_t k = 1; k < measures.size(); ++k)
+    if (rep.claims[k].score() > rep.claims[best].score()) best = k;
+  const std::size_t chosen =
+      rep.paper_shaped >= 0 ? static_cast<std::size_t>(rep.paper_shaped) : best;
+  const Measure& ms = measures[chosen];
+  const ClaimCheck& c = rep.claims[chosen];
+  if (rep.paper_shaped >= 0) {
+    r << "The MR-H∞ error with the paper's shape (a ratio to PID that falls with ω, nearest ≈1 "
+         "at the slowest ω) is **"
+      << ms.label << "**: " << ratio_span(ms, false)
+      << " without the disturbance (paper ≈1 → ≈0.8)";
+    if (both) r << " and " << ratio_span(ms, true) << " with it (paper ≈1 → ≈0.6)";
+    r << ". ";
+  } else {
+    r << "No MR-H∞ error has the paper's shape (a ratio to PID that falls with ω); the table "
+         "shows **"
+      << ms.label << "**, the one that meets most checks. ";
+  }
+  r << "It meets " << c.score() << " of the " << ClaimCheck::kCount
+    << " checks of the paper's claims, and the best of the " << measures.size()
+    << " MR-H∞ error measures meets " << rep.claims[best].score()
+    << " (all of them: \"Which MR-H∞ error the paper's claims match\" below).\n\n";
+  auto mark = [](bool b) { return std::string(b ? "✓" : "✗"); };
+  auto yes = [](bool b) { return std::string(b ? "yes" : "no"); };
+  const std::string not_run = "not run";
+  MarkdownTable t({"claim (PAPER section 4)", "paper", "here", "holds"});
+  t.row({"PID's RMS grows with ω", "yes", yes(grows_with_omega(m, pid, nw)),
+         mark(grows_with_omega(m, pid, nw))});
+  t.row(
+      {ms.label + ": RMS grows with ω", "yes", yes(c.grows_with_omega), mark(c.grows_with_omega)});
+  t.row({ms.label + " / PID falls from the slowest to the fastest ω", "yes", yes(c.ratio_falls),
+         mark(c.ratio_falls)});
+  t.row({ms.label + " / PID without disturbance, slowest → fastest ω", "≈1 → ≈0.8",
+         ratio_span(ms, false), mark(c.undisturbed_ratio)});
+  t.row({ms.label + " / PID with disturbance, slowest → fastest ω", "≈1 → ≈0.6",
+         both ? ratio_span(ms, true) : not_run, both ? mark(c.disturbed_ratio) : "—"});
+  t.row({ms.label + ", disturbed / undisturbed over ω", range_text(kPaperDisturbanceGrowthMrHinf),
+         both ? growth_span(ms) : not_run, both ? mark(c.disturbance_growth) : "—"});
+  t.row({"PID, disturbed / undisturbed over ω", range_text(kPaperDisturbanceGrowthPid),
+         both ? growth_span(pid) : not_run, both ? mark(pid_growth_holds()) : "—"});
+  r << t.text()
+    << "\nA claim holds within the tolerances named in \"Which MR-H∞ error the "
+       "paper's claims match\"; the detail follows.\n\n";
 }
 
 void ReportWriter::what_was_run() {
   r << "## What was run\n\n"
+    << "Produced by `maglev reproduce` from " << cfg.source
+    << " (the full configuration used is `config_used.toml`, every number is in `results.json`, "
+       "every run's time series in `runs/*.csv`). The same configuration gives the same numbers "
+       "on every run: all randomness comes from the seeded streams listed in `results.json`.\n\n"
     << "Circles of radius " << e.radius_m * 1e3 << " mm in x–y at ω = ";
   for (int w = 0; w < nw; ++w)
     r << (w ? ", " : "") << omega_text(e.omega_over_pi[static_cast<std::size_t>(w)]);
@@ -170,39 +298,65 @@ void ReportWriter::ratios_beside_paper() {
        "both controllers; without disturbance MR-H∞'s RMS goes from about equal to PID's (slow) to "
        "about 80 % of it (fast); with the disturbance from about equal to about 60 %; disturbed / "
        "undisturbed RMS is 1–1.3 for MR-H∞ and 1–1.6 for PID.\n\n";
+  auto omega_column = [&] {
+    Column c{"ω (rad/s)", {}};
+    for (int w = 0; w < nw; ++w)
+      c.cells.push_back(omega_text(e.omega_over_pi[static_cast<std::size_t>(w)]));
+    return c;
+  };
   for (bool d : {false, true}) {
     if ((d && e.disturbance == "off") || (!d && e.disturbance == "on")) continue;
-    r << "### MR-H∞ / PID RMS, " << (d ? "with" : "without")
-      << " disturbance\n\n| ω (rad/s) | paper | PID RMS (µm) |";
-    for (const auto& ms : measures) r << " " << ms.label << " |";
-    r << "\n|---|---|---|";
-    for (std::size_t k = 0; k < measures.size(); ++k) r << "---|";
-    r << "\n";
-    for (int w = 0; w < nw; ++w) {
-      const std::string paper = w == 0 ? "≈1" : w == nw - 1 ? (d ? "≈0.6" : "≈0.8") : "between";
-      const double p = measure_rms(m, pid, w, d);
-      r << "| " << omega_text(e.omega_over_pi[static_cast<std::size_t>(w)]) << " | " << paper
-        << " | " << fmt(p * 1e6) << " |";
-      for (const auto& ms : measures) r << " " << fmt(measure_rms(m, ms, w, d) / p, 2) << " |";
-      r << "\n";
+    Column paper{"paper", {}};
+    for (int w = 0; w < nw; ++w)
+      paper.cells.push_back(w == 0 ? "≈1" : w == nw - 1 ? (d ? "≈0.6" : "≈0.8") : "between");
+    std::vector<Column> data;
+    for (const auto& ms : measures) {
+      Column c{ms.label, {}};
+      for (int w = 0; w < nw; ++w) c.cells.push_back(fmt(ratio(ms, w, d), 2));
+      data.push_back(std::move(c));
     }
-    r << "\n";
+    r << "### MR-H∞ / PID RMS, " << (d ? "with" : "without") << " disturbance\n\n"
+      << table_without_repeats({omega_column(), paper}, data, {});
   }
   if (both) {
-    r << "### Disturbed / undisturbed RMS\n\n| ω (rad/s) | paper PID | PID |";
-    for (const auto& ms : measures) r << " " << ms.label << " |";
-    r << " paper MR-H∞ |\n|---|---|---|";
-    for (std::size_t k = 0; k < measures.size(); ++k) r << "---|";
-    r << "---|\n";
-    for (int w = 0; w < nw; ++w) {
-      r << "| " << omega_text(e.omega_over_pi[static_cast<std::size_t>(w)]) << " | 1–1.6 | "
-        << fmt(measure_rms(m, pid, w, true) / measure_rms(m, pid, w, false), 2) << " |";
-      for (const auto& ms : measures)
-        r << " " << fmt(measure_rms(m, ms, w, true) / measure_rms(m, ms, w, false), 2) << " |";
-      r << " 1–1.3 |\n";
+    std::vector<Column> data;
+    for (const Measure& ms : measures) {
+      Column c{ms.label, {}};
+      for (int w = 0; w < nw; ++w)
+        c.cells.push_back(fmt(measure_rms(m, ms, w, true) / measure_rms(m, ms, w, false), 2));
+      data.push_back(std::move(c));
     }
-    r << "\n";
+    Column pid_col{"PID", {}}, paper_pid{"paper PID", {}}, paper_mr{"paper MR-H∞", {}};
+    for (int w = 0; w < nw; ++w) {
+      pid_col.cells.push_back(fmt(measure_rms(m, pid, w, true) / measure_rms(m, pid, w, false), 2));
+      paper_pid.cells.push_back(range_text(kPaperDisturbanceGrowthPid));
+      paper_mr.cells.push_back(range_text(kPaperDisturbanceGrowthMrHinf));
+    }
+    r << "### Disturbed / undisturbed RMS\n\n"
+      << table_without_repeats({omega_column(), paper_pid, pid_col}, data, {paper_mr});
   }
+  // The absolute values the ratios are made of, in a table of their own.
+  std::vector<Column> lead{omega_column()};
+  std::vector<Column> data;
+  std::vector<bool> cases;
+  if (e.disturbance != "on") cases.push_back(false);
+  if (e.disturbance != "off") cases.push_back(true);
+  Column dist_col{"disturbance", {}};
+  Column omega_rows{"ω (rad/s)", {}};
+  for (bool d : cases)
+    for (int w = 0; w < nw; ++w) {
+      omega_rows.cells.push_back(omega_text(e.omega_over_pi[static_cast<std::size_t>(w)]));
+      dist_col.cells.push_back(d ? "on" : "off");
+    }
+  std::vector<Measure> all{pid};
+  all.insert(all.end(), measures.begin(), measures.end());
+  for (const Measure& ms : all) {
+    Column c{ms.label, {}};
+    for (bool d : cases)
+      for (int w = 0; w < nw; ++w) c.cells.push_back(fmt(measure_rms(m, ms, w, d) * 1e6, 3));
+    data.push_back(std::move(c));
+  }
+  r << "### The RMS compared (µm)\n\n" << table_without_repeats({omega_rows, dist_col}, data, {});
 }
 
 void ReportWriter::claim_table() {
@@ -211,26 +365,22 @@ void ReportWriter::claim_table() {
        "ratio ≈1 means "
     << range_text(kRatioAboutOne) << "; ≈0.8 means " << range_text(kRatioAboutPoint8)
     << "; ≈0.6 means " << range_text(kRatioAboutPoint6) << "; MR-H∞ disturbed / undisturbed within "
-    << range_text(kDisturbanceGrowthMrHinf) << " at every ω.\n\n"
-    << "| measure | RMS grows with ω | ratio to PID falls with ω | ≈1 → ≈0.8 undisturbed | ≈1 → "
-       "≈0.6 disturbed | disturbed/undisturbed 1–1.3 | score |\n"
-    << "|---|---|---|---|---|---|---|\n";
+    << range_text(kDisturbanceGrowthMrHinf) << " at every ω.\n\n";
+  MarkdownTable t({"measure", "RMS grows with ω", "ratio to PID falls with ω",
+                   "≈1 → ≈0.8 undisturbed", "≈1 → ≈0.6 disturbed",
+                   "disturbed/undisturbed " + range_text(kPaperDisturbanceGrowthMrHinf), "score"});
   for (std::size_t k = 0; k < measures.size(); ++k) {
     const Measure& ms = measures[k];
     const ClaimCheck& c = rep.claims[k];
-    auto mark = [](bool b) { return b ? "✓" : "✗"; };
-    r << "| " << ms.label << " | " << mark(c.grows_with_omega) << " | " << mark(c.ratio_falls)
-      << " | " << mark(c.undisturbed_ratio) << " | " << mark(c.disturbed_ratio) << " | "
-      << mark(c.disturbance_growth) << " | " << c.score() << "/" << ClaimCheck::kCount << " |\n";
+    auto mark = [](bool b) { return std::string(b ? "✓" : "✗"); };
+    t.row({ms.label, mark(c.grows_with_omega), mark(c.ratio_falls), mark(c.undisturbed_ratio),
+           mark(c.disturbed_ratio), mark(c.disturbance_growth),
+           std::to_string(c.score()) + "/" + std::to_string(ClaimCheck::kCount)});
   }
-  bool pid_growth = both;
-  for (int w = 0; w < nw && both; ++w) {
-    const double g = measure_rms(m, pid, w, true) / measure_rms(m, pid, w, false);
-    pid_growth = pid_growth && kDisturbanceGrowthPid.contains(g);
-  }
-  r << "\nPID's own disturbed/undisturbed ratio within the paper's 1–1.6 ("
-    << range_text(kDisturbanceGrowthPid) << " allowed) at every ω: " << (pid_growth ? "✓" : "✗")
-    << ".\n\n";
+  const bool pid_growth = pid_growth_holds();
+  r << t.text() << "\nPID's own disturbed/undisturbed ratio within the paper's "
+    << range_text(kPaperDisturbanceGrowthPid) << " (" << range_text(kDisturbanceGrowthPid)
+    << " allowed) at every ω: " << (pid_growth ? "✓" : "✗") << ".\n\n";
 }
 
 void ReportWriter::shape_verdict() {
@@ -269,19 +419,19 @@ void ReportWriter::shape_verdict() {
 }
 
 void ReportWriter::rms_table() {
-  r << "## RMS and maximum errors (µm)\n\n| controller | ω | disturbance | RMS e_x | RMS e_y | max "
-       "|e_x| | max |e_y| | RMS e_x vs q_m | RMS e_y vs q_m | tripped |\n"
-    << "|---|---|---|---|---|---|---|---|---|---|\n";
+  r << "## RMS and maximum errors (µm)\n\n";
+  MarkdownTable t({"controller", "ω", "disturbance", "RMS e_x", "RMS e_y", "max |e_x|", "max |e_y|",
+                   "RMS e_x vs q_m", "RMS e_y vs q_m", "tripped"});
   for (const auto& o : m.runs) {
     const auto& s = o.result.vs_path;
-    r << "| " << o.run.controller << " | " << omega_text(o.run.omega_rad_s / std::numbers::pi)
-      << " | " << (o.run.disturbance ? "on" : "off") << " | " << fmt(s.rms_x * 1e6) << " | "
-      << fmt(s.rms_y * 1e6) << " | " << fmt(s.max_x * 1e6) << " | " << fmt(s.max_y * 1e6) << " | "
-      << (o.has_model ? fmt(o.result.vs_model.rms_x * 1e6) : "—") << " | "
-      << (o.has_model ? fmt(o.result.vs_model.rms_y * 1e6) : "—") << " | "
-      << (o.result.tripped ? "**yes**" : "no") << " |\n";
+    t.row({o.run.controller, omega_text(o.run.omega_rad_s / std::numbers::pi),
+           o.run.disturbance ? "on" : "off", fmt(s.rms_x * 1e6), fmt(s.rms_y * 1e6),
+           fmt(s.max_x * 1e6), fmt(s.max_y * 1e6),
+           o.has_model ? fmt(o.result.vs_model.rms_x * 1e6) : "—",
+           o.has_model ? fmt(o.result.vs_model.rms_y * 1e6) : "—",
+           o.result.tripped ? "**yes**" : "no"});
   }
-  r << "\n";
+  r << t.text() << "\n";
 }
 
 void ReportWriter::sweep_table() {
@@ -310,15 +460,15 @@ void ReportWriter::sweep_table() {
          "the amplifier lag and the cross-coupling left out) only if the true gain "
          "b_true·K_a·K_s lies in PID's stable set (manipulator/admissible_range.h). A point "
          "where it does not is no evidence for or against the paper: PID has no stable loop "
-         "there. A ratio shown as — is a run that tripped (safety range exceeded).\n\n";
+         "there, and its ratios are shown as —; so is a run that tripped (safety range "
+         "exceeded).\n\n";
     sweep_rows();
   }
 }
 
 void ReportWriter::sweep_rows() {
-  r << "| K_a·K_s | deviation | measure | undisturbed slow | undisturbed fast | disturbed slow | "
-       "disturbed fast | claims | true plant |\n"
-    << "|---|---|---|---|---|---|---|---|---|\n";
+  MarkdownTable t({"K_a·K_s", "deviation", "measure", "undisturbed slow", "undisturbed fast",
+                   "disturbed slow", "disturbed fast", "claims", "true plant"});
   const std::vector<Measure> sm = compared_measures(e.sweep_controllers);
   int point = 0;
   for (double g : e.sweep_ka_ks)
@@ -330,18 +480,27 @@ void ReportWriter::sweep_rows() {
                              std::string(manipulator::axis_name(truth.failing_axis)) +
                              " axis** (g_true = " + fmt(truth.gain, 0) + ")";
       for (const auto& ms : sm) {
-        auto ratio = [&](int w, bool dist) {
-          return measure_rms(*sweep, ms, w, dist, point) / measure_rms(*sweep, pid, w, dist, point);
+        // Without a stable PID loop its RMS is a limit cycle's: no ratio is shown.
+        auto ratio_at = [&](int w, bool dist) {
+          if (!truth.stable) return std::string("—");
+          return fmt(
+              measure_rms(*sweep, ms, w, dist, point) / measure_rms(*sweep, pid, w, dist, point),
+              2);
         };
         const ClaimCheck c = check_claims(*sweep, ms, nw, point);
-        r << "| " << g << " | " << 100 * d << " % | " << ms.label << " | "
-          << fmt(ratio(0, false), 2) << " | " << fmt(ratio(nw - 1, false), 2) << " | "
-          << fmt(ratio(0, true), 2) << " | " << fmt(ratio(nw - 1, true), 2) << " | "
-          << (c.undisturbed_ratio && c.disturbed_ratio ? "✓" : "✗") << " | " << verdict << " |\n";
+        std::ostringstream ka_ks, deviation;
+        ka_ks << g;
+        deviation << 100 * d << " %";
+        t.row({ka_ks.str(), deviation.str(), ms.label, ratio_at(0, false), ratio_at(nw - 1, false),
+               ratio_at(0, true), ratio_at(nw - 1, true),
+               !truth.stable                              ? "—"
+               : c.undisturbed_ratio && c.disturbed_ratio ? "✓"
+                                                          : "✗",
+               verdict});
       }
       ++point;
     }
-  r << "\n";
+  r << t.text() << "\n";
 }
 
 void ReportWriter::modelling_assumptions() {
@@ -366,38 +525,48 @@ void ReportWriter::modelling_assumptions() {
 
 void ReportWriter::true_plant_table() {
   const auto& s = cfg.sim;
-  r << "**The true plant** (`[sim]`), what the design model leaves out:\n\n"
-    << "| what | value | reasoning |\n|---|---|---|\n"
-    << "| stiffness error ε_K | " << s.stiffness_error
-    << " | K_true = (1+ε_K)·K_M: identified from step responses (PAPER), ±10 % is the typical "
-       "identification error; +10 % with −10 % force gain is SYSTEM.md's \"10 % model error\" "
-       "check |\n"
-    << "| damping error ε_C | " << s.damping_error
-    << " | C_true = (1+ε_C)·C_M; small damping values are the least certain |\n"
-    << "| force-gain error ε_B | " << s.force_gain_error << " | B_true = (1+ε_B)·K_F |\n"
-    << "| cross-coupling | " << s.cross_coupling
-    << " | each current adds this fraction of the receiving axis's force gain to the five other "
-       "axes (16 actuator pairs mapped to 6 axes; the paper assumes decoupled axes) |\n"
-    << "| amplifier bandwidth | " << s.amplifier_bandwidth_hz
-    << " Hz | first-order current lag, 1–5 kHz typical for maglev stages (SYSTEM.md) |\n"
-    << "| command saturation | ±" << s.command_limit_v << " V | DAC / amplifier input range |\n"
-    << "| gap dependence | g0 = " << s.gap_nominal_m * 1e3 << " mm, n = " << s.gap_force_exponent
-    << ", lever " << s.lever_arm_m * 1e3
-    << " mm | force per ampere ∝ gap^−n for each pair of a push-pull couple: gain ½[(1−δ/g0)^−n + "
-       "(1+δ/g0)^−n], +"
-    << significant_text(100 * (gap_gain(s, e.radius_m) - 1), 2) << " % at " << e.radius_m * 1e3
-    << " mm |\n"
-    << "| sensor noise | σ = " << s.sensor_noise_m * 1e6 << " µm, " << s.sensor_noise_rad * 1e6
-    << " µrad | white PSD noise per sample, SYSTEM.md's 0.05–0.5 µm |\n"
-    << "| ADC | " << s.adc_bits << " bit over ±" << s.adc_full_scale_v << " V | "
-    << 2 * s.adc_full_scale_v / std::ldexp(1.0, s.adc_bits) / cfg.model.axes[0].k_s * 1e9
-    << " nm per count on x |\n"
-    << "| computation delay | " << s.computation_delay_samples << " sample(s) in the simulator + "
-    << cfg.controller.internal_delay_samples
-    << " in the controller | exactly one in total, zero-order hold on the output |\n"
-    << "| integration | exact zoh of the linear part; " << s.substeps
-    << " sub-steps for the nonlinear terms | tested against 32 sub-steps (sim/test) |\n"
-    << "| seed | " << s.seed << " | every run's stream derived from it and its scenario |\n\n";
+  auto text = [](const auto&... parts) {  // an ostream's default form of each number
+    std::ostringstream o;
+    (o << ... << parts);
+    return o.str();
+  };
+  r << "**The true plant** (`[sim]`), what the design model leaves out:\n\n";
+  MarkdownTable t({"what", "value", "reasoning"});
+  t.row({"stiffness error ε_K", text(s.stiffness_error),
+         "K_true = (1+ε_K)·K_M: identified from step responses (PAPER), ±10 % is the typical "
+         "identification error; +10 % with −10 % force gain is SYSTEM.md's \"10 % model error\" "
+         "check"});
+  t.row({"damping error ε_C", text(s.damping_error),
+         "C_true = (1+ε_C)·C_M; small damping values are the least certain"});
+  t.row({"force-gain error ε_B", text(s.force_gain_error), "B_true = (1+ε_B)·K_F"});
+  t.row({"cross-coupling", text(s.cross_coupling),
+         "each current adds this fraction of the receiving axis's force gain to the five other "
+         "axes (16 actuator pairs mapped to 6 axes; the paper assumes decoupled axes)"});
+  t.row({"amplifier bandwidth", text(s.amplifier_bandwidth_hz, " Hz"),
+         "first-order current lag, 1–5 kHz typical for maglev stages (SYSTEM.md)"});
+  t.row({"command saturation", text("±", s.command_limit_v, " V"), "DAC / amplifier input range"});
+  t.row({"gap dependence",
+         text("g0 = ", s.gap_nominal_m * 1e3, " mm, n = ", s.gap_force_exponent, ", lever ",
+              s.lever_arm_m * 1e3, " mm"),
+         "force per ampere ∝ gap^−n for each pair of a push-pull couple: gain ½[(1−δ/g0)^−n + "
+         "(1+δ/g0)^−n], +" +
+             significant_text(100 * (gap_gain(s, e.radius_m) - 1), 2) + " % at " +
+             text(e.radius_m * 1e3) + " mm"});
+  t.row({"sensor noise",
+         text("σ = ", s.sensor_noise_m * 1e6, " µm, ", s.sensor_noise_rad * 1e6, " µrad"),
+         "white PSD noise per sample, SYSTEM.md's 0.05–0.5 µm"});
+  t.row({"ADC", text(s.adc_bits, " bit over ±", s.adc_full_scale_v, " V"),
+         text(2 * s.adc_full_scale_v / std::ldexp(1.0, s.adc_bits) / cfg.model.axes[0].k_s * 1e9,
+              " nm per count on x")});
+  t.row({"computation delay",
+         text(s.computation_delay_samples, " sample(s) in the simulator + ",
+              cfg.controller.internal_delay_samples, " in the controller"),
+         "exactly one in total, zero-order hold on the output"});
+  t.row({"integration",
+         text("exact zoh of the linear part; ", s.substeps, " sub-steps for the nonlinear terms"),
+         "tested against 32 sub-steps (sim/test)"});
+  t.row({"seed", text(s.seed), "every run's stream derived from it and its scenario"});
+  r << t.text() << "\n";
 }
 
 void ReportWriter::disturbance_description() {
@@ -434,13 +603,26 @@ void ReportWriter::discussion() {
   for (std::size_t k = 0; k < measures.size(); ++k)
     r << " " << measures[k].label << ": " << (rep.claims[k].grows_with_omega ? "yes" : "no") << ".";
   r << "\n";
+  // One bullet per distinct text: measures whose ratios print alike share it.
+  std::vector<std::pair<std::vector<std::string>, std::string>> bullets;
   for (const auto& ms : measures) {
-    r << "- **" << ms.label << "** / PID: " << fmt(ratio_of(ms, 0, false), 2) << " → "
-      << fmt(ratio_of(ms, nw - 1, false), 2) << " without disturbance (paper ≈1 → ≈0.8)";
+    std::string b = fmt(ratio_of(ms, 0, false), 2) + " → " + fmt(ratio_of(ms, nw - 1, false), 2) +
+                    " without disturbance (paper ≈1 → ≈0.8)";
     if (both)
-      r << ", " << fmt(ratio_of(ms, 0, true), 2) << " → " << fmt(ratio_of(ms, nw - 1, true), 2)
-        << " with it (paper ≈1 → ≈0.6)";
-    r << ".\n";
+      b += ", " + fmt(ratio_of(ms, 0, true), 2) + " → " + fmt(ratio_of(ms, nw - 1, true), 2) +
+           " with it (paper ≈1 → ≈0.6)";
+    auto same =
+        std::find_if(bullets.begin(), bullets.end(), [&](const auto& x) { return x.second == b; });
+    if (same != bullets.end())
+      same->first.push_back(ms.label);
+    else
+      bullets.push_back({{ms.label}, b});
+  }
+  for (const auto& [labels, b] : bullets) {
+    r << "- ";
+    for (std::size_t k = 0; k < labels.size(); ++k)
+      r << (k == 0 ? "" : k + 1 == labels.size() ? " and " : ", ") << "**" << labels[k] << "**";
+    r << " / PID: " << b << (labels.size() > 1 ? " (the same to the digits shown)" : "") << ".\n";
   }
   discussion_reading();
 }
@@ -478,28 +660,17 @@ void ReportWriter::discussion_reading() {
 }
 
 void ReportWriter::figure_list() {
-  if (!figures.empty()) {
-    r << "## Figures\n\n"
-      << "- `errors_time_undisturbed` / `errors_time_disturbed` — like the paper's Fig. 3/4 and "
-         "7/8: e_x, e_y "
-         "against time at each ω after the transient, PID and MR-H∞ (pre-shaped, against the "
-         "circle) and "
-         "MR-H∞ eq. 16 against q_m. Time series decimated to ≤ "
-      << kTimeSeriesPoints << " points per curve for plotting.\n"
-      << "- `rms_vs_omega` — like Fig. 5, 9, 10: RMS against ω without and with disturbance, and "
-         "their ratio.\n"
-      << "- `bode_controllers` — eq. 16 against the synthesised H∞ controller (x axis).\n"
-      << "- `weights` — W_1, W_2 of eq. 15.\n"
-      << "- `sensitivities` — S and T of the MR-H∞ error loop (eq. 9) and S of the PID loop (x "
-         "axis, continuous).\n";
-    if (sweep != nullptr)
-      r << "- `sweep_ratios` — MR-H∞/PID RMS ratio against ω across K_a·K_s and the model "
-           "deviation.\n";
-    r << "\n";
-    for (const auto& f : figures)
-      if (f.size() > 4 && f.substr(f.size() - 4) == ".png")
-        r << "![" << f << "](figures/" << f << ")\n\n";
-  }
+  if (figures.empty()) return;
+  r << "## Figures\n\n";
+  auto drawn = [&](const std::string& file) {
+    return std::find(figures.begin(), figures.end(), file) != figures.end();
+  };
+  const std::vector<FigurePlan> plan = figure_plan(rep);
+  for (const FigurePlan& f : plan)
+    if (drawn(f.stem + ".png")) r << "- `" << f.stem << "` — " << f.description << "\n";
+  r << "\n";
+  for (const FigurePlan& f : plan)
+    if (drawn(f.stem + ".png")) r << "![" << f.stem << ".png](figures/" << f.stem << ".png)\n\n";
 }
 
 void ReportWriter::timing_section() {

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <numbers>
 #include <utility>
 
 #include "experiments/reproduce.h"
@@ -189,6 +190,8 @@ DesignAnalysis design_analysis(const Configuration& cfg) {
   a.s_synthesised = sampled(S(Ls), 0.1, 1e5);
   a.t_published = sampled(T(Lp), 0.1, 1e5);
   a.s_pid = sampled(S(Lpid), 0.1, 1e5);
+  a.t_pid = sampled(T(Lpid), 0.1, 1e5);
+  a.nyquist_rad_s = std::numbers::pi / cfg.controller.sample_time();
   return a;
 }
 

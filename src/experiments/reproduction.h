@@ -46,6 +46,10 @@ inline constexpr ClaimTolerance kRatioAboutPoint8{0.6, 0.95};         ///< "≈0
 inline constexpr ClaimTolerance kRatioAboutPoint6{0.4, 0.8};          ///< "≈0.6" (disturbed)
 inline constexpr ClaimTolerance kDisturbanceGrowthMrHinf{0.95, 1.4};  ///< the paper's 1–1.3
 inline constexpr ClaimTolerance kDisturbanceGrowthPid{0.95, 1.7};     ///< the paper's 1–1.6
+/// The ranges of disturbed / undisturbed RMS the paper states (PAPER section 4, Fig. 10), as
+/// the figures draw them; the checks use the wider tolerances above.
+inline constexpr ClaimTolerance kPaperDisturbanceGrowthMrHinf{1.0, 1.3};
+inline constexpr ClaimTolerance kPaperDisturbanceGrowthPid{1.0, 1.6};
 /// "Falls with ω": the fastest ratio below this fraction of the slowest.
 inline constexpr double kRatioFallFraction = 0.9;
 
@@ -102,6 +106,8 @@ struct DesignAnalysis {
   FrequencyResponse s_synthesised;  ///< the same with the synthesised K
   FrequencyResponse t_published;    ///< T = L/(1 + L) of the error loop with eq. 16
   FrequencyResponse s_pid;          ///< S of the PID loop (Table 1), continuous
+  FrequencyResponse t_pid;          ///< T of the PID loop, continuous
+  double nyquist_rad_s = 0;         ///< π/T_s of the configured sample rate
 };
 /// The analysis of the configuration's x axis (a synthesis: NoSolution when it has none).
 DesignAnalysis design_analysis(const Configuration& config);

@@ -6,6 +6,7 @@
 
 #include "core/checks.h"
 #include "core/errors.h"
+#include "core/markdown_table.h"
 #include "core/number_text.h"
 #include "lti/interconnect.h"
 #include "lti/system_json.h"
@@ -339,11 +340,10 @@ DesignOutput design_all(const ManipulatorModel& model, const ControllerConfig& c
         "discrete loop. The H-infinity part enters as u = u_r - u_h with u_h = K (q_p - q_m) "
         "(attenuating sign). gamma = ||F_l(P, K)||_inf on the same generalised plant P "
         "(natural reading of eq. 10-15). Disk margin alpha = 2/||S - T||_inf (Seiler, Packard & "
-        "Gahinet 2020, skew 0).\n\n"
-     << "| axis | controller | gamma (P) | stable | |S(0)| | GM dB | PM deg | disk alpha | disk GM "
-        "dB "
-        "| disk PM deg | discrete PM deg | discrete disk alpha |\n"
-     << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+        "Gahinet 2020, skew 0).\n\n";
+  MarkdownTable table({"axis", "controller", "gamma (P)", "stable", "|S(0)|", "GM dB", "PM deg",
+                       "disk alpha", "disk GM dB", "disk PM deg", "discrete PM deg",
+                       "discrete disk alpha"});
   const auto w_bode = log_grid(1e-1, 0.999 * M_PI / ts, 200);
 
   for (int i = 0; i < kAxes; ++i) {
@@ -370,17 +370,16 @@ DesignOutput design_all(const ManipulatorModel& model, const ControllerConfig& c
       const auto n0 =
           norms::hinf_norm(hinf_closed_loop(P, lti::StateSpace::gain(Matrix::Zero(1, 1))), no);
       cmp["gamma_with_k_zero"] = number_to_json(n0.norm);
-      md << "| " << an << " | K = 0 (MRC alone) | " << fmt(n0.norm) << " | "
-         << (n0.stable ? "yes" : "no") << " | 1 | | | | | | | |\n";
+      table.row({an, "K = 0 (MRC alone)", fmt(n0.norm), n0.stable ? "yes" : "no", "1", "", "", "",
+                 "", "", "", ""});
     }
     const auto row = [&](const char* label, const HinfAssessment& a) {
-      md << "| " << an << " | " << label << " | " << fmt(a.norm.norm) << " | "
-         << (a.norm.stable ? "yes" : "no") << " | " << fmt(a.dc_sensitivity, 3) << " | "
-         << fmt(a.margins.gain_margin_db, 3) << " | " << fmt(a.margins.phase_margin_deg, 3) << " | "
-         << fmt(a.margins.disk_margin_alpha, 3) << " | " << fmt(a.margins.disk_gain_margin_db, 3)
-         << " | " << fmt(a.margins.disk_phase_margin_deg, 3) << " | "
-         << fmt(a.margins_discrete.phase_margin_deg, 3) << " | "
-         << fmt(a.margins_discrete.disk_margin_alpha, 3) << " |\n";
+      table.row({an, label, fmt(a.norm.norm), a.norm.stable ? "yes" : "no",
+                 fmt(a.dc_sensitivity, 3), fmt(a.margins.gain_margin_db, 3),
+                 fmt(a.margins.phase_margin_deg, 3), fmt(a.margins.disk_margin_alpha, 3),
+                 fmt(a.margins.disk_gain_margin_db, 3), fmt(a.margins.disk_phase_margin_deg, 3),
+                 fmt(a.margins_discrete.phase_margin_deg, 3),
+                 fmt(a.margins_discrete.disk_margin_alpha, 3)});
     };
     if (has_published_hinf(i)) {
       HinfAssessment a =
@@ -408,8 +407,8 @@ DesignOutput design_all(const ManipulatorModel& model, const ControllerConfig& c
       sj.update(j);
       row("synthesised", a);
     } else {
-      md << "| " << an << " | synthesised | " << to_string(s.status) << ": " << s.message
-         << " | | | | | | | | | |\n";
+      table.row({an, "synthesised", std::string(to_string(s.status)) + ": " + s.message, "", "", "",
+                 "", "", "", "", "", ""});
     }
     cmp["synthesised"] = sj;
     // PID: continuous and discrete; closed-loop poles of the axis.
@@ -456,7 +455,8 @@ DesignOutput design_all(const ManipulatorModel& model, const ControllerConfig& c
                      {"axes", sum_axes},
                      {"admissible_ka_ks_xy", intervals_json(ranges.ka_ks_xy)},
                      {"admissible_ka_ks_theta", intervals_json(ranges.ka_ks_theta)}};
-  md << "\nAdmissible K_a*K_s (PID of Table 1 stabilises the axis and eq. 16 stabilises the loop "
+  md << table.text()
+     << "\nAdmissible K_a*K_s (PID of Table 1 stabilises the axis and eq. 16 stabilises the loop "
         "of eq. 9): x and y: ";
   for (const auto& iv : ranges.ka_ks_xy)
     md << "(" << fmt(iv.lo, 5) << ", " << fmt(iv.hi, 5) << ") ";
