@@ -91,7 +91,7 @@ Figure time_grid(const ExperimentConfig& e, int columns) {
   Figure f;
   f.rows = static_cast<int>(e.omega_over_pi.size());
   f.cols = columns;
-  f.legend_band_px = 60;
+  f.legend_band_px = 90;
   f.height_px = 330 * f.rows + 100 + f.legend_band_px;
   return f;
 }
@@ -367,14 +367,15 @@ void sensitivity_figure(const DesignAnalysis& a, const std::string& stem) {
 }
 
 /// The measure of the sweep figure: the first compared kind whose error-against-time curve is
-/// against the circle, else the first whose curve is against q_m (labelled by its legend).
+/// against the circle, else the first whose curve is against q_m (labelled as in the report).
 Measure sweep_figure_measure(const std::vector<std::string>& controllers) {
   for (const auto error : {manipulator::TrackingError::kPath, manipulator::TrackingError::kModel})
     for (const std::string& name : controllers) {
       const manipulator::ControllerKindTraits& k = controller_kind(name, "figures");
       if (!k.baseline && k.time_figure == error)
         return {name, error == manipulator::TrackingError::kModel,
-                std::string(k.time_figure_legend)};
+                std::string(k.label) +
+                    (error == manipulator::TrackingError::kModel ? " vs q_m" : " vs circle")};
     }
   return {};
 }
@@ -401,20 +402,20 @@ void sweep_figure(const Reproduction& rep, const std::string& stem) {
   for (std::size_t g = 0; g < e.sweep_ka_ks.size(); ++g) {
     Panel p;
     std::ostringstream t;
-    t << "K#da#uK#ds#u = " << e.sweep_ka_ks[g];
+    t << "K#da#uK#ds#u = " << e.sweep_ka_ks[g] << ": " << best.label << " / PID";
     p.title = t.str();
     p.xlabel = "ω (rad/s)";
-    p.ylabel = "RMS ratio (" + best.label + ") / PID";
+    p.ylabel = "RMS ratio to PID";
     p.log_x = true;
     p.log_y = true;
     for (double k : e.omega_over_pi) p.x_ticks.emplace_back(k * std::numbers::pi, omega_text(k));
     // The paper's claims where the report checks them: ≈1 at the slowest ω, ≈0.8 (without) and
     // ≈0.6 (with the disturbance) at the fastest, as the tolerances counted.
-    p.bands.push_back({kRatioAboutOne.lo, kRatioAboutOne.hi, slow / 1.25, slow * 1.25,
+    p.bands.push_back({kRatioAboutOne.lo, kRatioAboutOne.hi, slow, slow * 1.25,
                        "paper ≈1, slowest ω (" + range(kRatioAboutOne) + ")", 4});
     p.bands.push_back({kRatioAboutPoint8.lo, kRatioAboutPoint8.hi, fast / 1.25, fast,
                        "paper ≈0.8 undisturbed, fastest ω (" + range(kRatioAboutPoint8) + ")", 5});
-    p.bands.push_back({kRatioAboutPoint6.lo, kRatioAboutPoint6.hi, fast, fast * 1.25,
+    p.bands.push_back({kRatioAboutPoint6.lo, kRatioAboutPoint6.hi, fast / 1.25, fast,
                        "paper ≈0.6 disturbed, fastest ω (" + range(kRatioAboutPoint6) + ")", 6});
     p.y_rules.push_back({1.0, "ratio 1", 1, LineStyle::kDotted});
     for (std::size_t d = 0; d < e.sweep_model_error.size(); ++d, ++point) {
@@ -422,7 +423,7 @@ void sweep_figure(const Reproduction& rep, const std::string& stem) {
       // error, so the point is named and not drawn as a ratio.
       if (!rep.sweep_verdicts[static_cast<std::size_t>(point)].stable) {
         p.notes.push_back("deviation " + fmt_percent(e.sweep_model_error[d]) +
-                          ": no stable PID loop on the true plant, not drawn");
+                          ": no stable PID loop, not drawn");
         continue;
       }
       for (bool dist : {false, true}) {

@@ -209,12 +209,12 @@ void draw_panel(plstream& p, const Panel& panel, const TextSize& text, const Cel
     p.lsty(static_cast<PLINT>(r.style));
     p.width(1.2);
     p.join(xr.lo, y, xr.hi, y);
-    p.ptex(xr.hi - 0.01 * (xr.hi - xr.lo), y + 0.012 * (yr.hi - yr.lo), 1, 0, 1.0, r.label.c_str());
+    p.ptex(xr.hi - 0.01 * (xr.hi - xr.lo), y + 0.035 * (yr.hi - yr.lo), 1, 0, 1.0, r.label.c_str());
   }
   p.lsty(1);
   for (std::size_t k = 0; k < panel.notes.size(); ++k) {
     p.col0(3);
-    p.mtex("t", -1.5 - 1.3 * static_cast<double>(k), 0.02, 0.0, panel.notes[k].c_str());
+    p.mtex("t", 0.5 + 1.2 * static_cast<double>(k), 0.0, 0.0, panel.notes[k].c_str());
   }
   p.schr(0, text.chr);
   for (const auto& s : panel.series) {
@@ -299,10 +299,10 @@ void draw_legend(plstream& p, const std::vector<Series>& series, const std::vect
   p.schr(0, size * text.chr);
   p.legend(&w, &h,
            PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX | (ncol > 1 ? PL_LEGEND_ROW_MAJOR : 0),
-           position, 0.02, 0.02, 0.05, 0, 1, 1, nrow, ncol, count, opt.data(), 0.6, 0.5, 1.5, 0.0,
-           colors.data(), labels.data(), box_colors.data(), box_patterns.data(), box_scales.data(),
-           box_widths.data(), colors.data(), styles.data(), widths.data(), sym_colors.data(),
-           sym_scales.data(), sym_numbers.data(), symbols.data());
+           position, 0.02, columns > 1 ? 0.25 : 0.02, 0.05, 0, 1, 1, nrow, ncol, count, opt.data(),
+           0.6, 0.5, 1.5, 0.0, colors.data(), labels.data(), box_colors.data(), box_patterns.data(),
+           box_scales.data(), box_widths.data(), colors.data(), styles.data(), widths.data(),
+           sym_colors.data(), sym_scales.data(), sym_numbers.data(), symbols.data());
   p.schr(0, text.chr);
 }
 
@@ -333,7 +333,7 @@ void render(const Figure& f, const char* device, const std::string& file) {
                {c * w, (c + 1) * w, 1.0 - band - (r + 1) * h, 1.0 - band - r * h});
   }
   if (!f.legend.empty()) {
-    const Cell top{0.02, 0.98, 1.0 - band, 1.0};
+    const Cell top{0.02, 0.98, 1.0 - band, 0.99};
     top.viewport(*p, 0, 1, 0, 1);
     p->wind(0, 1, 0, 1);
     draw_legend(*p, f.legend, {}, text, PL_POSITION_TOP | PL_POSITION_INSIDE, 0.8,

@@ -52,7 +52,8 @@ struct Panel {
   std::vector<Rule> x_rules, y_rules;  ///< y_rules widen the y range to show themselves
   /// The y range (in data units), clipping what lies outside; unset: from the data.
   std::optional<std::pair<double, double>> y_range;
-  /// Lines of text inside the axes, top left, in red (e.g. points not drawn and why).
+  /// Short lines of text between the title and the axes, left, in red (e.g. points not drawn
+  /// and why).
   std::vector<std::string> notes;
   bool legend = true;
   /// Where the legend sits: inside the axes in a corner the data leave free, or outside, right
