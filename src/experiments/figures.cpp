@@ -161,7 +161,9 @@ void model_error_figure(const Configuration& cfg, const MatrixResult& m,
 }
 
 /// The command u_x of every controller against time at each ω, without and with disturbance,
-/// with the controller's output limit and the amplifier's saturation marked.
+/// with the controller's output limit and the amplifier's saturation marked when the command
+/// comes within 1/kLimitInReach of them.
+constexpr double kLimitInReach = 2.0;
 void control_effort_figure(const Configuration& cfg, const MatrixResult& m,
                            const std::string& stem) {
   const auto& e = cfg.experiment;
@@ -183,12 +185,24 @@ void control_effort_figure(const Configuration& cfg, const MatrixResult& m,
                                           kColors[k % std::size(kColors)]));
           distinguish(p.series.back(), k);
         }
-      for (double sign : {1.0, -1.0}) {
-        p.y_rules.push_back({sign * sat, "amplifier saturation ±" + significant_text(sat, 6) + " V",
-                             3, LineStyle::kDashed});
-        if (out != sat)
-          p.y_rules.push_back({sign * out, "controller limit ±" + significant_text(out, 6) + " V",
-                               5, LineStyle::kDotted});
+      // The limits are drawn where they are within reach of the command; far above it they
+      // would squeeze the traces into a band, so a note gives the peak beside them.
+      double peak = 0.0;
+      for (const Series& sr : p.series)
+        for (double v : sr.y) peak = std::max(peak, std::abs(v));
+      const double limit = std::min(out, sat);
+      if (limit <= kLimitInReach * peak) {
+        for (double sign : {1.0, -1.0}) {
+          p.y_rules.push_back({sign * sat,
+                               "amplifier saturation ±" + significant_text(sat, 6) + " V", 3,
+                               LineStyle::kDashed});
+          if (out != sat)
+            p.y_rules.push_back({sign * out, "controller limit ±" + significant_text(out, 6) + " V",
+                                 5, LineStyle::kDotted});
+        }
+      } else {
+        p.notes.push_back("peak |u| " + significant_text(peak, 2) + " V; limit ±" +
+                          significant_text(limit, 6) + " V off the axis");
       }
       p.legend = false;
       if (f.legend.empty()) f.legend = legend_of(p.series);
