@@ -8,6 +8,7 @@
 #include <map>
 #include <new>
 
+#include "app/cli_support.h"
 #include "app/verb_registry.h"
 #include "core/errors.h"
 #include "mateq/blas_threads.h"
@@ -58,7 +59,8 @@ int main(int argc, char** argv) {
         std::fwrite(out.stdout_text.data(), 1, out.stdout_text.size(), stdout);
         if (std::fflush(stdout) != 0) return fail(2, "cannot write the result, stdout");
       }
-      return code;
+      // 128 + the signal that stopped the run (130 SIGINT, 143 SIGTERM).
+      return code == app::kExitInterrupted ? app::interrupted_exit_code() : code;
     }
     return fail(2, "no verb given, command line (see maglev --help)");
   } catch (const InvalidInput& e) {

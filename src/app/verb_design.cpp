@@ -1,16 +1,20 @@
 // maglev design [--config FILE] [--out DIR] (INTERFACES.md, "The manipulator"): designs every
 // controller of the configuration for all six axes (manipulator::design_all) and writes them, the
 // comparison of the published and synthesised H-infinity parts, the admissible K_a*K_s ranges and
-// the full configuration used. Without --out: the JSON summary on stdout.
+// the full configuration used. Without --out: the JSON summary on stdout. With --out: DIR whole
+// or as it was (core/atomic_file.h StagedDirectory), nothing on stdout, one closing line on
+// stderr "wrote DIR (start with DIR/comparison.md)". A design outside the admissible K_a*K_s
+// prints one "warning: ..." line per axis on stderr (also in design.json); the exit code stays 0.
+#include <cstdio>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "app/cli_support.h"
 #include "app/verb_registry.h"
 #include "core/atomic_file.h"
-#include "core/errors.h"
 #include "experiments/config.h"
-#include "manipulator/config.h"
+#include "experiments/reproduce.h"
 #include "manipulator/design.h"
 
 namespace {
@@ -18,6 +22,7 @@ namespace {
 struct Opts {
   std::string config;
   std::string out;
+  bool quiet = false;
 };
 
 }  // namespace
@@ -33,25 +38,35 @@ static const bool registered = maglev::app::register_verb(
                       "and [controller], checks every section; default: built-in)");
        cmd.add_option("--out", opts->out,
                       "directory for design.json, controllers.json, comparison.json, "
-                      "comparison.md, admissible_ranges.json, config.toml");
+                      "comparison.md, admissible_ranges.json, config_used.toml");
+       cmd.add_flag("--quiet", opts->quiet, "no closing line on stderr (warnings stay)");
        return [opts](maglev::app::Output& out) {
          using namespace maglev;
-         const manipulator::DesignConfig cfg =
-             opts->config.empty() ? manipulator::DesignConfig{}
-                                  : experiments::read_design_configuration(opts->config);
+         // With --out, a signal leaves DIR as it was: the handler is in place before DIR is
+         // touched, and DIR is checked before the design.
+         std::optional<app::StopOnSignal> ctrl_c;
+         if (!opts->out.empty()) ctrl_c.emplace();
+         const experiments::Configuration cfg = opts->config.empty()
+                                                    ? experiments::default_configuration()
+                                                    : experiments::read_configuration(opts->config);
+         std::optional<StagedDirectory> staged;
+         if (!opts->out.empty()) staged.emplace(opts->out, experiments::kConfigUsedFile);
          const manipulator::DesignOutput d = manipulator::design_all(cfg.model, cfg.controller);
-         if (opts->out.empty()) {
+         for (const std::string& w : d.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+         if (!staged) {
            out.stdout_text = app::json_output(d.summary);
            return 0;
          }
-         ensure_directory(opts->out);
-         const std::string dir = opts->out + "/";
+         const std::string dir = staged->path() + "/";
          write_file_atomic(dir + "design.json", app::json_output(d.summary));
          write_file_atomic(dir + "controllers.json", app::json_output(d.controllers));
          write_file_atomic(dir + "comparison.json", app::json_output(d.comparison));
          write_file_atomic(dir + "comparison.md", d.comparison_markdown);
          write_file_atomic(dir + "admissible_ranges.json", app::json_output(d.admissible));
-         write_file_atomic(dir + "config.toml", manipulator::toml_text(manipulator::to_toml(cfg)));
+         write_file_atomic(dir + experiments::kConfigUsedFile, experiments::to_toml_text(cfg));
+         if (ctrl_c->stopped()) return app::report_interrupted(opts->out);
+         staged->commit();
+         app::report_written(opts->out, "comparison.md", opts->quiet);
          return 0;
        };
      }});

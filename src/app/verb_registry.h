@@ -21,8 +21,9 @@
 
 namespace maglev::app {
 
-/// Exit code of a run ended by the user (Ctrl-C / SIGTERM): 128 + SIGINT, the shell's convention.
-/// Not one of INTERFACES.md's outcomes of an input (0, 2, 3): the run did not finish.
+/// What a runner returns when a signal (Ctrl-C, SIGTERM; app/cli_support.h StopOnSignal) ended
+/// it. main exits with 128 + the signal's number, the shell's convention: 130 for SIGINT, 143 for
+/// SIGTERM. Not one of INTERFACES.md's outcomes of an input (0, 2, 3): the run did not finish.
 inline constexpr int kExitInterrupted = 130;
 
 struct Output {

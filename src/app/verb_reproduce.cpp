@@ -1,5 +1,7 @@
 // maglev reproduce [--config FILE] [--sweep] --out DIR: the paper's whole experiment matrix
-// (INTERFACES.md). Parses, calls experiments::reproduce, reports. No math here.
+// (INTERFACES.md). Parses, calls experiments::reproduce, reports. No math here. Nothing on
+// stdout: the result is DIR, whole or as it was (experiments/reproduce.h); stderr has the
+// progress and one closing line "wrote DIR (start with DIR/report.md)".
 #include <atomic>
 #include <cstdio>
 #include <memory>
@@ -7,7 +9,6 @@
 
 #include "app/cli_support.h"
 #include "app/verb_registry.h"
-#include "core/errors.h"
 #include "experiments/reproduce.h"
 
 namespace {
@@ -32,30 +33,25 @@ const bool registered = maglev::app::register_verb(
        cmd.add_flag("--sweep", o->sweep,
                     "also the sensitivity sweep over K_a*K_s and the model "
                     "deviation ([experiment] sweep_*)");
-       cmd.add_flag("--quiet", o->quiet, "no progress lines on stderr");
-       return [o](maglev::app::Output& out) {
+       cmd.add_flag("--quiet", o->quiet, "no progress lines and no closing line on stderr");
+       return [o](maglev::app::Output&) {
          using namespace maglev::experiments;
+         const maglev::app::StopOnSignal ctrl_c;  // first: no signal can cut a write short
          const Configuration cfg =
              o->config.empty() ? default_configuration() : read_configuration(o->config);
          ReproduceOptions opt;
          opt.sweep = o->sweep;
          opt.progress = o->quiet ? nullptr : stderr;
-         const ReproduceSummary s = [&] {
-           const maglev::app::StopOnSignal ctrl_c;
-           opt.stop = ctrl_c.stop();
-           return reproduce(cfg, o->out, opt);
-         }();
-         if (s.stopped) {
-           std::fprintf(stderr, "error: interrupted, nothing written, %s\n", o->out.c_str());
-           return maglev::app::kExitInterrupted;
-         }
+         opt.stop = ctrl_c.stop();
+         const ReproduceSummary s = reproduce(cfg, o->out, opt);
+         if (s.stopped) return maglev::app::report_interrupted(o->out);
          if (!o->quiet)
            std::fprintf(stderr,
                         "reproduce: %d runs, %lld controller steps, simulation %.2f s wall "
-                        "(%.2f M steps/s per core), total %.2f s; report in %s/report.md\n",
+                        "(%.2f M steps/s per core), total %.2f s\n",
                         s.runs, static_cast<long long>(s.steps), s.simulation_wall_s,
-                        s.steps_per_s_per_core / 1e6, s.wall_s, o->out.c_str());
-         out.stdout_text = o->out + "/report.md\n";
+                        s.steps_per_s_per_core / 1e6, s.wall_s);
+         maglev::app::report_written(o->out, "report.md", o->quiet);
          return 0;
        };
      }});

@@ -129,6 +129,10 @@ ReproduceSummary reproduce(const Configuration& config, const std::string& out_d
                            const ReproduceOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
   ReproduceSummary sum;
+  // The output is checked here, before any run, and filled as a sibling put in place at the end.
+  StagedDirectory staged(out_dir, kConfigUsedFile);
+  const std::string dir = staged.path();
+  auto stopped = [&] { return options.stop != nullptr && options.stop->load(); };
   std::atomic<std::int64_t> steps{0};
   std::FILE* log = options.progress;
   const std::vector<RunCase> cases = paper_matrix(config.experiment);
@@ -174,20 +178,19 @@ ReproduceSummary reproduce(const Configuration& config, const std::string& out_d
   sum.runs = total;
   if (matrix.stopped || sweep.stopped) {
     sum.stopped = true;
-    return sum;  // nothing written
+    return sum;  // the output as it was
   }
   // The result model, once: what the report and the figures render.
   const Reproduction result = analyse_reproduction(
       config, std::move(matrix),
       options.sweep ? std::optional<MatrixResult>(std::move(sweep)) : std::nullopt);
 
-  ensure_directory(out_dir);
-  ensure_directory(out_dir + "/runs");
+  ensure_directory(dir + "/runs");
   auto write = [&](const std::string& rel, const std::string& text) {
-    write_file_atomic(out_dir + "/" + rel, text);
+    write_file_atomic(dir + "/" + rel, text);
     sum.files.push_back(rel);
   };
-  write("config_used.toml", to_toml_text(config));
+  write(kConfigUsedFile, to_toml_text(config));
   for (const RunOutcome& o : result.matrix.runs) {
     std::ostringstream c;
     c << o.run.controller << ", omega " << o.run.omega_rad_s << " rad/s, "
@@ -200,9 +203,9 @@ ReproduceSummary reproduce(const Configuration& config, const std::string& out_d
   std::vector<std::string> figures;
   if (config.experiment.figures) {
     if (log) std::fprintf(log, "reproduce: figures\n");
-    ensure_directory(out_dir + "/figures");
-    figures = draw_reproduction_figures(result, out_dir + "/figures", options.stop);
-    if (options.stop != nullptr && options.stop->load()) {
+    ensure_directory(dir + "/figures");
+    figures = draw_reproduction_figures(result, dir + "/figures", options.stop);
+    if (stopped()) {
       sum.stopped = true;
       return sum;
     }
@@ -223,6 +226,11 @@ ReproduceSummary reproduce(const Configuration& config, const std::string& out_d
                        {"workers", timing.workers}};
   write("results.json", dump_json(results, 1) + "\n");
   write("report.md", report_markdown(result, figures, timing));
+  if (stopped()) {
+    sum.stopped = true;
+    return sum;
+  }
+  staged.commit();
   sum.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return sum;
 }
@@ -230,6 +238,7 @@ ReproduceSummary reproduce(const Configuration& config, const std::string& out_d
 SimulateSummary simulate(const Configuration& config, const std::string& out_dir,
                          const std::atomic<bool>* stop, const ControllerFactory& factory) {
   const SimulateConfig& s = config.simulate;
+  StagedDirectory staged(out_dir, kConfigUsedFile);
   RunController built = factory(s.controller, config.model, config.controller);
   const double Ts = config.controller.sample_time();
   sim::SimulatedManipulator machine(design_model(config.model), config.sim, config.disturbance, Ts);
@@ -248,7 +257,7 @@ SimulateSummary simulate(const Configuration& config, const std::string& out_dir
   const sim::RunResult r =
       sim::run_closed_loop(*built.controller, machine, spec, built.model.get(), {stop, nullptr});
   SimulateSummary out;
-  if (r.stopped) {
+  if (r.stopped || (stop != nullptr && stop->load())) {
     out.stopped = true;
     return out;
   }
@@ -272,15 +281,20 @@ SimulateSummary simulate(const Configuration& config, const std::string& out_dir
     j["trip_time_s"] = r.trip_time_s;
     j["trip_reason"] = rt::to_string(r.trip_reason);
   }
-  ensure_directory(out_dir);
   std::ostringstream c;
   c << s.controller << ", path " << s.path << ", seed " << spec.seed << "; one row every "
     << s.record_every << " samples (Ts " << Ts << " s)";
-  write_file_atomic(out_dir + "/config_used.toml", to_toml_text(config));
-  write_file_atomic(out_dir + "/timeseries.csv", trace_csv(r, c.str()));
-  write_file_atomic(out_dir + "/summary.json", dump_json(j, 1) + "\n");
+  const std::string dir = staged.path() + "/";
+  write_file_atomic(dir + kConfigUsedFile, to_toml_text(config));
+  write_file_atomic(dir + "timeseries.csv", trace_csv(r, c.str()));
+  write_file_atomic(dir + "summary.json", dump_json(j, 1) + "\n");
+  if (stop != nullptr && stop->load()) {
+    out.stopped = true;
+    return out;
+  }
+  staged.commit();
   out.summary = j;
-  out.files = {"config_used.toml", "timeseries.csv", "summary.json"};
+  out.files = {kConfigUsedFile, "timeseries.csv", "summary.json"};
   return out;
 }
 

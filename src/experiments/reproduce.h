@@ -1,9 +1,12 @@
 #pragma once
 /// @file `maglev reproduce` and `maglev simulate` as library calls: run the paper's matrix (and
 /// optionally the sensitivity sweep), then write results.json (INTERFACES.md), report.md, the
-/// figures (PNG + SVG), one CSV time series per run and the configuration used. Every file
-/// appears whole or not at all; when the stop flag is raised (Ctrl-C) the runs end at the next
-/// sample and nothing is written.
+/// figures (PNG + SVG), one CSV time series per run and the configuration used. The output
+/// directory appears whole or not at all (core/atomic_file.h StagedDirectory): it is checked
+/// before the first run, filled as a hidden sibling and put in place at the end, replacing an
+/// earlier output whole (no file of it survives). When the stop flag is raised (Ctrl-C, SIGTERM)
+/// the runs end at the next sample, the figures at the next figure, and the output directory is
+/// left as it was.
 #include <atomic>
 #include <cstdio>
 #include <functional>
@@ -15,6 +18,10 @@
 #include "experiments/matrix.h"
 
 namespace maglev::experiments {
+
+/// The configuration every output directory holds (every value used; it reads back as input to
+/// every manipulator verb). Also the mark of an output directory that may be replaced.
+inline constexpr const char* kConfigUsedFile = "config_used.toml";
 
 /// A ControllerFactory that builds each distinct (name, model, controller configuration) once and
 /// lends the instance out again when a later run asks for the same one while it is free (runs
@@ -67,7 +74,7 @@ struct SimulateSummary {
   std::vector<std::string> files;
 };
 /// `maglev simulate`: the [simulate] run; writes DIR/timeseries.csv, DIR/summary.json,
-/// DIR/config_used.toml.
+/// DIR/config_used.toml, whole or not at all as reproduce does.
 SimulateSummary simulate(const Configuration& config, const std::string& out_dir,
                          const std::atomic<bool>* stop = nullptr,
                          const ControllerFactory& factory = make_manipulator_controller);

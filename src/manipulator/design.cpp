@@ -301,6 +301,35 @@ Json bode_json(const lti::StateSpace& k, const std::vector<double>& w) {
 /// comparison.md's numbers: four significant digits unless the column says otherwise.
 std::string fmt(double v, int digits = 4) { return significant_text(v, digits); }
 
+/// The poles of `p` with Re ≥ 0, one of each conjugate pair, as "a ± bj" text; empty when none.
+std::string unstable_poles_text(const std::vector<std::complex<double>>& p) {
+  std::string t;
+  for (const auto& z : p) {
+    if (z.real() < 0.0 || z.imag() < 0.0) continue;
+    t += (t.empty() ? "" : ", ") + fmt(z.real());
+    if (z.imag() > 0.0) t += " ± " + fmt(z.imag()) + "j";
+  }
+  return t;
+}
+
+/// design.json's warning for an axis whose K_a·K_s lies outside its admissible set: the axis,
+/// the value, the admissible intervals and the closed-loop poles in the right half-plane.
+std::string inadmissible_warning(const std::string& axis, double ka_ks,
+                                 const std::vector<GainInterval>& admissible,
+                                 const std::string& pid_unstable,
+                                 const std::string& eq16_unstable) {
+  std::string t = "axis " + axis + ": K_a*K_s = " + fmt(ka_ks, 5) + " (model." + axis +
+                  ".k_a * model." + axis + ".k_s) is outside the admissible ";
+  if (admissible.empty()) t += "set, which is empty";
+  for (std::size_t k = 0; k < admissible.size(); ++k)
+    t += (k > 0 ? " or (" : "(") + fmt(admissible[k].lo, 5) + ", " + fmt(admissible[k].hi, 5) + ")";
+  if (!pid_unstable.empty()) t += "; PID closed-loop poles " + pid_unstable;
+  if (!eq16_unstable.empty()) t += "; eq. 16 error-loop poles " + eq16_unstable;
+  if (pid_unstable.empty() && eq16_unstable.empty())
+    t += "; no closed-loop pole in the right half-plane (at the boundary)";
+  return t;
+}
+
 }  // namespace
 
 DesignOutput design_all(const ManipulatorModel& model, const ControllerConfig& config) {
@@ -382,6 +411,7 @@ DesignOutput design_all(const ManipulatorModel& model, const ControllerConfig& c
          << fmt(a.margins_discrete.phase_margin_deg, 3) << " | "
          << fmt(a.margins_discrete.disk_margin_alpha, 3) << " |\n";
     };
+    std::vector<std::complex<double>> eq16_loop_poles;
     if (has_published_hinf(i)) {
       HinfAssessment a =
           assess(P, ax, wn, z, lti::to_state_space(published_hinf(i)), ts, config.discretization);
@@ -392,6 +422,7 @@ DesignOutput design_all(const ManipulatorModel& model, const ControllerConfig& c
       j["bode_discrete"] = bode_json(a.kd, w_bode);
       cmp["published"] = j;
       row("eq. 16", a);
+      eq16_loop_poles = a.loop_poles;
     }
     const AxisSynthesis s = synthesise_axis(ax, wn, z, config.weights, config.synthesis);
     Json sj{{"status", std::string(to_string(s.status))}, {"message", s.message}};
@@ -426,9 +457,19 @@ DesignOutput design_all(const ManipulatorModel& model, const ControllerConfig& c
     const ComplexVector pid_poles =
         lti::polynomial_roots(pid_loop_polynomial(pid_tf, ax.gain(), ax.c_m, ax.k_m));
     const auto olp = open_loop_poles(ax);
+    const auto& adm = ranges.axes[ui].ka_ks;
+    const bool admissible = std::any_of(
+        adm.begin(), adm.end(), [&](const GainInterval& iv) { return iv.contains(ax.ka_ks()); });
+    if (!admissible)
+      out.warnings.push_back(
+          inadmissible_warning(an, ax.ka_ks(), adm,
+                               unstable_poles_text(std::vector<std::complex<double>>(
+                                   pid_poles.data(), pid_poles.data() + pid_poles.size())),
+                               unstable_poles_text(eq16_loop_poles)));
     sum_axes[an] =
         Json{{"g", ax.gain()},
              {"ka_ks", ax.ka_ks()},
+             {"admissible", admissible},
              {"open_loop_poles", complex_list(std::vector<std::complex<double>>{olp[0], olp[1]})},
              {"reference_model", Json{{"omega_n", wn}, {"zeta", z}, {"regulated", !is_planar(i)}}},
              {"mrc_gains", Json{{"k_q", mg.k_q}, {"k_v", mg.k_v}, {"k_r", mg.k_r}}},
@@ -455,7 +496,8 @@ DesignOutput design_all(const ManipulatorModel& model, const ControllerConfig& c
                      {"controller", std::string(to_string(config.kind))},
                      {"axes", sum_axes},
                      {"admissible_ka_ks_xy", intervals_json(ranges.ka_ks_xy)},
-                     {"admissible_ka_ks_theta", intervals_json(ranges.ka_ks_theta)}};
+                     {"admissible_ka_ks_theta", intervals_json(ranges.ka_ks_theta)},
+                     {"warnings", out.warnings}};
   md << "\nAdmissible K_a*K_s (PID of Table 1 stabilises the axis and eq. 16 stabilises the loop "
         "of eq. 9): x and y: ";
   for (const auto& iv : ranges.ka_ks_xy)

@@ -97,6 +97,10 @@ struct DesignOutput {
   Json comparison;   ///< comparison.json: published vs synthesised, Bode data included
   std::string comparison_markdown;  ///< comparison.md
   Json admissible;                  ///< admissible_ranges.json
+  /// One line per axis whose K_a·K_s lies outside its admissible set (admissible_ranges), naming
+  /// the axis, the value, the admissible intervals and the closed-loop poles in the right
+  /// half-plane; also design.json's "warnings", with "admissible" per axis.
+  std::vector<std::string> warnings;
 };
 DesignOutput design_all(const ManipulatorModel& model, const ControllerConfig& config);
 

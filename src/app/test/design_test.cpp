@@ -29,7 +29,7 @@ TEST(DesignVerb, WritesEveryFileAndTheConfigurationReadsBack) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_TRUE(r.out.empty());
   for (const char* f : {"design.json", "controllers.json", "comparison.json", "comparison.md",
-                        "admissible_ranges.json", "config.toml"})
+                        "admissible_ranges.json", "config_used.toml"})
     EXPECT_TRUE(fs::exists(dir / f)) << f;
   const auto adm = maglev::parse_json(slurp(dir / "admissible_ranges.json"), "adm");
   // ≈[342, 1869] on x, y (SYSTEM.md; exactly 714.19/2.1 and 3934.31/2.1 in continuous time).
@@ -39,7 +39,7 @@ TEST(DesignVerb, WritesEveryFileAndTheConfigurationReadsBack) {
   EXPECT_TRUE(ctl["axes"]["x"].contains("hinf_published"));
   EXPECT_DOUBLE_EQ(ctl["axes"]["x"]["hinf_published"]["discrete"]["Ts"].get<double>(), 1e-4);
   // The written configuration is accepted as input and gives the same summary.
-  const auto again = run_maglev({"design", "--config", (dir / "config.toml").string()});
+  const auto again = run_maglev({"design", "--config", (dir / "config_used.toml").string()});
   ASSERT_EQ(again.exit_code, 0) << again.err;
   EXPECT_EQ(again.out, slurp(dir / "design.json"));
   fs::remove_all(dir);
