@@ -2,6 +2,7 @@
 // configurations (exit 2, the key named, nothing on stdout).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -78,6 +79,38 @@ TEST(DesignVerb, AcceptsEveryShippedConfigurationAndChecksTheWholeFile) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_TRUE(r.out.empty());
   EXPECT_NE(r.err.find("unknown key, sim.bogus in "), std::string::npos) << r.err;
+}
+
+// Issue 17, item 3: a K_a*K_s outside the admissible set is designed (exit 0) with one warning
+// line per axis on stderr, naming the axis, the value, the interval and the unstable poles, and
+// the same in design.json. model.x.k_a = 0.01 gives K_a*K_s = 100 on x, below the PID's bound:
+// the issue found PID closed-loop poles at +9.75 ± 30.16j there. The interval's ends are the
+// program's own (admissible_ranges.json; WritesEveryFile... checks x and y against SYSTEM.md).
+// k_a = 0.3 on y gives 3000, above eq. 16's bound: its error loop is the unstable one.
+TEST(DesignVerb, WarnsOfADesignOutsideTheAdmissibleRange) {
+  const auto low =
+      run_maglev({"design", "--config", temp_file("low.toml", "[model.x]\nk_a = 0.01\n")});
+  ASSERT_EQ(low.exit_code, 0) << low.err;
+  EXPECT_EQ(low.err,
+            "warning: axis x: K_a*K_s = 100 (model.x.k_a * model.x.k_s) is outside the admissible "
+            "(336.75, 1934.9); PID closed-loop poles 9.754 ± 30.16j\n");
+  const auto j = maglev::parse_json(low.out, "design.json");
+  EXPECT_FALSE(j["axes"]["x"]["admissible"].get<bool>());
+  for (const char* a : {"y", "z", "psi", "phi", "theta"})
+    EXPECT_TRUE(j["axes"][a]["admissible"].get<bool>()) << a;
+  ASSERT_EQ(j["warnings"].size(), 1u);
+  EXPECT_EQ("warning: " + j["warnings"][0].get<std::string>() + "\n", low.err);
+  const auto high =
+      run_maglev({"design", "--config", temp_file("high.toml", "[model.y]\nk_a = 0.3\n")});
+  ASSERT_EQ(high.exit_code, 0) << high.err;
+  EXPECT_EQ(high.err.rfind("warning: axis y: K_a*K_s = 3000 ", 0), 0u) << high.err;
+  EXPECT_NE(high.err.find("; eq. 16 error-loop poles "), std::string::npos) << high.err;
+  EXPECT_EQ(std::count(high.err.begin(), high.err.end(), '\n'), 1) << high.err;
+  // The defaults are admissible on every axis: no warning.
+  const auto def = run_maglev({"design"});
+  ASSERT_EQ(def.exit_code, 0);
+  EXPECT_TRUE(def.err.empty()) << def.err;
+  EXPECT_TRUE(maglev::parse_json(def.out, "design.json")["warnings"].empty());
 }
 
 }  // namespace

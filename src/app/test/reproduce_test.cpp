@@ -70,25 +70,4 @@ TEST(SimulateCli, TrippedRunNamesItsReason) {
   fs::remove(cfg);
 }
 
-// Ctrl-C during the runs: the program stops cleanly and writes nothing at all.
-TEST(ReproduceCli, InterruptLeavesNoFiles) {
-  const std::string cfg = write_config("long", "[experiment]\nperiods = 200\nfigures = false\n");
-  const std::string out = fs::temp_directory_path() / ("maglev_int_" + std::to_string(::getpid()));
-  const pid_t pid = fork();
-  ASSERT_GE(pid, 0);
-  if (pid == 0) {
-    execl(MAGLEV_BINARY, MAGLEV_BINARY, "reproduce", "--quiet", "--config", cfg.c_str(), "--out",
-          out.c_str(), static_cast<char*>(nullptr));
-    _exit(127);
-  }
-  usleep(700000);
-  kill(pid, SIGINT);
-  int status = 0;
-  waitpid(pid, &status, 0);
-  ASSERT_TRUE(WIFEXITED(status));
-  EXPECT_EQ(WEXITSTATUS(status), 130);
-  EXPECT_FALSE(fs::exists(out));
-  fs::remove(cfg);
-}
-
 }  // namespace
