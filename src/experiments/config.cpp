@@ -138,11 +138,6 @@ Configuration read_configuration(const std::string& path) {
   return configuration_from_toml(config::parse_toml_file(path), path);
 }
 
-manipulator::DesignConfig read_design_configuration(const std::string& path) {
-  const Configuration c = read_configuration(path);
-  return {c.model, c.controller};
-}
-
 toml::table to_toml(const Configuration& c) { return configuration_keys().write(c); }
 
 std::string to_toml_text(const Configuration& c) {

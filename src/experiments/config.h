@@ -74,10 +74,6 @@ Configuration default_configuration();
 /// Reads a TOML file; absent keys keep their defaults. InvalidInput naming the key otherwise.
 Configuration read_configuration(const std::string& path);
 Configuration configuration_from_toml(const toml::table& root, const std::string& source);
-/// What `maglev design` uses of a configuration file, [model] and [controller], after the whole
-/// file is checked as read_configuration checks it: every shipped configuration and every
-/// config_used.toml serves design as it serves the other verbs.
-manipulator::DesignConfig read_design_configuration(const std::string& path);
 /// Every value, all sections (written beside every result as config_used.toml).
 toml::table to_toml(const Configuration& c);
 std::string to_toml_text(const Configuration& c);

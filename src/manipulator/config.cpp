@@ -286,10 +286,6 @@ DesignConfig design_config_from_toml(const toml::table& root, std::string_view s
   return c;
 }
 
-DesignConfig read_design_config(const std::string& path) {
-  return design_config_from_toml(config::parse_toml_file(path), path);
-}
-
 toml::table to_toml(const DesignConfig& config) { return design_keys().write(config); }
 
 std::string toml_text(const toml::table& table) { return config::toml_text(table); }

@@ -224,8 +224,6 @@ struct DesignConfig {
   ControllerConfig controller;
 };
 DesignConfig design_config_from_toml(const toml::table& root, std::string_view source);
-/// Parses a TOML file (InvalidInput naming the file, line and column on a syntax error).
-DesignConfig read_design_config(const std::string& path);
 toml::table to_toml(const DesignConfig& config);
 /// TOML text of a table (config::toml_text).
 std::string toml_text(const toml::table& table);

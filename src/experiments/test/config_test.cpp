@@ -64,30 +64,6 @@ TEST(Configuration, ShippedTautStringsChangesOnlyTheStrings) {
   EXPECT_EQ(strip_first_line(to_toml_text(taut)), strip_first_line(to_toml_text(expected)));
 }
 
-// Issue 17, item 1: every shipped configuration and every config_used.toml serves `design`, which
-// uses [model] and [controller] and still checks every other section.
-TEST(Configuration, EveryShippedFileAndEveryWrittenFileServesDesign) {
-  namespace fs = std::filesystem;
-  Configuration changed = default_configuration();
-  changed.model.axes[rt::kX].k_a = 0.09;
-  changed.controller.sample_rate_hz = 8000.0;
-  const fs::path used =
-      fs::temp_directory_path() / ("config_used_" + std::to_string(::getpid()) + ".toml");
-  std::ofstream(used) << to_toml_text(changed);
-  const manipulator::DesignConfig d = read_design_configuration(used.string());
-  EXPECT_EQ(d.model.axes[rt::kX].k_a, 0.09);
-  EXPECT_EQ(d.controller.sample_rate_hz, 8000.0);
-  fs::remove(used);
-  for (const char* name : {"default.toml", "taut_strings.toml"})
-    EXPECT_NO_THROW(read_design_configuration(std::string(MAGLEV_SOURCE_DIR) + "/config/" + name))
-        << name;
-  const fs::path bad =
-      fs::temp_directory_path() / ("bad_sim_" + std::to_string(::getpid()) + ".toml");
-  std::ofstream(bad) << "[sim]\nnoise = 1\n";
-  EXPECT_THROW(read_design_configuration(bad.string()), InvalidInput);
-  fs::remove(bad);
-}
-
 // One message form for every kind of configuration error: "what, section.key in file".
 TEST(Configuration, EveryKindOfErrorHasTheOneForm) {
   EXPECT_EQ(error_of("[bogus]\nx = 1\n"), "unknown section, bogus in t.toml");

@@ -168,9 +168,5 @@ TEST(Config, ValidateCatchesStructsBuiltInCode) {
   }
 }
 
-TEST(Config, ReadDesignConfigReportsSyntaxErrorsWithTheFile) {
-  EXPECT_THROW(read_design_config("/nonexistent/config.toml"), InvalidInput);
-}
-
 }  // namespace
 }  // namespace maglev::manipulator
