@@ -4,11 +4,17 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <csignal>
+#include <limits>
 #include <string>
 #include <vector>
 
+#include "app/number_parsing.h"
+#include "core/checks.h"
+#include "core/errors.h"
 #include "core/json_io.h"
+#include "core/number_text.h"
 
 namespace maglev::app {
 
@@ -53,17 +59,126 @@ double median_seconds(int repeats, Solve&& solve) {
   return t[t.size() / 2];
 }
 
-inline Json timing_json(int repeats, double median_s) {
-  return Json{{"repeats", repeats}, {"median_s", median_s}};
-}
-
 /// The text printed for a JSON result: indented, newline-terminated.
 inline std::string json_output(const Json& j) { return dump_json(j, 1) + "\n"; }
 
+/// A result matrix must be finite: one entry that overflowed (Inf) or lost its value (NaN) is
+/// NoSolution (exit 3) naming the entry, never a null or a 1e308 in the JSON (INTERFACES.md's
+/// ±1e308 stands only for a genuinely infinite value where a verb documents one).
+inline void demand_finite_result(const Eigen::Ref<const Matrix>& m, const std::string& name,
+                                 const std::string& where) {
+  for (Eigen::Index i = 0; i < m.rows(); ++i)
+    for (Eigen::Index j = 0; j < m.cols(); ++j)
+      if (!std::isfinite(m(i, j)))
+        throw NoSolution("the result overflows: " + name + "[" + std::to_string(i) + "][" +
+                         std::to_string(j) + "] is " + (std::isnan(m(i, j)) ? "NaN" : "Inf") +
+                         ", " + where);
+}
+
+inline constexpr double kInf = std::numeric_limits<double>::infinity();
+
+/// The closed range [lo, hi] an option's value must lie in; `lo_open`/`hi_open` exclude the end.
+struct NumberRange {
+  double lo, hi;
+  bool lo_open = false, hi_open = false;
+  std::string text() const {
+    return std::string(lo_open ? "(" : "[") + significant_text(lo, 6) + ", " +
+           significant_text(hi, 6) + (hi_open ? ")" : "]");
+  }
+  bool contains(double x) const {
+    return (lo_open ? x > lo : x >= lo) && (hi_open ? x < hi : x <= hi);
+  }
+};
+
+/// "<value> is not in <range>, command line, <option>"
+inline void demand_in_range(double x, const NumberRange& range, std::string_view option) {
+  if (!range.contains(x))
+    throw InvalidInput(significant_text(x, 6) + " is not in " + range.text() + ", " +
+                       option_where(option));
+}
+
+/// A number option (NUMBER in --help, its range appended to the help text): the value is read
+/// by parse_number and checked against `range`, so that every bad value is refused in our own
+/// words (InvalidInput, exit 2) and never in CLI11's.
+inline CLI::Option* add_number_option(CLI::App& cmd, const std::string& name, double& target,
+                                      const std::string& help, NumberRange range) {
+  return cmd
+      .add_option_function<std::string>(
+          name,
+          [&target, name, range](const std::string& text) {
+            const double x = parse_number(text, name);
+            demand_in_range(x, range, name);
+            target = x;
+          },
+          help + " " + range.text())
+      ->type_name("NUMBER");
+}
+
+/// A whole-number option (INT in --help), in [lo, hi].
+template <class Int>
+CLI::Option* add_int_option(CLI::App& cmd, const std::string& name, Int& target,
+                            const std::string& help, long long lo, long long hi) {
+  const std::string range = "[" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+  return cmd
+      .add_option_function<std::string>(
+          name,
+          [&target, name, lo, hi, range](const std::string& text) {
+            const long long x = parse_integer(text, name);
+            if (x < lo || x > hi)
+              throw InvalidInput(std::to_string(x) + " is not in " + range + ", " +
+                                 option_where(name));
+            target = static_cast<Int>(x);
+          },
+          help + " " + range)
+      ->type_name("INT");
+}
+
+/// An option whose value is one of `choices` (listed in --help as a|b|c).
+inline CLI::Option* add_choice_option(CLI::App& cmd, const std::string& name, std::string& target,
+                                      const std::string& help, std::vector<std::string> choices) {
+  std::string list;
+  for (const auto& c : choices) list += (list.empty() ? "" : "|") + c;
+  return cmd
+      .add_option_function<std::string>(
+          name,
+          [&target, name, choices, list](const std::string& text) {
+            if (std::find(choices.begin(), choices.end(), text) == choices.end())
+              throw InvalidInput("unknown value \"" + capped_text(text, 40) + "\" (one of " + list +
+                                 "), " + option_where(name));
+            target = text;
+          },
+          help)
+      ->type_name(list);
+}
+
 /// `--repeat N` accepts 1 … 1e6.
 inline CLI::Option* add_repeat_option(CLI::App& cmd, int& repeats) {
-  return cmd.add_option("--repeat", repeats, "solve N times, report the median time of one solve")
-      ->check(CLI::Range(1, 1000000));
+  return add_int_option(cmd, "--repeat", repeats,
+                        "solve N times and report the median time of one solve (default 1)", 1,
+                        1000000);
+}
+
+/// The `timing` object of the numerical verbs (INTERFACES.md): repeats and the median time of one
+/// solve. With one repeat, the one timed call is the process's first, and so includes one-time
+/// costs (page faults, lazy initialisation of the libraries): `"first_call": true` says so.
+/// With N > 1 the median is of N calls, of which only the first is such a call.
+inline Json timing_json(int repeats, double median_s) {
+  Json j{{"repeats", repeats}, {"median_s", median_s}};
+  if (repeats == 1) j["first_call"] = true;
+  return j;
+}
+
+/// The help lines every numerical verb ends with: its exit codes (INTERFACES.md) and the timing
+/// key. `prints` says what it prints on success.
+inline std::string numerical_footer(const std::string& prints, bool timed) {
+  std::string f = "Prints " + prints + "\n";
+  if (timed)
+    f += "timing: {repeats, median_s} of the solve (parsing excluded); with --repeat 1 the one "
+         "timed call also carries the process's first-call costs, marked \"first_call\": true.\n";
+  f += "Exit codes: 0 done (result on stdout); 2 invalid input (one line \"error: what, "
+       "where\" on stderr, nothing on stdout); 3 a valid problem without a solution or with a "
+       "result that overflows (the reason on stderr, nothing on stdout).";
+  return f;
 }
 
 }  // namespace maglev::app

@@ -9,10 +9,43 @@
 #include <new>
 
 #include "app/verb_registry.h"
+#include "core/checks.h"
 #include "core/errors.h"
 #include "mateq/blas_threads.h"
 
 namespace {
+
+// CLI11's own texts are not in INTERFACES.md's form: the parse errors that can still reach here
+// (the values themselves are checked by app/cli_support.h in our words) are said again in it.
+std::string parse_error_message(const CLI::ParseError& e, const CLI::App& app) {
+  const std::string what = e.what();
+  const std::string where = "command line";
+  const std::string verb =
+      app.get_subcommands().empty() ? "" : " " + app.get_subcommands().front()->get_name();
+  auto after = [&](const std::string& prefix) {
+    return what.rfind(prefix, 0) == 0 ? what.substr(prefix.size()) : std::string();
+  };
+  if (dynamic_cast<const CLI::RequiredError*>(&e) != nullptr) {
+    if (what.find("subcommand") != std::string::npos)
+      return "no verb given (maglev --help lists them), " + where;
+    const auto is = what.find(" is required");
+    if (is != std::string::npos)
+      return "missing " + what.substr(0, is) + ", " + where + ", maglev" + verb;
+  }
+  if (dynamic_cast<const CLI::ExtrasError*>(&e) != nullptr) {
+    std::string extra = after("The following arguments were not expected: ");
+    if (extra.empty()) extra = after("The following argument was not expected: ");
+    if (!extra.empty())
+      return "unexpected argument \"" + maglev::capped_text(extra) + "\", " + where + ", maglev" +
+             verb;
+  }
+  if (dynamic_cast<const CLI::ArgumentMismatch*>(&e) != nullptr) {
+    const auto colon = what.find(':');
+    if (colon != std::string::npos && what.find("missing", colon) != std::string::npos)
+      return "a value is missing, " + where + ", " + what.substr(0, colon);
+  }
+  return maglev::capped_text(what) + ", " + where;
+}
 
 int fail(int code, const std::string& message) {
   std::string line = message;
@@ -34,11 +67,22 @@ int main(int argc, char** argv) {
         "response, lsim, CARE/DARE, H-infinity norm and synthesis) on JSON files.",
         "maglev"};
     app.require_subcommand(1);
+    app.footer(
+        "Every verb prints --help: what it prints and its exit codes. Exit codes: 0 done; 2 "
+        "invalid input (one line \"error: what, where\" on stderr, nothing on stdout); 3 a valid "
+        "problem without a solution (the reason on stderr); 130 a run ended by Ctrl-C.");
     app.set_version_flag("--version", "maglev 0.1.0");
     std::map<std::string, app::Runner> runners;
     for (const auto& verb : app::registered_verbs()) {
       CLI::App* cmd = app.add_subcommand(verb.name, verb.description);
       runners[verb.name] = verb.setup(*cmd);
+    }
+    if (argc >= 2 && argv[1][0] != '-' && runners.count(argv[1]) == 0) {
+      std::string verbs;
+      for (const auto& verb : app::registered_verbs())
+        verbs += (verbs.empty() ? "" : ", ") + verb.name;
+      return fail(
+          2, "unknown verb \"" + capped_text(argv[1]) + "\" (one of " + verbs + "), command line");
     }
     try {
       app.parse(argc, argv);
@@ -49,7 +93,7 @@ int main(int argc, char** argv) {
     } catch (const CLI::CallForVersion& e) {
       return app.exit(e);
     } catch (const CLI::ParseError& e) {
-      return fail(2, std::string(e.what()) + ", command line");
+      return fail(2, parse_error_message(e, app));
     }
     for (auto* sub : app.get_subcommands()) {
       app::Output out;

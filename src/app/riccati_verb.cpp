@@ -1,5 +1,6 @@
 #include "app/riccati_verb.h"
 
+#include <cmath>
 #include <memory>
 #include <string>
 
@@ -35,8 +36,19 @@ const char* method_name(mateq::RiccatiMethod m) {
 
 Runner setup_riccati_verb(CLI::App& cmd, bool discrete) {
   auto opts = std::make_shared<Opts>();
-  cmd.add_option("PROBLEM.json", opts->file, "{A, B, Q, R[, S]}")->required();
+  cmd.add_option("PROBLEM.json", opts->file, "{A, B, Q, R[, S]} (JSON, INTERFACES.md)")
+      ->required()
+      ->type_name("FILE");
   add_repeat_option(cmd, opts->repeats);
+  cmd.footer(numerical_footer(
+      std::string("{\"X\", \"K\", \"closed_loop_poles\": [[re, im], ...], "
+                  "\"relative_residual\", \"condition_estimate\" (absent when X = 0), "
+                  "\"method\", \"status\", \"timing\"}: the stabilising solution X of ") +
+          (discrete ? "AᵀXA − X − (AᵀXB + S)(R + BᵀXB)⁻¹(BᵀXA + Sᵀ) + Q = 0 and K = (R + "
+                      "BᵀXB)⁻¹(BᵀXA + Sᵀ)."
+                    : "AᵀX + XA − (XB + S)R⁻¹(BᵀX + Sᵀ) + Q = 0 and K = R⁻¹(BᵀX + Sᵀ).") +
+          " No stabilising solution is exit 3 naming why.",
+      true));
   return [opts, discrete](Output& out) {
     const mateq::RiccatiProblem p = mateq::read_riccati_problem_file(opts->file);
     mateq::RiccatiResult r;
@@ -46,12 +58,24 @@ Runner setup_riccati_verb(CLI::App& cmd, bool discrete) {
     });
     if (!has_solution(r.status))
       throw NoSolution(std::string(to_string(r.status)) + ": " + r.message + ", " + opts->file);
+    demand_finite_result(r.X, "X", opts->file);
+    demand_finite_result(r.K, "K", opts->file);
+    demand_finite_result(r.closed_loop_poles.real(), "closed_loop_poles (real part)", opts->file);
+    demand_finite_result(r.closed_loop_poles.imag(), "closed_loop_poles (imaginary part)",
+                         opts->file);
+    if (std::isnan(r.relative_residual))
+      throw NoSolution("the result overflows: relative_residual is NaN, " + opts->file);
+    const bool x_is_zero = r.X.size() == 0 || r.X.isZero(0.0);
+    if (std::isnan(r.condition_estimate) && !x_is_zero)
+      throw NoSolution("the result overflows: condition_estimate is NaN, " + opts->file);
     Json j;
     j["X"] = matrix_to_json(r.X);
     j["K"] = matrix_to_json(r.K);
     j["closed_loop_poles"] = complex_vector_to_json(r.closed_loop_poles);
     j["relative_residual"] = number_to_json(r.relative_residual);
-    j["condition_estimate"] = number_to_json(r.condition_estimate);
+    // X = 0 has no relative condition number (mateq/riccati.h): the key is then absent
+    if (!std::isnan(r.condition_estimate))
+      j["condition_estimate"] = number_to_json(r.condition_estimate);
     j["method"] = method_name(r.method_used);
     j["status"] = std::string(to_string(r.status));
     if (r.status != Status::kSolved) j["message"] = r.message;

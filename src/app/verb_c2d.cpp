@@ -2,7 +2,6 @@
 #include <memory>
 
 #include "app/cli_support.h"
-#include "app/number_parsing.h"
 #include "app/verb_registry.h"
 #include "lti/discretize.h"
 #include "lti/system_json.h"
@@ -14,43 +13,53 @@ namespace {
 constexpr long kMaxExponentialOrder = 1500;
 
 struct Options {
-  std::string file, ts, method = "zoh", prewarp;
+  std::string file, method = "zoh";
+  double ts = 0.0, prewarp = 0.0;
 };
 
 const bool registered = maglev::app::register_verb(
-    {"c2d", "Discretise a continuous system (zoh, foh, tustin, tustin with prewarp)",
+    {"c2d", "Discretize a continuous system (zoh, foh, tustin, tustin with prewarp)",
      [](CLI::App& cmd) {
+       using maglev::app::kInf;
+       using maglev::app::NumberRange;
        auto o = std::make_shared<Options>();
        cmd.add_option("SYS.json", o->file, "the continuous system (JSON, INTERFACES.md)")
+           ->required()
+           ->type_name("FILE");
+       maglev::app::add_number_option(cmd, "--ts", o->ts, "sample time T in seconds",
+                                      NumberRange{0.0, kInf, true, true})
            ->required();
-       cmd.add_option("--ts", o->ts, "sample time T in seconds (> 0)")->required();
-       cmd.add_option("--method", o->method, "zoh (default), foh or tustin")
-           ->check(CLI::IsMember({"zoh", "foh", "tustin"}));
-       cmd.add_option("--prewarp", o->prewarp,
-                      "tustin only: frequency W in rad/s (0 < W < pi/T) where the discrete "
-                      "response equals the continuous one");
-       cmd.footer("Prints the discrete system as JSON with Ts = T.");
+       maglev::app::add_choice_option(cmd, "--method", o->method, "hold or map (default zoh)",
+                                      {"zoh", "foh", "tustin"});
+       maglev::app::add_number_option(
+           cmd, "--prewarp", o->prewarp,
+           "tustin only: frequency W in rad/s (W < pi/T) where the discrete response equals the "
+           "continuous one",
+           NumberRange{0.0, kInf, true, true});
+       cmd.footer(maglev::app::numerical_footer(
+           "the discrete system as JSON (INTERFACES.md's system form, Ts = T). A T so large "
+           "that ||A||*T loses the result's accuracy (lti/discretize.h) is refused (exit 2); a "
+           "result that overflows is exit 3.",
+           false));
        return [o](maglev::app::Output& out) {
          using namespace maglev;
-         const double ts = app::parse_number(o->ts, "--ts");
-         if (!(ts > 0.0)) throw InvalidInput("--ts: must be > 0, command line");
-         double prewarp = 0.0;
-         if (!o->prewarp.empty()) {
-           prewarp = app::parse_number(o->prewarp, "--prewarp");
-           if (!(prewarp > 0.0)) throw InvalidInput("--prewarp: must be > 0, command line");
-           if (o->method != "tustin")
-             throw InvalidInput("--prewarp: applies to --method tustin only, command line");
-         }
+         if (o->prewarp > 0.0 && o->method != "tustin")
+           throw InvalidInput("--prewarp applies to --method tustin only, " +
+                              app::option_where("--prewarp"));
          const lti::StateSpace sys = lti::read_system_file(o->file);
          if (sys.nx() + 2 * sys.nu() > kMaxExponentialOrder)
            throw InvalidInput("system too large for c2d (states + 2*inputs > " +
                               std::to_string(kMaxExponentialOrder) + "), " + o->file);
          lti::StateSpace d;
          try {
-           d = lti::c2d(sys, ts, lti::discretization_method_from_string(o->method), prewarp);
+           d = lti::c2d(sys, o->ts, lti::discretization_method_from_string(o->method), o->prewarp);
          } catch (const InvalidInput& e) {
            throw InvalidInput(std::string(e.what()) + ", " + o->file);
          }
+         app::demand_finite_result(d.A(), "A", o->file);
+         app::demand_finite_result(d.B(), "B", o->file);
+         app::demand_finite_result(d.C(), "C", o->file);
+         app::demand_finite_result(d.D(), "D", o->file);
          out.stdout_text = app::json_output(lti::system_to_json(d));
          return 0;
        };

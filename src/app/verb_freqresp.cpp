@@ -1,10 +1,13 @@
 // maglev freqresp SYS.json --w W1,W2,...   (INTERFACES.md)
 #include <algorithm>
+#include <cmath>
 #include <memory>
 
 #include "app/cli_support.h"
 #include "app/number_parsing.h"
 #include "app/verb_registry.h"
+#include "core/errors.h"
+#include "core/number_text.h"
 #include "lti/frequency_response.h"
 #include "lti/system_json.h"
 
@@ -20,15 +23,36 @@ constexpr std::size_t kMaxFrequencies = 1000000;
 // Hessenberg reduction ~10 n³ plus ~n²·m per frequency: beyond this many flops, minutes
 constexpr double kMaxWork = 2e10;
 
+// frequency_response marks an exact pole by making every entry (Inf, Inf); any other non-finite
+// entry is an overflow of the arithmetic, which is no answer (exit 3).
+void demand_finite_response(const maglev::ComplexMatrix& G, std::size_t k, double w,
+                            const std::string& file) {
+  const bool at_pole =
+      G.size() > 0 && (G.array() == maglev::Complex(maglev::app::kInf, maglev::app::kInf)).all();
+  if (at_pole) return;
+  for (Eigen::Index i = 0; i < G.rows(); ++i)
+    for (Eigen::Index j = 0; j < G.cols(); ++j)
+      if (!std::isfinite(G(i, j).real()) || !std::isfinite(G(i, j).imag()))
+        throw maglev::NoSolution("the response overflows at w = " + maglev::significant_text(w, 6) +
+                                 " rad/s (frequency " + std::to_string(k + 1) + "), entry H[" +
+                                 std::to_string(i) + "][" + std::to_string(j) + "], " + file);
+}
+
 const bool registered = maglev::app::register_verb(
     {"freqresp", "Frequency response H(jw) (continuous) or H(e^{jw Ts}) (discrete)",
      [](CLI::App& cmd) {
        auto o = std::make_shared<Options>();
-       cmd.add_option("SYS.json", o->file, "the system (JSON, INTERFACES.md)")->required();
-       cmd.add_option("--w", o->w, "frequencies in rad/s, comma-separated: W1,W2,...")->required();
-       cmd.footer(
-           "Prints {\"w\": [...], \"H\": [one p x m matrix of [re, im] per frequency]}; an "
-           "infinite entry (exactly at a pole) is written as 1e308.");
+       cmd.add_option("SYS.json", o->file, "the system (JSON, INTERFACES.md)")
+           ->required()
+           ->type_name("FILE");
+       cmd.add_option("--w", o->w, "frequencies in rad/s, comma-separated: W1,W2,...")
+           ->required()
+           ->type_name("LIST");
+       cmd.footer(maglev::app::numerical_footer(
+           "{\"w\": [...], \"H\": [one p x m matrix of [re, im] per frequency]}; at a pole "
+           "exactly, every entry of that frequency is infinite and written as [1e308, 1e308]. "
+           "A response that overflows elsewhere is exit 3, naming the frequency and the entry.",
+           false));
        return [o](maglev::app::Output& out) {
          using namespace maglev;
          const std::vector<double> wl = app::parse_number_list(o->w, "--w", kMaxFrequencies);
@@ -45,7 +69,9 @@ const bool registered = maglev::app::register_verb(
          const Vector w = Eigen::Map<const Vector>(wl.data(), static_cast<Eigen::Index>(wl.size()));
          const std::vector<ComplexMatrix> H = lti::frequency_response(sys, w);
          Json jh = Json::array();
-         for (const ComplexMatrix& G : H) {
+         for (std::size_t k = 0; k < H.size(); ++k) {
+           const ComplexMatrix& G = H[k];
+           demand_finite_response(G, k, wl[k], o->file);
            Json rows = Json::array();
            for (Eigen::Index i = 0; i < G.rows(); ++i)
              rows.push_back(complex_vector_to_json(G.row(i).transpose()));

@@ -1,5 +1,6 @@
 // maglev hinfnorm SYS.json [--tol T] [--repeat N] (INTERFACES.md): the peak gain of a system and
 // where it peaks, by norms::hinf_norm.
+#include <cmath>
 #include <memory>
 #include <string>
 
@@ -23,14 +24,21 @@ static const bool registered = maglev::app::register_verb(
     {"hinfnorm", "H-infinity norm (peak gain) of a system and its peak frequency",
      [](CLI::App& cmd) {
        auto opts = std::make_shared<Opts>();
-       cmd.add_option("SYS.json", opts->file, "the system (INTERFACES.md JSON)")->required();
-       cmd.add_option("--tol", opts->tol, "relative tolerance, in (0, 0.1] (default 1e-6)");
+       cmd.add_option("SYS.json", opts->file, "the system (INTERFACES.md JSON)")
+           ->required()
+           ->type_name("FILE");
+       maglev::app::add_number_option(cmd, "--tol", opts->tol, "relative tolerance (default 1e-6)",
+                                      maglev::app::NumberRange{0.0, 0.1, true, false});
        maglev::app::add_repeat_option(cmd, opts->repeats);
+       cmd.footer(maglev::app::numerical_footer(
+           "{\"norm\", \"frequency\", \"stable\", \"timing\"}: norm is the peak gain over "
+           "frequency (the H-infinity norm when stable), within the relative tolerance; "
+           "frequency (rad/s; discrete systems up to pi/Ts) is where it peaks, 0 for a static "
+           "gain. An infinite value (a pole on the imaginary axis or unit circle, a peak only as "
+           "w -> infinity) is written as 1e308.",
+           true));
        return [opts](maglev::app::Output& out) {
          using namespace maglev;
-         if (!(opts->tol > 0.0 && opts->tol <= 0.1))
-           throw InvalidInput("--tol must lie in (0, 0.1], got " + std::to_string(opts->tol) +
-                              ", command line");
          const lti::StateSpace sys = lti::read_system_file(opts->file);
          norms::HinfNormOptions o;
          o.tol = opts->tol;
@@ -38,6 +46,9 @@ static const bool registered = maglev::app::register_verb(
          const double t = app::median_seconds(opts->repeats, [&] { r = norms::hinf_norm(sys, o); });
          if (!has_solution(r.status))
            throw NoSolution("the H-infinity norm could not be computed: " + r.message + ", " +
+                            opts->file);
+         if (std::isnan(r.norm) || std::isnan(r.frequency))
+           throw NoSolution("the result overflows: the norm or its frequency is NaN, " +
                             opts->file);
          const Json j{{"norm", number_to_json(r.norm)},
                       {"frequency", number_to_json(r.frequency)},

@@ -22,32 +22,55 @@ struct Opts {
   int repeats = 1;
 };
 
-std::string range_error(const char* option, long long value, long long count, const char* what,
-                        const std::string& file) {
-  return std::string(option) + " " + std::to_string(value) + " out of range 1.." +
-         std::to_string(count - 1) + " (the plant has " + std::to_string(count) + " " + what +
-         "), " + file;
+// The last `value` of `count` inputs (outputs) are u (y); at least one must remain for w (z).
+void demand_partition(const char* option, long long value, long long count, const char* what,
+                      const std::string& file) {
+  if (count < 2)
+    throw maglev::InvalidInput("the plant has " + std::to_string(count) + " " + what +
+                               ", at least 2 are needed (" + option +
+                               " of them for the controller, the rest exogenous), " + file);
+  if (value < 1 || value >= count)
+    throw maglev::InvalidInput(
+        std::to_string(value) + " is not in [1, " + std::to_string(count - 1) +
+        "] (the plant has " + std::to_string(count) + " " + what +
+        "; at least one is exogenous), " + maglev::app::option_where(option) + " and " + file);
 }
 
 const bool registered = maglev::app::register_verb(
     {"hinfsyn", "H-infinity synthesis (gamma-iteration, central controller) on a generalised plant",
      [](CLI::App& cmd) {
        auto o = std::make_shared<Opts>();
-       cmd.add_option("PLANT.json", o->file, "generalised plant (system JSON)")->required();
-       cmd.add_option("--nmeas", o->nmeas, "number of measurements (last outputs)")->required();
-       cmd.add_option("--ncon", o->ncon, "number of controls (last inputs)")->required();
-       cmd.add_option("--gmax", o->gmax, "upper bound of the gamma search")
-           ->check(CLI::PositiveNumber);
-       cmd.add_option("--tol", o->tol, "relative tolerance on gamma (default 1e-4)")
-           ->check(CLI::Range(1e-12, 0.5));
+       using maglev::app::NumberRange;
+       cmd.add_option("PLANT.json", o->file,
+                      "generalised plant (system JSON), continuous or discrete (Ts > 0)")
+           ->required()
+           ->type_name("FILE");
+       maglev::app::add_int_option(cmd, "--nmeas", o->nmeas,
+                                   "number of measurements y (the last outputs)", 1, 1000000)
+           ->required();
+       maglev::app::add_int_option(cmd, "--ncon", o->ncon, "number of controls u (the last inputs)",
+                                   1, 1000000)
+           ->required();
+       maglev::app::add_number_option(cmd, "--gmax", o->gmax,
+                                      "upper bound of the gamma search (default none)",
+                                      NumberRange{0.0, maglev::app::kInf, true, true});
+       maglev::app::add_number_option(cmd, "--tol", o->tol,
+                                      "relative tolerance on gamma (default 1e-4)",
+                                      NumberRange{1e-12, 0.5});
        maglev::app::add_repeat_option(cmd, o->repeats);
+       cmd.footer(maglev::app::numerical_footer(
+           "{\"gamma\", \"closed_loop\": {\"hinf_norm\", \"stable\", \"max_pole_real\"}, "
+           "\"timing\", \"K\"} in this order: the smallest gamma found (relative tolerance "
+           "--tol) for which a stabilising controller with ||F_l(P, K)||_inf < gamma exists, "
+           "the closed loop's certificate, and the central controller K (system JSON). A "
+           "discrete plant gives a discrete controller with the plant's Ts. No gamma <= --gmax, "
+           "or a violated assumption (named), is exit 3.",
+           true));
        return [o](maglev::app::Output& out) {
          using namespace maglev;
          const lti::StateSpace sys = lti::read_system_file(o->file);
-         if (o->ncon < 1 || o->ncon >= sys.nu())
-           throw InvalidInput(range_error("--ncon", o->ncon, sys.nu(), "inputs", o->file));
-         if (o->nmeas < 1 || o->nmeas >= sys.ny())
-           throw InvalidInput(range_error("--nmeas", o->nmeas, sys.ny(), "outputs", o->file));
+         demand_partition("--ncon", o->ncon, sys.nu(), "inputs", o->file);
+         demand_partition("--nmeas", o->nmeas, sys.ny(), "outputs", o->file);
          const synthesis::GeneralizedPlant P(sys, o->nmeas, o->ncon);
          synthesis::HinfOptions opt;
          opt.gmax = o->gmax;
@@ -56,14 +79,23 @@ const bool registered = maglev::app::register_verb(
          const double t =
              app::median_seconds(o->repeats, [&] { r = synthesis::hinf_synthesis(P, opt); });
          if (r.status != Status::kSolved) throw NoSolution(r.message + ", " + o->file);
-         Json j;
+         if (std::isnan(r.gamma) || std::isnan(r.closed_loop_norm) ||
+             std::isnan(r.closed_loop_max_pole_real))
+           throw NoSolution("the result overflows: gamma or the closed-loop certificate is NaN, " +
+                            o->file);
+         app::demand_finite_result(r.K.A(), "K.A", o->file);
+         app::demand_finite_result(r.K.B(), "K.B", o->file);
+         app::demand_finite_result(r.K.C(), "K.C", o->file);
+         app::demand_finite_result(r.K.D(), "K.D", o->file);
+         // γ first and the controller last (ordered keys): the answer is on the first screen
+         nlohmann::ordered_json j;
          j["gamma"] = number_to_json(r.gamma);
-         j["K"] = lti::system_to_json(r.K);
          j["closed_loop"] = Json{{"hinf_norm", number_to_json(r.closed_loop_norm)},
                                  {"stable", r.closed_loop_stable},
                                  {"max_pole_real", number_to_json(r.closed_loop_max_pole_real)}};
          j["timing"] = app::timing_json(o->repeats, t);
-         out.stdout_text = app::json_output(j);
+         j["K"] = lti::system_to_json(r.K);
+         out.stdout_text = j.dump(1) + "\n";
          return 0;
        };
      }});

@@ -21,31 +21,37 @@ constexpr double kMaxWork = 2e10;
 const bool registered = maglev::app::register_verb(
     {"lsim", "Time response of a linear system to a sampled input (CSV)", [](CLI::App& cmd) {
        auto o = std::make_shared<Options>();
-       cmd.add_option("SYS.json", o->file, "the system (JSON, INTERFACES.md)")->required();
+       cmd.add_option("SYS.json", o->file, "the system (JSON, INTERFACES.md)")
+           ->required()
+           ->type_name("FILE");
        cmd.add_option("--input", o->input,
                       "U.csv: header t,u1,...,um, then one row per sample, uniform t (for a "
                       "discrete system the step must equal Ts)")
-           ->required();
-       cmd.add_option("--x0", o->x0, "initial state X1,X2,... (default zero)");
-       cmd.add_option("--method", o->method,
-                      "continuous systems: zoh (input held, default) or foh (linear between "
-                      "samples)")
-           ->check(CLI::IsMember({"zoh", "foh"}));
-       cmd.footer("Prints CSV t,y1,...,yp with one row per input row.");
+           ->required()
+           ->type_name("FILE");
+       cmd.add_option("--x0", o->x0, "initial state X1,X2,... (default zero)")->type_name("LIST");
+       maglev::app::add_choice_option(cmd, "--method", o->method,
+                                      "continuous systems: zoh (input held, default) or foh "
+                                      "(linear between samples)",
+                                      {"zoh", "foh"});
+       cmd.footer(maglev::app::numerical_footer(
+           "CSV t,y1,...,yp with one row per input row (numbers that read back exactly). A "
+           "response that overflows (an unstable system over a long time) is exit 3.",
+           false));
        return [o](maglev::app::Output& out) {
          using namespace maglev;
          const lti::StateSpace sys = lti::read_system_file(o->file);
          const lti::InputHold hold = lti::input_hold_from_string(o->method);
          if (sys.is_discrete() && hold == lti::InputHold::kFoh)
-           throw InvalidInput("--method foh: applies to continuous systems only, " + o->file);
+           throw InvalidInput("foh applies to continuous systems only (" + o->file +
+                              " is discrete), " + app::option_where("--method"));
          Vector x0 = Vector::Zero(sys.nx());
          if (!o->x0.empty()) {
            const std::vector<double> v =
                app::parse_number_list(o->x0, "--x0", static_cast<std::size_t>(sys.nx()) + 1);
            if (static_cast<Eigen::Index>(v.size()) != sys.nx())
-             throw InvalidInput("--x0: has " + std::to_string(v.size()) +
-                                " numbers, the system has " + std::to_string(sys.nx()) +
-                                " states, command line");
+             throw InvalidInput(std::to_string(v.size()) + " numbers for a system of " +
+                                std::to_string(sys.nx()) + " states, " + app::option_where("--x0"));
            x0 = Eigen::Map<const Vector>(v.data(), sys.nx());
          }
          const lti::SampledSignal u = lti::read_signal_csv(o->input, "u", sys.nu());

@@ -1,8 +1,9 @@
 // maglev run --config FILE --seconds S: the configured controller against the simulated plant in
 // real time through the fixed-rate loop; prints the loop's timing statistics and the tracking
-// error as JSON (experiments/realtime_run.h). Warnings about refused real-time scheduling or
-// memory locking go to stderr. Ctrl-C ends the run early: the statistics so far, exit 130.
+// error as JSON (experiments/realtime_run.h). A trip puts one "warning: ..." line on stderr.
+// Ctrl-C ends the run early: the statistics so far, exit 130.
 #include <atomic>
+#include <cstdio>
 #include <memory>
 #include <string>
 
@@ -29,20 +30,42 @@ const bool registered = maglev::app::register_verb(
      [](CLI::App& cmd) {
        auto o = std::make_shared<Opts>();
        cmd.add_option("--config", o->config, "configuration file (TOML); default: built-in")
-           ->check(CLI::ExistingFile);
-       cmd.add_option("--seconds", o->seconds, "real time to run, s (default 5)")
-           ->check(CLI::Range(1e-3, 3600.0));
+           ->type_name("FILE");
+       maglev::app::add_number_option(cmd, "--seconds", o->seconds,
+                                      "real time to run, s (default 5)",
+                                      maglev::app::NumberRange{1e-3, 3600.0});
        std::string kinds;
        for (const auto& k : maglev::manipulator::kControllerKinds)
-         kinds += (kinds.empty() ? "" : " | ") + std::string(k.name);
-       cmd.add_option("--controller", o->controller, kinds + " (default: [simulate])");
-       cmd.add_option("--priority", o->priority, "SCHED_FIFO priority, 0 = normal (default 80)")
-           ->check(CLI::Range(0, 99));
-       cmd.add_option("--cpu", o->cpu, "pin the loop thread to this CPU (default: none)")
-           ->check(CLI::Range(-1, 1023));
-       cmd.add_flag("--no-mlock", o->no_lock, "do not lock memory");
+         kinds += (kinds.empty() ? "" : "|") + std::string(k.name);
+       cmd.add_option("--controller", o->controller,
+                      "the controller to run (default: [simulate].controller of the "
+                      "configuration)")
+           ->type_name(kinds);
+       maglev::app::add_int_option(cmd, "--priority", o->priority,
+                                   "SCHED_FIFO priority of the loop thread, 0 = normal "
+                                   "scheduling (default 80; refused without permission: a "
+                                   "warning in the JSON)",
+                                   0, 99);
+       maglev::app::add_int_option(cmd, "--cpu", o->cpu,
+                                   "pin the loop thread to this CPU, -1 = no pinning (default)", -1,
+                                   1023);
+       cmd.add_flag("--no-mlock", o->no_lock,
+                    "do not lock the process's memory (mlockall; by default locked when "
+                    "permitted, so that no page fault delays a cycle)");
        cmd.add_flag("--tolerate-overruns", o->tolerate_overruns,
-                    "count overruns without tripping the controller (timing on non-RT machines)");
+                    "count overruns (cycles past their deadline) without tripping the controller: "
+                    "for timing on machines without real-time scheduling");
+       cmd.footer(
+           "Prints JSON {\"controller\", \"seconds\", \"path\", \"disturbance\", \"timing\": "
+           "the loop's statistics (cycles, overruns, trip_reason, compute/wakeup/period in us), "
+           "\"tracking\": {\"samples\", \"rms_um\", \"max_abs_um\", ...} after the "
+           "transient}. A measure of no sample is null. When the controller trips (a missed "
+           "deadline, a measurement out of range), one line on stderr says where and what to "
+           "try; the statistics cover the cycles before the trip.\n"
+           "Exit codes: 0 done (also after a trip); 2 invalid input (one line \"error: what, "
+           "where\" on stderr, nothing on stdout); 3 a synthesis without a solution; 128 + "
+           "the signal's number when interrupted (130 for Ctrl-C; the statistics so far, "
+           "\"interrupted\": true).");
        return [o](maglev::app::Output& out) {
          const maglev::experiments::Configuration config =
              o->config.empty() ? maglev::experiments::default_configuration()
@@ -63,6 +86,8 @@ const bool registered = maglev::app::register_verb(
            return maglev::experiments::run_realtime(config, opts);
          }();
          out.stdout_text = maglev::app::json_output(maglev::experiments::to_json(result));
+         const std::string summary = maglev::experiments::trip_summary(result);
+         if (!summary.empty()) std::fprintf(stderr, "warning: %s\n", summary.c_str());
          out.print_when_interrupted = true;
          return result.timing.interrupted ? maglev::app::kExitInterrupted : 0;
        };

@@ -2,6 +2,14 @@
 
 namespace maglev {
 
+std::string capped_text(std::string_view text, std::size_t max_chars) {
+  if (text.size() <= max_chars) return std::string(text);
+  std::size_t cut = max_chars;
+  // never split a UTF-8 sequence: back up to the start of the character
+  while (cut > 0 && (static_cast<unsigned char>(text[cut]) & 0xC0u) == 0x80u) --cut;
+  return std::string(text.substr(0, cut)) + "... (" + std::to_string(text.size()) + " bytes)";
+}
+
 std::string shape_string(Eigen::Index rows, Eigen::Index cols) {
   return std::to_string(rows) + "x" + std::to_string(cols);
 }
@@ -11,24 +19,22 @@ void demand_finite(const Eigen::Ref<const Matrix>& m, std::string_view where,
   for (Eigen::Index j = 0; j < m.cols(); ++j)
     for (Eigen::Index i = 0; i < m.rows(); ++i)
       if (!std::isfinite(m(i, j)))
-        throw InvalidInput(std::string(where) + ": " + std::string(name) + "[" +
-                           std::to_string(i) + "][" + std::to_string(j) +
-                           "] is not a finite number");
+        throw InvalidInput(std::string(name) + "[" + std::to_string(i) + "][" + std::to_string(j) +
+                           "] is not a finite number, " + std::string(where));
 }
 
 void demand_shape(const Eigen::Ref<const Matrix>& m, Eigen::Index rows, Eigen::Index cols,
                   std::string_view where, std::string_view name) {
   if (m.rows() != rows || m.cols() != cols)
-    throw InvalidInput(std::string(where) + ": " + std::string(name) + " is " +
-                       shape_string(m.rows(), m.cols()) + ", expected " +
-                       shape_string(rows, cols));
+    throw InvalidInput(std::string(name) + " is " + shape_string(m.rows(), m.cols()) +
+                       ", expected " + shape_string(rows, cols) + ", " + std::string(where));
 }
 
 void demand_square(const Eigen::Ref<const Matrix>& m, std::string_view where,
                    std::string_view name) {
   if (m.rows() != m.cols())
-    throw InvalidInput(std::string(where) + ": " + std::string(name) + " is " +
-                       shape_string(m.rows(), m.cols()) + ", expected square");
+    throw InvalidInput(std::string(name) + " is " + shape_string(m.rows(), m.cols()) +
+                       ", expected square, " + std::string(where));
 }
 
 }  // namespace maglev

@@ -1,5 +1,6 @@
 #pragma once
-/// @file Input checks that throw InvalidInput with a message naming the function and the cause.
+/// @file Input checks that throw InvalidInput with a message in the form of INTERFACES.md,
+/// "<what is wrong>, <where>": the cause first, then the function (or file) that found it.
 #include <string>
 #include <string_view>
 
@@ -8,9 +9,9 @@
 
 namespace maglev {
 
-/// Throws InvalidInput("<where>: <what>") unless `condition` holds.
+/// Throws InvalidInput("<what>, <where>") unless `condition` holds.
 inline void demand(bool condition, std::string_view where, std::string_view what) {
-  if (!condition) throw InvalidInput(std::string(where) + ": " + std::string(what));
+  if (!condition) throw InvalidInput(std::string(what) + ", " + std::string(where));
 }
 
 /// Throws InvalidInput naming `name` unless every entry of `m` is finite.
@@ -24,6 +25,11 @@ void demand_shape(const Eigen::Ref<const Matrix>& m, Eigen::Index rows, Eigen::I
 /// Throws InvalidInput unless `m` is square.
 void demand_square(const Eigen::Ref<const Matrix>& m, std::string_view where,
                    std::string_view name);
+
+/// `text` whole when it has at most `max_chars` bytes, else its first `max_chars` (at a UTF-8
+/// character boundary) and "... (N bytes)": how a message echoes a value it did not choose
+/// (INTERFACES.md's one error line stays readable whatever the input holds).
+std::string capped_text(std::string_view text, std::size_t max_chars = 80);
 
 /// "r×c" for messages.
 std::string shape_string(Eigen::Index rows, Eigen::Index cols);

@@ -3,22 +3,44 @@
 
 #include <cmath>
 #include <fstream>
+#include <set>
 #include <sstream>
+#include <vector>
 
+#include "core/checks.h"
 #include "core/errors.h"
 
 namespace maglev {
 
 Json parse_json(std::string_view text, std::string_view where, const JsonLimits& limits) {
+  const std::string w(where);
   if (text.size() > limits.max_bytes)
-    throw InvalidInput(std::string(where) + ": larger than " + std::to_string(limits.max_bytes) +
-                       " bytes");
+    throw InvalidInput("larger than " + std::to_string(limits.max_bytes) + " bytes, " + w);
   bool too_deep = false;
-  // nlohmann's parser is iterative; the callback only watches the depth so that an absurdly
-  // nested document is refused instead of being built.
-  auto watch = [&](int depth, Json::parse_event_t, Json&) {
+  std::string duplicate;
+  // The keys seen so far in each open object, innermost last.
+  std::vector<std::set<std::string>> keys;
+  // nlohmann's parser is iterative; the callback watches the depth, so that an absurdly nested
+  // document is refused instead of being built, and the keys of each object, so that a
+  // duplicate key is refused instead of the last value silently winning (RFC 8259 §4 leaves its
+  // meaning open).
+  auto watch = [&](int depth, Json::parse_event_t event, Json& parsed) {
     if (depth > limits.max_depth) too_deep = true;
-    return !too_deep;
+    switch (event) {
+      case Json::parse_event_t::object_start:
+        keys.emplace_back();
+        break;
+      case Json::parse_event_t::object_end:
+        if (!keys.empty()) keys.pop_back();
+        break;
+      case Json::parse_event_t::key:
+        if (!keys.empty() && !keys.back().insert(parsed.get<std::string>()).second)
+          duplicate = parsed.get<std::string>();
+        break;
+      default:
+        break;
+    }
+    return !too_deep && duplicate.empty();
   };
   Json j;
   try {
@@ -29,11 +51,20 @@ Json parse_json(std::string_view text, std::string_view where, const JsonLimits&
     // nlohmann's messages start "[json.exception.parse_error.101] parse error at line 1, ..."
     auto pos = msg.find("] ");
     if (pos != std::string::npos) msg = msg.substr(pos + 2);
-    throw InvalidInput(std::string(where) + ": invalid JSON: " + msg);
+    // the parser's own text is kept; the input it quotes ("last read: '...'") is capped
+    const auto quoted = msg.find("; last read: '");
+    if (quoted != std::string::npos) {
+      const std::size_t from = quoted + 14;
+      const std::string read = msg.substr(from, msg.size() - from - (msg.back() == '\'' ? 1 : 0));
+      msg = msg.substr(0, from) + capped_text(read, 40) + "'";
+    }
+    throw InvalidInput("invalid JSON: " + capped_text(msg, 400) + ", " + w);
   }
   if (too_deep)
-    throw InvalidInput(std::string(where) + ": JSON nested deeper than " +
-                       std::to_string(limits.max_depth) + " levels");
+    throw InvalidInput("JSON nested deeper than " + std::to_string(limits.max_depth) + " levels, " +
+                       w);
+  if (!duplicate.empty())
+    throw InvalidInput("duplicate key \"" + capped_text(duplicate) + "\" in a JSON object, " + w);
   return j;
 }
 
@@ -42,28 +73,28 @@ Json read_json_file(const std::string& path, const JsonLimits& limits) {
 }
 
 double number_from_json(const Json& j, std::string_view where) {
-  if (!j.is_number()) throw InvalidInput(std::string(where) + ": expected a number");
+  if (!j.is_number()) throw InvalidInput("expected a number, " + std::string(where));
   const double x = j.get<double>();
-  if (!std::isfinite(x)) throw InvalidInput(std::string(where) + ": number is not finite");
+  if (!std::isfinite(x)) throw InvalidInput("number is not finite, " + std::string(where));
   return x;
 }
 
 Matrix matrix_from_json(const Json& j, std::string_view where, Eigen::Index empty_rows,
                         Eigen::Index empty_cols) {
   const std::string w(where);
-  if (!j.is_array()) throw InvalidInput(w + ": expected an array of rows");
+  if (!j.is_array()) throw InvalidInput("expected an array of rows, " + w);
   if (j.empty()) return Matrix::Zero(empty_rows, empty_cols);
   const auto rows = static_cast<Eigen::Index>(j.size());
   if (!j[0].is_array())
-    throw InvalidInput(w + ": row 0 is not an array (matrices are arrays of rows)");
+    throw InvalidInput("row 0 is not an array (matrices are arrays of rows), " + w);
   const auto cols = static_cast<Eigen::Index>(j[0].size());
   Matrix m(rows, cols);
   for (Eigen::Index r = 0; r < rows; ++r) {
     const Json& row = j[static_cast<std::size_t>(r)];
-    if (!row.is_array()) throw InvalidInput(w + ": row " + std::to_string(r) + " is not an array");
+    if (!row.is_array()) throw InvalidInput("row " + std::to_string(r) + " is not an array, " + w);
     if (static_cast<Eigen::Index>(row.size()) != cols)
-      throw InvalidInput(w + ": row " + std::to_string(r) + " has " + std::to_string(row.size()) +
-                         " entries, row 0 has " + std::to_string(cols));
+      throw InvalidInput("row " + std::to_string(r) + " has " + std::to_string(row.size()) +
+                         " entries, row 0 has " + std::to_string(cols) + ", " + w);
     for (Eigen::Index c = 0; c < cols; ++c)
       m(r, c) = number_from_json(row[static_cast<std::size_t>(c)],
                                  w + "[" + std::to_string(r) + "][" + std::to_string(c) + "]");
@@ -74,7 +105,7 @@ Matrix matrix_from_json(const Json& j, std::string_view where, Eigen::Index empt
 
 Vector vector_from_json(const Json& j, std::string_view where) {
   const std::string w(where);
-  if (!j.is_array()) throw InvalidInput(w + ": expected an array of numbers");
+  if (!j.is_array()) throw InvalidInput("expected an array of numbers, " + w);
   Vector v(static_cast<Eigen::Index>(j.size()));
   for (std::size_t i = 0; i < j.size(); ++i) {
     const Json& e = j[i];

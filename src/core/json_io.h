@@ -17,8 +17,9 @@ struct JsonLimits {
   int max_depth = 64;                  ///< a system is depth 3; deeper is not a system
 };
 
-/// Parses `text`; InvalidInput("<where>: invalid JSON: ...") on a syntax error, a nesting
-/// deeper than the limit, or a document larger than the limit.
+/// Parses `text`; InvalidInput("invalid JSON: ..., <where>") on a syntax error, and likewise on
+/// a nesting deeper than the limit, a document larger than the limit, or an object with a
+/// duplicate key (named). A UTF-8 byte-order mark before the document is accepted.
 Json parse_json(std::string_view text, std::string_view where, const JsonLimits& limits = {});
 
 /// Reads and parses a file; InvalidInput naming the file when it cannot be read or parsed.
@@ -26,7 +27,7 @@ Json read_json_file(const std::string& path, const JsonLimits& limits = {});
 
 /// A matrix from an array of rows of numbers. An empty array gives a 0×0 matrix unless
 /// `rows`/`cols` hint the empty shape (e.g. B of a system with no states is 0×m).
-/// InvalidInput names `where` and the row/column on any non-number, ragged row, NaN or Inf.
+/// InvalidInput "<what>, <where>" (with the row/column) on any non-number, ragged row, NaN or Inf.
 Matrix matrix_from_json(const Json& j, std::string_view where, Eigen::Index empty_rows = 0,
                         Eigen::Index empty_cols = 0);
 

@@ -4,7 +4,9 @@
 #include <cmath>
 
 #include "core/checks.h"
+#include "core/number_text.h"
 #include "experiments/matrix.h"
+#include "realtime/safety.h"
 
 namespace maglev::experiments {
 
@@ -103,17 +105,57 @@ RealtimeRunResult run_realtime(const Configuration& config, const RealtimeRunOpt
 }
 
 namespace {
-Json xy_um(double x, double y) { return Json{{"ex", x * 1e6}, {"ey", y * 1e6}}; }
+
+// An error measure in µm, or null for both axes when no sample was measured (a run that tripped
+// before the transient ended): 0 would read as perfect tracking.
+Json xy_um(const sim::ErrorStats& s, bool rms) {
+  if (s.samples == 0) return Json{{"ex", nullptr}, {"ey", nullptr}};
+  return rms ? Json{{"ex", s.rms_x * 1e6}, {"ey", s.rms_y * 1e6}}
+             : Json{{"ex", s.max_x * 1e6}, {"ey", s.max_y * 1e6}};
+}
+
+// A timing statistic of no sample has no minimum, median or maximum: null, not 0.
+void null_empty_statistics(Json& timing) {
+  for (const char* key : {"compute", "wakeup_latency", "period"}) {
+    if (!timing.contains(key)) continue;
+    Json& stats = timing[key];
+    if (stats.value("samples", std::int64_t{1}) != 0) continue;
+    for (auto it = stats.begin(); it != stats.end(); ++it)
+      if (it.key() != "samples") it.value() = nullptr;
+  }
+}
+
 }  // namespace
+
+std::string trip_summary(const RealtimeRunResult& r) {
+  const rt::LoopReport& t = r.timing;
+  if (t.trip_reason == rt::TripReason::kNone) return "";
+  std::string line =
+      "run tripped (" + std::string(rt::to_string(t.trip_reason)) + ") at cycle " +
+      std::to_string(t.first_trip_cycle) + " of " + std::to_string(t.cycles_planned) +
+      " planned, " + std::to_string(t.cycles_run) + " run; " + std::to_string(r.vs_path.samples) +
+      " samples measured after the " + significant_text(r.transient_s, 3) + " s transient";
+  line += r.vs_path.samples == 0 ? " (the tracking measures are null)" : "";
+  if (t.trip_reason == rt::TripReason::kMissedDeadline)
+    line +=
+        ". Try --tolerate-overruns (timing only, no trip on overruns), a lower "
+        "controller.sample_rate_hz, --priority with real-time permission, or --cpu on an "
+        "idle core";
+  else
+    line += ". The controller left its safe range: check the configuration's model and gains";
+  return line;
+}
 
 Json to_json(const RealtimeRunResult& r) {
   Json tracking{{"transient_s", r.transient_s},
                 {"samples", r.vs_path.samples},
-                {"rms_um", xy_um(r.vs_path.rms_x, r.vs_path.rms_y)},
-                {"max_abs_um", xy_um(r.vs_path.max_x, r.vs_path.max_y)}};
+                {"rms_um", xy_um(r.vs_path, true)},
+                {"max_abs_um", xy_um(r.vs_path, false)}};
   tracking["until_trip"] = r.trip_time_s >= 0.0;
   if (r.trip_time_s >= 0.0) tracking["trip_time_s"] = r.trip_time_s;
-  if (r.has_model) tracking["rms_um_vs_model"] = xy_um(r.vs_model.rms_x, r.vs_model.rms_y);
+  if (r.has_model) tracking["rms_um_vs_model"] = xy_um(r.vs_model, true);
+  Json timing = rt::to_json(r.timing);
+  null_empty_statistics(timing);
   return Json{{"controller", r.controller},
               {"seconds", r.seconds},
               {"path",
@@ -121,7 +163,7 @@ Json to_json(const RealtimeRunResult& r) {
                 {"radius_m", r.path.radius_m},
                 {"omega_rad_s", r.path.omega_rad_s}}},
               {"disturbance", r.disturbance},
-              {"timing", rt::to_json(r.timing)},
+              {"timing", std::move(timing)},
               {"tracking", tracking}};
 }
 

@@ -87,7 +87,13 @@ RealtimeRunResult run_realtime(const Configuration& config, const RealtimeRunOpt
 
 /// {"controller", "seconds", "path", "disturbance", "timing": to_json(LoopReport),
 ///  "tracking": {"transient_s", "samples", "rms_um": {"ex","ey"}, "max_abs_um": {...},
-///  "rms_um_vs_model": {...} (MR-H∞ only)}}
+///  "rms_um_vs_model": {...} (MR-H∞ only)}}. A measure of no sample (a trip before the
+/// transient ended) is null on both axes, and so are the fields of a timing statistic of no
+/// sample: never a 0 that reads as perfect.
 Json to_json(const RealtimeRunResult& result);
+
+/// One human line for stderr when the controller tripped: the reason, the cycle, how much was
+/// measured, and what to try. Empty without a trip.
+std::string trip_summary(const RealtimeRunResult& result);
 
 }  // namespace maglev::experiments

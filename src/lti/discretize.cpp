@@ -16,6 +16,8 @@ namespace maglev::lti {
 namespace {
 
 constexpr double kEps = std::numeric_limits<double>::epsilon();
+// ‖A·Ts‖₁ (balanced) at which ε·‖A·Ts‖₁ reaches 1e-8, the relative accuracy c2d is tested to.
+constexpr double kMaxNormTimesTs = 1e-8 / kEps;
 
 // 2^round(log2(x)) for x > 0: scalings by powers of 2 are exact.
 double power_of_two_near(double x) {
@@ -54,6 +56,17 @@ HoldMatrices hold_matrices(const Eigen::Ref<const Matrix>& A, const Eigen::Ref<c
   const BalancedSystem bal = balance(StateSpace(A, B, Matrix::Zero(0, n), Matrix::Zero(0, m)));
   const Vector& t = bal.scaling;
   const Matrix AT = bal.sys.A() * Ts;
+  // Scaling and squaring takes log2(‖A·Ts‖) squarings, and each doubles the rounding error of
+  // the integral Γ: its relative error grows like ε·‖A·Ts‖ (lti's test C2d.AccuracyLimit shows
+  // it; at Ts = 1e20 the Γ of 1/(s + 1) comes out as 0). Beyond kMaxNormTimesTs the result would
+  // not keep the accuracy c2d is tested to, so such a Ts is refused rather than answered wrongly.
+  const double norm_ts = AT.lpNorm<1>();
+  demand(norm_ts <= kMaxNormTimesTs, where,
+         "Ts too large for this system: ||A||_1*Ts = " + significant_text(norm_ts, 3) +
+             " exceeds " + significant_text(kMaxNormTimesTs, 3) +
+             ", beyond which the matrix exponential loses more than 1e-8 of relative accuracy "
+             "(its error grows like eps*||A||*Ts); at such a Ts the sampled system is its DC "
+             "gain");
   // Each input column scaled (exactly, by a power of 2) to the size of A·Ts, so that a huge or
   // tiny B neither dominates the norm nor is lost against A; Γ is linear in B.
   const double a_size = std::max(AT.lpNorm<1>(), 1.0);

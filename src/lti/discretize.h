@@ -24,7 +24,9 @@ enum class DiscretizationMethod {
 /// size, then transformed back: the result is in the original state coordinates.
 /// `prewarp_rad_s` (tustin only; 0 = none) must satisfy 0 < ω < π/Ts.
 /// InvalidInput if sys is discrete, Ts ≤ 0 or not finite, prewarp out of range or given for
-/// another method, or I − A·h singular (a pole of sys at s = k).
+/// another method, I − A·h singular (a pole of sys at s = k), or (zoh, foh) ‖A‖₁·Ts of the
+/// balanced A above 1e-8/ε ≈ 4.5e7: the exponential's relative error grows like ε·‖A‖·Ts, and
+/// past that bound the result would not keep 1e-8 (at Ts = 1e20, B would come out as 0).
 StateSpace c2d(const StateSpace& sys, double Ts,
                DiscretizationMethod method = DiscretizationMethod::kZoh,
                double prewarp_rad_s = 0.0);
@@ -37,6 +39,7 @@ std::string_view to_string(DiscretizationMethod method);
 ///   Φ = e^{A Ts},  Γ1 = ∫₀^Ts e^{Aσ} dσ B,  Γ2 = ∫₀^Ts e^{Aσ} (Ts − σ)/Ts dσ B (foh only).
 /// Computed by one block matrix exponential (Van Loan 1978, "Computing integrals involving the
 /// matrix exponential", IEEE TAC 23) in balanced coordinates; returned in the original ones.
+/// InvalidInput when ‖A‖₁·Ts exceeds the bound above.
 struct HoldMatrices {
   Matrix Phi, Gamma1, Gamma2;  ///< Gamma2 is empty unless first_order
 };

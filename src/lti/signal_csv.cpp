@@ -1,4 +1,5 @@
 #include "lti/signal_csv.h"
+#include "core/checks.h"
 #include "core/number_text.h"
 #include "core/text_file.h"
 
@@ -48,13 +49,13 @@ double parse_cell(std::string_view cell, std::string_view where, std::size_t lin
   const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), x);
   const bool whole = ptr == s.data() + s.size();
   if (s.empty() || (ec == std::errc() && !whole) || ec == std::errc::invalid_argument)
-    throw InvalidInput("not a number \"" + std::string(cell.substr(0, 40)) + "\", " +
+    throw InvalidInput("not a number \"" + capped_text(cell, 40) + "\", " +
                        at(where, line, column));
   if (ec == std::errc::result_out_of_range || !whole)
-    throw InvalidInput("number out of range \"" + std::string(cell.substr(0, 40)) + "\", " +
+    throw InvalidInput("number out of range \"" + capped_text(cell, 40) + "\", " +
                        at(where, line, column));
   if (!std::isfinite(x))
-    throw InvalidInput("not a finite number \"" + std::string(cell.substr(0, 40)) + "\", " +
+    throw InvalidInput("not a finite number \"" + capped_text(cell, 40) + "\", " +
                        at(where, line, column));
   return x;
 }
@@ -74,8 +75,14 @@ SampledSignal parse_signal_csv(std::string_view text, std::string_view where,
   std::string expected_header = "t";
   for (Eigen::Index k = 1; k <= columns; ++k)
     expected_header.append(",").append(prefix).append(std::to_string(k));
-  // lines: split on '\n', drop one '\r' before it, allow one final newline
-  if (!text.empty() && text.back() == '\n') text.remove_suffix(1);
+  // A UTF-8 byte-order mark (spreadsheets write one) is not part of the header.
+  constexpr std::string_view kBom = "\xEF\xBB\xBF";
+  if (text.substr(0, kBom.size()) == kBom) text.remove_prefix(kBom.size());
+  // lines: split on '\n', drop one '\r' before it; blank lines at the end (an editor's final
+  // newlines) are not rows
+  while (!text.empty() &&
+         (text.back() == '\n' || text.back() == '\r' || text.back() == ' ' || text.back() == '\t'))
+    text.remove_suffix(1);
   std::vector<double> values;
   std::size_t line_no = 0, rows = 0;
   const std::size_t width = static_cast<std::size_t>(columns) + 1;
@@ -98,7 +105,8 @@ SampledSignal parse_signal_csv(std::string_view text, std::string_view where,
       for (std::size_t c = 0; ok && c < width; ++c)
         ok = fields[c] == (c == 0 ? std::string("t") : std::string(prefix) + std::to_string(c));
       if (!ok)
-        throw InvalidInput("wrong header (expected \"" + expected_header + "\"), " + w + " line 1");
+        throw InvalidInput("wrong header \"" + capped_text(line) + "\" (expected \"" +
+                           capped_text(expected_header) + "\"), " + w + " line 1");
       continue;
     }
     if (trim(line).empty())
@@ -129,10 +137,10 @@ SampledSignal read_signal_csv(const std::string& path, std::string_view prefix,
 
 std::string signal_csv(const Vector& t, const Matrix& values, std::string_view prefix) {
   if (values.rows() != t.size())
-    throw InvalidInput("signal_csv: " + std::to_string(t.size()) + " times but " +
-                       std::to_string(values.rows()) + " rows");
+    throw InvalidInput(std::to_string(t.size()) + " times but " + std::to_string(values.rows()) +
+                       " rows, signal_csv");
   if (!t.allFinite() || !values.allFinite())
-    throw InvalidInput("signal_csv: a value is not finite (CSV has no Inf/NaN)");
+    throw InvalidInput("a value is not finite (CSV has no Inf/NaN), signal_csv");
   std::string out = "t";
   for (Eigen::Index k = 1; k <= values.cols(); ++k)
     out.append(",").append(prefix).append(std::to_string(k));

@@ -21,11 +21,12 @@ struct CsvLimits {
 };
 
 /// Parses `text` (from `where`, e.g. the file name) with the header exactly
-/// `t,<prefix>1,…,<prefix>columns` (spaces around fields allowed, CRLF allowed, a final newline
-/// optional). Each cell is a finite decimal number (std::from_chars; no hex, no inf/nan).
-/// InvalidInput "<what>, <where> line L column C" on: a wrong header, a ragged row, an empty
-/// line, a cell that is not a number or not finite or out of double's range, no data rows, a
-/// file larger than the limit. Uniformity of t is the caller's (lsim's) business.
+/// `t,<prefix>1,…,<prefix>columns` (spaces around fields allowed, CRLF allowed, a UTF-8
+/// byte-order mark before the header and blank lines at the end ignored). Each cell is a finite
+/// decimal number (std::from_chars; no hex, no inf/nan). InvalidInput "<what>, <where> line L
+/// column C" on: a wrong header, a ragged row, an empty line, a cell that is not a number or not
+/// finite or out of double's range, no data rows, a file larger than the limit. Uniformity of t is
+/// the caller's (lsim's) business.
 SampledSignal parse_signal_csv(std::string_view text, std::string_view where,
                                std::string_view prefix, Eigen::Index columns,
                                const CsvLimits& limits = {});

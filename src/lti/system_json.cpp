@@ -1,5 +1,6 @@
 #include "lti/system_json.h"
 
+#include "core/checks.h"
 #include "core/errors.h"
 
 namespace maglev::lti {
@@ -19,34 +20,34 @@ Eigen::Index first_row_size(const Json& j, const char* key) {
 
 StateSpace system_from_json(const Json& j, std::string_view where) {
   const std::string w(where);
-  if (!j.is_object()) throw InvalidInput(w + ": a system must be a JSON object with A, B, C, D");
+  if (!j.is_object()) throw InvalidInput("a system must be a JSON object with A, B, C, D, " + w);
   for (const char* key : {"A", "B", "C", "D"})
-    if (!j.contains(key)) throw InvalidInput(w + ": missing key \"" + key + "\"");
+    if (!j.contains(key)) throw InvalidInput(std::string("missing key \"") + key + "\", " + w);
   for (auto it = j.begin(); it != j.end(); ++it) {
     const std::string& k = it.key();
     if (k != "A" && k != "B" && k != "C" && k != "D" && k != "Ts" && k != "name" &&
         k != "description")
-      throw InvalidInput(w + ": unknown key \"" + k + "\" in a system");
+      throw InvalidInput("unknown key \"" + capped_text(k) + "\" in a system, " + w);
   }
   const Eigen::Index n = array_size(j, "A");
   // m and p: from D when it has them, else from B's columns and C's rows.
   Eigen::Index p = array_size(j, "D"), m = first_row_size(j, "D");
   if (p == 0) p = array_size(j, "C");
   if (m == 0) m = first_row_size(j, "B");
-  Matrix A = matrix_from_json(j["A"], w + ": A", 0, 0);
-  Matrix B = matrix_from_json(j["B"], w + ": B", n, m);
-  Matrix C = matrix_from_json(j["C"], w + ": C", p, n);
-  Matrix D = matrix_from_json(j["D"], w + ": D", p, m);
+  Matrix A = matrix_from_json(j["A"], w + " key A", 0, 0);
+  Matrix B = matrix_from_json(j["B"], w + " key B", n, m);
+  Matrix C = matrix_from_json(j["C"], w + " key C", p, n);
+  Matrix D = matrix_from_json(j["D"], w + " key D", p, m);
   if (D.size() == 0) D = Matrix::Zero(C.rows(), B.cols());
   double Ts = 0.0;
   if (j.contains("Ts") && !j["Ts"].is_null()) {
-    Ts = number_from_json(j["Ts"], w + ": Ts");
-    if (Ts < 0.0) throw InvalidInput(w + ": Ts: must be >= 0 (0 is continuous time)");
+    Ts = number_from_json(j["Ts"], w + " key Ts");
+    if (Ts < 0.0) throw InvalidInput("Ts must be >= 0 (0 is continuous time), " + w + " key Ts");
   }
   try {
     return StateSpace(std::move(A), std::move(B), std::move(C), std::move(D), Ts);
   } catch (const InvalidInput& e) {
-    throw InvalidInput(w + ": " + e.what());
+    throw InvalidInput(std::string(e.what()) + ", " + w);
   }
 }
 

@@ -24,8 +24,8 @@ void expect_one_error_line(const ProgramResult& r, int code) {
 
 TEST(HinfsynVerb, PrintsGammaControllerCertificateAndTiming) {
   // COMPleib AC4, γ_opt = 0.557290687 (tests/data/hinfsyn/compleib_AC4/meta.json).
-  const auto r = run_maglev({"hinfsyn", plant("compleib_AC4"), "--nmeas", "2", "--ncon", "1",
-                             "--repeat", "3"});
+  const auto r = run_maglev(
+      {"hinfsyn", plant("compleib_AC4"), "--nmeas", "2", "--ncon", "1", "--repeat", "3"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const Json j = parse_json(r.out, "stdout");
   EXPECT_NEAR(j["gamma"].get<double>(), 0.557290687, 1e-4 * 0.557290687);
@@ -42,11 +42,33 @@ TEST(HinfsynVerb, PrintsGammaControllerCertificateAndTiming) {
 }
 
 TEST(HinfsynVerb, DiscretePlantKeepsItsSampleTime) {
-  const auto r = run_maglev({"hinfsyn", plant("hinf_slicot_sb10dd"), "--nmeas", "2", "--ncon", "2"});
+  const auto r =
+      run_maglev({"hinfsyn", plant("hinf_slicot_sb10dd"), "--nmeas", "2", "--ncon", "2"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const Json j = parse_json(r.out, "stdout");
   EXPECT_NEAR(j["gamma"].get<double>(), 111.2931932, 1e-4 * 111.2931932);
   EXPECT_EQ(j["K"]["Ts"].get<double>(), 1.0);
+}
+
+// γ is the answer a reader looks for: it comes first, the controller (the long part) last.
+// One solve is the process's first call, and the timing says so.
+TEST(HinfsynVerb, GammaFirstControllerLastAndFirstCallMarked) {
+  const auto r = run_maglev({"hinfsyn", plant("compleib_AC4"), "--nmeas", "2", "--ncon", "1"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto g = r.out.find("\"gamma\""), cl = r.out.find("\"closed_loop\""),
+             t = r.out.find("\"timing\""), k = r.out.find("\"K\"");
+  ASSERT_NE(g, std::string::npos);
+  ASSERT_NE(k, std::string::npos);
+  EXPECT_LT(g, cl);
+  EXPECT_LT(cl, t);
+  EXPECT_LT(t, k);
+  EXPECT_EQ(r.out.find("\"gamma\""), r.out.find('"'));  // the first key of the document
+  const Json j = parse_json(r.out, "stdout");
+  EXPECT_TRUE(j["timing"]["first_call"].get<bool>());
+  const auto r3 = run_maglev(
+      {"hinfsyn", plant("compleib_AC4"), "--nmeas", "2", "--ncon", "1", "--repeat", "3"});
+  ASSERT_EQ(r3.exit_code, 0) << r3.err;
+  EXPECT_FALSE(parse_json(r3.out, "stdout")["timing"].contains("first_call"));
 }
 
 TEST(HinfsynVerb, AssumptionViolatedExitsThreeNamingIt) {
@@ -68,10 +90,9 @@ TEST(HinfsynVerb, InvalidInputExitsTwo) {
   expect_one_error_line(run_maglev({"hinfsyn", p, "--nmeas", "0", "--ncon", "1"}), 2);
   expect_one_error_line(run_maglev({"hinfsyn", p, "--nmeas", "2", "--ncon", "9"}), 2);
   expect_one_error_line(run_maglev({"hinfsyn", p, "--nmeas", "2"}), 2);
-  expect_one_error_line(run_maglev({"hinfsyn", p, "--nmeas", "2", "--ncon", "1", "--tol", "0"}),
+  expect_one_error_line(run_maglev({"hinfsyn", p, "--nmeas", "2", "--ncon", "1", "--tol", "0"}), 2);
+  expect_one_error_line(run_maglev({"hinfsyn", p, "--nmeas", "2", "--ncon", "1", "--gmax", "-1"}),
                         2);
-  expect_one_error_line(
-      run_maglev({"hinfsyn", p, "--nmeas", "2", "--ncon", "1", "--gmax", "-1"}), 2);
   expect_one_error_line(run_maglev({"hinfsyn", "/nonexistent.json", "--nmeas", "1", "--ncon", "1"}),
                         2);
 }

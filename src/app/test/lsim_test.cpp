@@ -105,7 +105,7 @@ TEST(LsimCliErrors, CsvWrongHeader) {
   // a CSV for two inputs given to a one-input system
   expect_invalid(
       run_maglev({"lsim", lti_data("cli/siso2.json"), "--input", lti_data("cli/u_two_inputs.csv")}),
-      "wrong header (expected \"t,u1\")", "u_two_inputs.csv line 1");
+      "wrong header \"t,u1,u2\" (expected \"t,u1\")", "u_two_inputs.csv line 1");
 }
 
 TEST(LsimCliErrors, CsvRaggedRow) {
@@ -163,7 +163,8 @@ TEST(LsimCliErrors, AbsurdlyLongCsv) {
 
 TEST(LsimCliErrors, X0WrongLengthOrNotNumbers) {
   const std::string f = lti_data("cli/siso2.json"), u = lti_data("cli/u_step.csv");
-  expect_invalid(run_maglev({"lsim", f, "--input", u, "--x0", "1"}), "has 1 numbers", "--x0");
+  expect_invalid(run_maglev({"lsim", f, "--input", u, "--x0", "1"}),
+                 "1 numbers for a system of 2 states", "--x0");
   expect_invalid(run_maglev({"lsim", f, "--input", u, "--x0", "1,2,3"}), "--x0", "command line");
   expect_invalid(run_maglev({"lsim", f, "--input", u, "--x0", "1,nan"}), "not a finite number",
                  "--x0");

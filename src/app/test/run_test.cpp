@@ -46,6 +46,19 @@ TEST(RunVerb, MrHinfReportsTheErrorAgainstTheModelToo) {
   EXPECT_TRUE(j["tracking"].contains("rms_um_vs_model"));
 }
 
+// A run shorter than the transient measures no sample: every tracking measure is null (0 would
+// read as perfect tracking), and samples says 0.
+TEST(RunVerb, NothingMeasuredIsNullNotZero) {
+  const ProgramResult r = run_maglev({"run", "--seconds", "0.01", "--controller", "pid",
+                                      "--priority", "0", "--no-mlock", "--tolerate-overruns"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  const auto& tr = j["tracking"];
+  EXPECT_EQ(tr["samples"], 0);
+  for (const char* m : {"rms_um", "max_abs_um"})
+    for (const char* ax : {"ex", "ey"}) EXPECT_TRUE(tr[m][ax].is_null()) << m << "." << ax;
+}
+
 TEST(RunVerb, BadInputIsExitTwoWithNothingOnStdout) {
   for (const auto& args : std::vector<std::vector<std::string>>{
            {"run", "--seconds", "-1"},

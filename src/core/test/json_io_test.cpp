@@ -1,5 +1,7 @@
 #include "core/json_io.h"
 
+#include "core/checks.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -30,11 +32,10 @@ TEST(JsonIo, EmptyMatrixTakesTheHintedShape) {
 
 TEST(JsonIo, RaggedRowIsNamed) {
   try {
-    matrix_from_json(parse_json("[[1,2],[3]]", "t"), "sys.json: A");
+    matrix_from_json(parse_json("[[1,2],[3]]", "t"), "sys.json key A");
     FAIL() << "accepted a ragged matrix";
   } catch (const InvalidInput& e) {
-    EXPECT_NE(std::string(e.what()).find("sys.json: A: row 1 has 1 entries"), std::string::npos)
-        << e.what();
+    EXPECT_EQ(std::string(e.what()), "row 1 has 1 entries, row 0 has 2, sys.json key A");
   }
 }
 
@@ -52,8 +53,36 @@ TEST(JsonIo, SyntaxErrorNamesTheSource) {
     parse_json("{\"A\": [1, 2", "plant.json");
     FAIL();
   } catch (const InvalidInput& e) {
-    EXPECT_EQ(std::string(e.what()).rfind("plant.json: invalid JSON", 0), 0u) << e.what();
+    const std::string what = e.what();
+    EXPECT_EQ(what.rfind("invalid JSON: ", 0), 0u) << what;
+    EXPECT_EQ(what.substr(what.size() - 12), ", plant.json") << what;
   }
+}
+
+// RFC 8259 §4 leaves a repeated name's meaning open; nlohmann keeps the last value. The reader
+// refuses it at any depth, naming the key, so that no value is silently dropped.
+TEST(JsonIo, DuplicateKeyIsRefusedAndNamed) {
+  for (const char* text : {R"({"A": 1, "A": 2})", R"({"x": {"B": [1], "C": 2, "B": 3}})",
+                           R"([{"a": 1}, {"D": 1, "D": 1}])"}) {
+    try {
+      parse_json(text, "p.json");
+      FAIL() << "accepted " << text;
+    } catch (const InvalidInput& e) {
+      EXPECT_NE(std::string(e.what()).find("duplicate key \""), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("in a JSON object, p.json"), std::string::npos);
+    }
+  }
+  // the same key in two different objects, and a BOM before the document, are fine
+  EXPECT_NO_THROW(parse_json(R"([{"a": 1}, {"a": 2}, {"b": {"a": 3}, "a": 4}])", "p.json"));
+  EXPECT_NO_THROW(parse_json("\xEF\xBB\xBF{\"a\": 1}", "p.json"));
+}
+
+TEST(Checks, CappedTextKeepsShortTextAndCutsLongTextAtACharacter) {
+  EXPECT_EQ(capped_text("abc"), "abc");
+  EXPECT_EQ(capped_text(std::string(100, 'x')), std::string(80, 'x') + "... (100 bytes)");
+  // "é" is two bytes: a cut inside it backs up to its start
+  const std::string s = std::string(79, 'x') + "\xC3\xA9" + "yyy";
+  EXPECT_EQ(capped_text(s), std::string(79, 'x') + "... (84 bytes)");
 }
 
 TEST(JsonIo, AbsurdNestingIsRefusedNotRecursed) {

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "core/errors.h"
@@ -108,6 +109,34 @@ TEST(C2d, InvalidArgumentsAreRefused) {
   EXPECT_THROW(c2d(StateSpace(20 * one, one, one, 0 * one), 0.1, DiscretizationMethod::kTustin),
                InvalidInput);
   EXPECT_THROW(discretization_method_from_string("matched"), InvalidInput);
+}
+
+// The exponential's relative error grows like ε·‖A‖·Ts (one doubling of the rounding error per
+// squaring): on G = 1/(s + 1), B_d = 1 − e^{−Ts} analytically, and the error of zoh and foh's
+// DC gain C·(I − A_d)⁻¹·B_d + D_d = 1 stays within kLimitTol up to the largest accepted Ts
+// (‖A‖₁·Ts = 1e-8/ε). Beyond it, the Ts is refused naming the bound (issue 17: at Ts = 1e20 the
+// answer was B_d = 0 with exit 0).
+TEST(C2d, AccuracyLimitOnNormTimesTs) {
+  constexpr double kLimitTol = 1e-8;  // the accuracy the bound is chosen for
+  const double limit = 1e-8 / std::numeric_limits<double>::epsilon();
+  const Matrix one = Matrix::Ones(1, 1);
+  const StateSpace lag(-one, one, one, 0 * one);
+  for (double ts : {1.0, 1e3, 1e6, 0.99 * limit}) {
+    const StateSpace d = c2d(lag, ts);
+    EXPECT_NEAR(d.B()(0, 0), -std::expm1(-ts), kLimitTol) << "Ts " << ts;
+    const StateSpace f = c2d(lag, ts, DiscretizationMethod::kFoh);
+    const double dc = (f.C() * (Matrix::Identity(1, 1) - f.A()).inverse() * f.B() + f.D())(0, 0);
+    EXPECT_NEAR(dc, 1.0, kLimitTol) << "Ts " << ts;
+  }
+  for (double ts : {1.01 * limit, 1e20}) {
+    try {
+      c2d(lag, ts);
+      FAIL() << "accepted Ts " << ts;
+    } catch (const InvalidInput& e) {
+      EXPECT_NE(std::string(e.what()).find("Ts too large for this system"), std::string::npos)
+          << e.what();
+    }
+  }
 }
 
 TEST(C2d, StaticGainStaysStatic) {

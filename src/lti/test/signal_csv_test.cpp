@@ -34,9 +34,23 @@ TEST(SignalCsv, ParsesHeaderRowsSpacesCrlfAndSigns) {
   EXPECT_EQ(n.values.cols(), 0);
 }
 
+// Spreadsheets write a UTF-8 byte-order mark, editors a final blank line: both are accepted
+// and the signal equals that of the plain text; a blank line between rows is still refused.
+TEST(SignalCsv, ByteOrderMarkAndTrailingBlankLinesAreAccepted) {
+  const SampledSignal plain = parse_signal_csv("t,u1\n0,1\n1,2\n", "U.csv", "u", 1);
+  for (const char* text : {"\xEF\xBB\xBFt,u1\n0,1\n1,2\n", "t,u1\n0,1\n1,2\n\n",
+                           "t,u1\r\n0,1\r\n1,2\r\n\r\n\r\n", "\xEF\xBB\xBFt,u1\n0,1\n1,2\n \n"}) {
+    const SampledSignal s = parse_signal_csv(text, "U.csv", "u", 1);
+    EXPECT_EQ(s.t, plain.t) << text;
+    EXPECT_EQ(s.values, plain.values) << text;
+  }
+  EXPECT_NE(message_of("t,u1\n0,1\n\n1,2\n").find("empty line, U.csv line 3"), std::string::npos);
+}
+
 TEST(SignalCsv, EveryErrorNamesLineAndColumn) {
-  EXPECT_NE(message_of("t,x1\n0,1\n").find("wrong header (expected \"t,u1\"), U.csv line 1"),
-            std::string::npos);
+  EXPECT_NE(
+      message_of("t,x1\n0,1\n").find("wrong header \"t,x1\" (expected \"t,u1\"), U.csv line 1"),
+      std::string::npos);
   EXPECT_NE(message_of("t,u1,u2\n0,1,2\n").find("wrong header"), std::string::npos);
   EXPECT_NE(message_of("t,u1\n0,1\n1\n").find("row has 1 fields, expected 2, U.csv line 3"),
             std::string::npos);
