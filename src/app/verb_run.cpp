@@ -43,8 +43,8 @@ const bool registered = maglev::app::register_verb(
            ->type_name(kinds);
        maglev::app::add_int_option(cmd, "--priority", o->priority,
                                    "SCHED_FIFO priority of the loop thread, 0 = normal "
-                                   "scheduling (default 80; refused without permission: a "
-                                   "warning in the JSON)",
+                                   "scheduling (default 80; without permission: normal "
+                                   "scheduling and one warning line)",
                                    0, 99);
        maglev::app::add_int_option(cmd, "--cpu", o->cpu,
                                    "pin the loop thread to this CPU, -1 = no pinning (default)", -1,
