@@ -220,4 +220,16 @@ inline std::string numerical_footer(const std::string& prints, bool timed) {
   return f;
 }
 
+/// The help lines every verb that writes a directory ends with: what it writes, its closing
+/// line and its exit codes (INTERFACES.md), the signals' codes and what DIR is after them.
+inline std::string directory_footer(const std::string& writes) {
+  return "Writes " + writes +
+         " into DIR, whole or not at all (an earlier output in DIR is replaced whole); "
+         "on success one line \"wrote DIR (start with ...)\" on stderr (--quiet: none).\n"
+         "Exit codes: 0 done; 2 invalid input (one line \"error: what, where\" on stderr, "
+         "checked before any computation, --out included); 3 a valid problem without a "
+         "solution (the reason on stderr); 130 (SIGINT) or 143 (SIGTERM) when interrupted, "
+         "DIR then as it was.";
+}
+
 }  // namespace maglev::app

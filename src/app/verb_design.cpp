@@ -40,6 +40,10 @@ static const bool registered = maglev::app::register_verb(
                       "directory for design.json, controllers.json, comparison.json, "
                       "comparison.md, admissible_ranges.json, config_used.toml");
        cmd.add_flag("--quiet", opts->quiet, "no closing line on stderr (warnings stay)");
+       cmd.footer(maglev::app::directory_footer(
+           "design.json, controllers.json, comparison.json, comparison.md (start there), "
+           "admissible_ranges.json and config_used.toml (without --out: the design.json summary on "
+           "stdout)"));
        return [opts](maglev::app::Output& out) {
          using namespace maglev;
          // With --out, a signal leaves DIR as it was: the handler is in place before DIR is

@@ -4,7 +4,7 @@
 ///
 ///   namespace { struct Opts { std::string file; double ts = 0; }; }
 ///   static const bool registered = maglev::app::register_verb({
-///       "c2d", "Discretise a continuous system",
+///       "c2d", "Discretize a continuous system",
 ///       [](CLI::App& cmd) {
 ///         auto opts = std::make_shared<Opts>();
 ///         cmd.add_option("SYS.json", opts->file)->required();

@@ -34,6 +34,9 @@ const bool registered = maglev::app::register_verb(
                     "also the sensitivity sweep over K_a*K_s and the model "
                     "deviation ([experiment] sweep_*)");
        cmd.add_flag("--quiet", o->quiet, "no progress lines and no closing line on stderr");
+       cmd.footer(
+           maglev::app::directory_footer("report.md (start there), results.json, figures/ (PNG, "
+                                         "SVG), runs/*.csv and config_used.toml"));
        return [o](maglev::app::Output&) {
          using namespace maglev::experiments;
          const maglev::app::StopOnSignal ctrl_c;  // first: no signal can cut a write short

@@ -29,6 +29,8 @@ const bool registered = maglev::app::register_verb(
                       "output directory: timeseries.csv, summary.json, config_used.toml")
            ->required();
        cmd.add_flag("--quiet", o->quiet, "no closing line on stderr");
+       cmd.footer(
+           maglev::app::directory_footer("timeseries.csv, summary.json and config_used.toml"));
        return [o](maglev::app::Output&) {
          using namespace maglev::experiments;
          const maglev::app::StopOnSignal ctrl_c;  // first: no signal can cut a write short

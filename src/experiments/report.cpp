@@ -515,7 +515,7 @@ void ReportWriter::modelling_assumptions() {
       << ")";
   }
   r << ".\n\n**Controllers** (`[controller]`): sample rate " << cfg.controller.sample_rate_hz
-    << " Hz, discretisation " << manipulator::to_string(cfg.controller.discretization)
+    << " Hz, discretization " << manipulator::to_string(cfg.controller.discretization)
     << ", reference model ωn = " << cfg.controller.reference_model.omega_n[0]
     << " rad/s, ζ = " << cfg.controller.reference_model.zeta[0] << ", velocity estimator "
     << manipulator::to_string(cfg.controller.estimator.kind) << ", output limit ±"

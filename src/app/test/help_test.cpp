@@ -15,10 +15,6 @@ namespace {
 
 using maglev::test::run_maglev;
 
-// The verbs whose help is this item's: the numerical verbs and run.
-const std::vector<std::string> kDocumentedVerbs = {"c2d",      "care",    "dare", "freqresp",
-                                                   "hinfnorm", "hinfsyn", "lsim", "run"};
-
 std::vector<std::string> verbs_from_main_help() {
   const auto r = run_maglev({"--help"});
   EXPECT_EQ(r.exit_code, 0);
@@ -81,10 +77,16 @@ TEST(Help, ReadmeVerbTableListsEveryOptionOfEveryVerb) {
 }
 
 TEST(Help, SaysWhatEachVerbPrintsAndItsExitCodes) {
-  for (const auto& verb : kDocumentedVerbs) {
+  const std::vector<std::string> verbs = verbs_from_main_help();
+  ASSERT_GE(verbs.size(), 10u);
+  for (const auto& verb : verbs) {
     std::string help;
     options_of(verb, &help);
-    EXPECT_NE(help.find("Prints "), std::string::npos) << verb << ":\n" << help;
+    // what it prints on stdout, or what it writes into its directory
+    EXPECT_TRUE(help.find("Prints ") != std::string::npos ||
+                help.find("Writes ") != std::string::npos)
+        << verb << ":\n"
+        << help;
     EXPECT_NE(help.find("Exit codes: 0 done"), std::string::npos) << verb << ":\n" << help;
     // numbers are NUMBER or INT, never CLI11's TEXT or FLOAT
     std::istringstream in(help);

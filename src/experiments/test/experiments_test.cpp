@@ -83,7 +83,7 @@ TEST(Matrix, SystemMdSmallIndependentCheck) {
   EXPECT_NEAR(pid_slow / 1.78, 1.0, kTol);
   EXPECT_NEAR(pid_fast / 16.45, 1.0, kTol);
   // Seen: 2.90 → 3.23 µm against SYSTEM.md's 2.9 → 3.3 (rounded to two digits: ±2 %). The same
-  // 10 % as for PID covers the discretisation of eq. 16 and the estimator's filter, which
+  // 10 % as for PID covers the discretization of eq. 16 and the estimator's filter, which
   // SYSTEM.md does not state.
   EXPECT_NEAR(pre_slow / 2.9, 1.0, kTol);
   EXPECT_NEAR(pre_fast / 3.3, 1.0, kTol);
