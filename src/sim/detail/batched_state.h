@@ -5,6 +5,7 @@
 /// run the arithmetic on this state; the driver (batched_closed_loop.cpp) fills the inputs (sensor
 /// noise, reference), handles trips, traces, the string irregularity and the lanes' starts and
 /// ends.
+#include <cstddef>
 #include <cstdint>
 
 namespace maglev::sim::detail {
@@ -46,7 +47,9 @@ struct alignas(64) BatchState {
   const double* zig_f = nullptr;
 
   // --- inputs of a sample ---
-  AxisLanes noise;                ///< standard normal deviates of the sensor
+  /// Every array from here on is a multiple of 64 bytes, so that this alignment puts each lane
+  /// array on a cache line of its own: no register's load or store splits across two lines.
+  alignas(64) AxisLanes noise;    ///< standard normal deviates of the sensor
   AxisLanes ref_p, ref_v, ref_a;  ///< p, ṗ, p̈
   Lanes measured;                 ///< 1: the sample is in the statistics window
   Lanes has_model;                ///< 1: the errors against q_m are accumulated
@@ -123,6 +126,7 @@ struct alignas(64) BatchState {
   Lanes string_c, inv_mass, inv_inertia;
   AxisLanes string_force;  ///< the generalised force at the sample's start (sub-step 0)
 };
+static_assert(offsetof(BatchState, noise) % 64 == 0 && sizeof(BatchState) % 64 == 0);
 
 /// RandomStream::normal_from(bits) on lane l's stream in s.rng (words read and written back):
 /// the deviates the ziggurat's fast path rejects. Compiled for the x86-64 baseline
