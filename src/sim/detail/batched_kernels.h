@@ -383,7 +383,7 @@ struct Kernels {
 
   // --- SisoFilterBank<6>::step_fixed<N> over the axes of every lane: u_h = K(err).
   template <int N>
-  static V hinf_bank(BatchState& s, int a, V err, M run) {
+  [[gnu::always_inline]] static V hinf_bank(BatchState& s, int a, V err, M run) {
     V x[N > 0 ? N : 1];
     for (int j = 0; j < N; ++j) x[j] = ld(s.fx[j][a]);
     V uh = zero();
@@ -398,7 +398,7 @@ struct Kernels {
   }
 
   // --- The three estimators' step(y, u_prev) (realtime/velocity_estimator.h): the velocity.
-  static V estimate(BatchState& s, int a, V y, V uact, M run) {
+  [[gnu::always_inline]] static V estimate(BatchState& s, int a, V y, V uact, M run) {
     const M pending = is(ld(s.est_pending));
     const V q = ld(s.est_q[a]), v = ld(s.est_v[a]);
     V q1, v1;
@@ -472,6 +472,13 @@ struct Kernels {
     st(s.est_pending, sel(run, zero(), ld(s.est_pending)));
   }
 
+  /// One error's sum of squares and maximum of |e| over the lanes of m.
+  [[gnu::always_inline]] static void add(M m, double* sum, double* max, V e) {
+    const V sm = ld(sum), mx = ld(max), ae = vabs(e);
+    st(sum, sel(m, sm + e * e, sm));
+    st(max, sel(m, sel(mx < ae, ae, mx), mx));  // std::max(mx, |e|)
+  }
+
   // --- run_closed_loop's errors on the true position and their accumulation.
   static void errors(BatchState& s) {
     const V ex = ld(s.ref_p[0]) - ld(s.x[0][0]);
@@ -485,11 +492,6 @@ struct Kernels {
     st(s.emy, emy);
     const M in = is(ld(s.measured));
     const M in_model = in & model;
-    auto add = [](M m, double* sum, double* max, V e) {
-      const V sm = ld(sum), mx = ld(max), ae = vabs(e);
-      st(sum, sel(m, sm + e * e, sm));
-      st(max, sel(m, sel(mx < ae, ae, mx), mx));  // std::max(mx, |e|)
-    };
     add(in, s.sx, s.mx, ex);
     add(in, s.sy, s.my, ey);
     add(in_model, s.msx, s.mmx, emx);
