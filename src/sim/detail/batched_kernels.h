@@ -222,6 +222,32 @@ struct Kernels {
     return sel(x > lim, lim, sel(x < -lim, -lim, x));
   }
   [[gnu::always_inline]] static V zero() { return splat(0.0); }
+  /// Whether no lane of m is set.
+  [[gnu::always_inline]] static bool none(M m) {
+    bool any = false;
+    for (int i = 0; i < R; ++i)
+      for (int l = 0; l < kHalf; ++l) any |= m.r[i][l] != 0;
+    return !any;
+  }
+
+  // A steady sample (kSteady): every lane of the batch runs (none tripped) and is past its first
+  // sample, so that the selects on those flags keep the same side in every lane and are left out.
+  /// run ? a : b (a steady sample: a).
+  template <bool kSteady>
+  [[gnu::always_inline]] static V if_run(M run, V a, V b) {
+    if constexpr (kSteady)
+      return a;
+    else
+      return sel(run, a, b);
+  }
+  /// first ? a : b (a steady sample: b).
+  template <bool kSteady>
+  [[gnu::always_inline]] static V if_first(M first, V a, V b) {
+    if constexpr (kSteady)
+      return b;
+    else
+      return sel(first, a, b);
+  }
 
   static constexpr double kTwo52 = 4503599627370496.0;
   static constexpr double kDoubleMax = 1.7976931348623157e308;
@@ -343,6 +369,7 @@ struct Kernels {
   }
 
   // --- SixAxisPid::step with rt::Pid::step inline.
+  template <bool kSteady>
   static void control_pid(BatchState& s) {
     const M run = ld(s.tripped) == 0.0;
     const M ffon = is(ld(s.feedforward)), hold = is(ld(s.hold)), have = is(ld(s.pid_have_prev));
@@ -356,7 +383,7 @@ struct Kernels {
       const V e = r - y;
       const V ep = ld(s.wp[a]) * r - y;
       const V ed = ld(s.wd[a]) * r - y;
-      const V ed_prev = sel(have, ld(s.pid_ed_prev[a]), ed);
+      const V ed_prev = if_first<kSteady>(~have, ed, ld(s.pid_ed_prev[a]));
       const V pterm = ld(s.kp[a]) * ep;
       const V d = ld(s.ad[a]) * ld(s.pid_d[a]) + ld(s.bd[a]) * (ed - ed_prev);
       const V i0 = ld(s.pid_i[a]);
@@ -371,18 +398,18 @@ struct Kernels {
       const V i1 = sel(mode == 0.0, i_plain, sel(mode == 1.0, i_back, sel(winding, i0, i_plain)));
       const V law = clamp_sym(u, lim);
       const V held = ld(s.u_held[a]);
-      st(s.u[a], sel(run, sel(hold, held, law), zero()));
-      st(s.u_held[a], sel(run, sel(hold, law, held), zero()));
-      st(s.q_model[a], sel(run, p, ld(s.q_model[a])));
-      st(s.pid_d[a], sel(run, d, ld(s.pid_d[a])));
-      st(s.pid_ed_prev[a], sel(run, ed, ld(s.pid_ed_prev[a])));
-      st(s.pid_i[a], sel(run, i1, i0));
+      st(s.u[a], if_run<kSteady>(run, sel(hold, held, law), zero()));
+      st(s.u_held[a], if_run<kSteady>(run, sel(hold, law, held), zero()));
+      st(s.q_model[a], if_run<kSteady>(run, p, ld(s.q_model[a])));
+      st(s.pid_d[a], if_run<kSteady>(run, d, ld(s.pid_d[a])));
+      st(s.pid_ed_prev[a], if_run<kSteady>(run, ed, ld(s.pid_ed_prev[a])));
+      st(s.pid_i[a], if_run<kSteady>(run, i1, i0));
     }
-    st(s.pid_have_prev, sel(run, splat(1.0), ld(s.pid_have_prev)));
+    if (!kSteady) st(s.pid_have_prev, sel(run, splat(1.0), ld(s.pid_have_prev)));
   }
 
   // --- SisoFilterBank<6>::step_fixed<N> over the axes of every lane: u_h = K(err).
-  template <int N>
+  template <int N, bool kSteady>
   [[gnu::always_inline]] static V hinf_bank(BatchState& s, int a, V err, M run) {
     V x[N > 0 ? N : 1];
     for (int j = 0; j < N; ++j) x[j] = ld(s.fx[j][a]);
@@ -392,12 +419,13 @@ struct Kernels {
     for (int i = 0; i < N; ++i) {
       V acc = zero();
       for (int j = 0; j < N; ++j) acc += ld(s.fa[i][j][a]) * x[j];
-      st(s.fx[i][a], sel(run, acc + ld(s.fb[i][a]) * err, x[i]));
+      st(s.fx[i][a], if_run<kSteady>(run, acc + ld(s.fb[i][a]) * err, x[i]));
     }
     return uh;
   }
 
   // --- The three estimators' step(y, u_prev) (realtime/velocity_estimator.h): the velocity.
+  template <bool kSteady>
   [[gnu::always_inline]] static V estimate(BatchState& s, int a, V y, V uact, M run) {
     const M pending = is(ld(s.est_pending));
     const V q = ld(s.est_q[a]), v = ld(s.est_v[a]);
@@ -407,14 +435,14 @@ struct Kernels {
         const V qp = ld(s.est_c[0][a]) * q + ld(s.est_c[1][a]) * v + ld(s.est_c[4][a]) * uact;
         const V vp = ld(s.est_c[2][a]) * q + ld(s.est_c[3][a]) * v + ld(s.est_c[5][a]) * uact;
         const V innovation = y - qp;
-        q1 = sel(pending, y, qp + ld(s.est_c[6][a]) * innovation);
-        v1 = sel(pending, v, vp + ld(s.est_c[7][a]) * innovation);
+        q1 = if_first<kSteady>(pending, y, qp + ld(s.est_c[6][a]) * innovation);
+        v1 = if_first<kSteady>(pending, v, vp + ld(s.est_c[7][a]) * innovation);
         break;
       }
       case BatchEstimator::kFilteredDifference: {
         // est_q holds y[k−1]; pending: no previous sample yet.
         const V h = ld(s.est_c[0][a]), pole = ld(s.est_c[1][a]);
-        const V prev = sel(pending, y - h * v, q);
+        const V prev = if_first<kSteady>(pending, y - h * v, q);
         const V raw = (y - prev) / h;
         q1 = y;
         v1 = pole * v + (1.0 - pole) * raw;
@@ -424,18 +452,18 @@ struct Kernels {
         const V h = ld(s.est_c[0][a]);
         const V qp = q + h * v;
         const V residual = y - qp;
-        q1 = sel(pending, y, qp + ld(s.est_c[1][a]) * residual);
-        v1 = sel(pending, v, v + ld(s.est_c[2][a]) / h * residual);
+        q1 = if_first<kSteady>(pending, y, qp + ld(s.est_c[1][a]) * residual);
+        v1 = if_first<kSteady>(pending, v, v + ld(s.est_c[2][a]) / h * residual);
         break;
       }
     }
-    st(s.est_q[a], sel(run, q1, q));
-    st(s.est_v[a], sel(run, v1, v));
+    st(s.est_q[a], if_run<kSteady>(run, q1, q));
+    st(s.est_v[a], if_run<kSteady>(run, v1, v));
     return v1;
   }
 
   // --- SixAxisMrHinf::step.
-  template <int N>
+  template <int N, bool kSteady>
   static void control_mrhinf(BatchState& s) {
     const M run = ld(s.tripped) == 0.0;
     const M init = is(ld(s.init_pending)) & run;
@@ -443,14 +471,14 @@ struct Kernels {
     const V lim = ld(s.limit);
     for (int a = 0; a < kAxes6; ++a) {
       const V y = ld(s.y[a]);
-      const V qm1 = sel(init, y, ld(s.qm1[a]));
-      const V qm2 = sel(init, zero(), ld(s.qm2[a]));
+      const V qm1 = if_first<kSteady>(init, y, ld(s.qm1[a]));
+      const V qm2 = if_first<kSteady>(init, zero(), ld(s.qm2[a]));
       const V up = ld(s.u_prev[a]);
       const V uact = sel(hold, up, ld(s.u_prev2[a]));
       const V ks = ld(s.ctrl_ks[a]);
       const V qmeas = y / ks;
-      const V uh = hinf_bank<N>(s, a, y - qm1, run);
-      const V vel = estimate(s, a, qmeas, uact, run);
+      const V uh = hinf_bank<N, kSteady>(s, a, y - qm1, run);
+      const V vel = estimate<kSteady>(s, a, qmeas, uact, run);
       const V p0 = ld(s.ref_p[a]);
       const V pp = p0 + (ld(s.pre_v[a]) * ld(s.ref_v[a]) + ld(s.pre_a[a]) * ld(s.ref_a[a]));
       const V p = sel(preshape, pp, p0);
@@ -459,17 +487,19 @@ struct Kernels {
       const V law = clamp_sym(ur - uh, lim);
       const V n1 = ld(s.rm[0][a]) * qm1 + ld(s.rm[1][a]) * qm2 + ld(s.rm[4][a]) * r;
       const V n2 = ld(s.rm[2][a]) * qm1 + ld(s.rm[3][a]) * qm2 + ld(s.rm[5][a]) * r;
-      st(s.q_model[a], sel(run, qm1 / ks, ld(s.q_model[a])));
-      st(s.qm1[a], sel(run, n1, qm1));
-      st(s.qm2[a], sel(run, n2, qm2));
+      st(s.q_model[a], if_run<kSteady>(run, qm1 / ks, ld(s.q_model[a])));
+      st(s.qm1[a], if_run<kSteady>(run, n1, qm1));
+      st(s.qm2[a], if_run<kSteady>(run, n2, qm2));
       const V held = ld(s.u_held[a]);
-      st(s.u[a], sel(run, sel(hold, held, law), zero()));
-      st(s.u_held[a], sel(run, sel(hold, law, held), zero()));
-      st(s.u_prev2[a], sel(run, up, zero()));
-      st(s.u_prev[a], sel(run, law, zero()));
+      st(s.u[a], if_run<kSteady>(run, sel(hold, held, law), zero()));
+      st(s.u_held[a], if_run<kSteady>(run, sel(hold, law, held), zero()));
+      st(s.u_prev2[a], if_run<kSteady>(run, up, zero()));
+      st(s.u_prev[a], if_run<kSteady>(run, law, zero()));
     }
-    st(s.init_pending, sel(run, zero(), ld(s.init_pending)));
-    st(s.est_pending, sel(run, zero(), ld(s.est_pending)));
+    if (!kSteady) {
+      st(s.init_pending, sel(run, zero(), ld(s.init_pending)));
+      st(s.est_pending, sel(run, zero(), ld(s.est_pending)));
+    }
   }
 
   /// One error's sum of squares and maximum of |e| over the lanes of m.
@@ -498,41 +528,45 @@ struct Kernels {
     add(in_model, s.msy, s.mmy, emy);
   }
 
+  /// The MR-H∞ step with the bank width of the batch's shape.
+  template <bool kSteady>
+  static void control_mrhinf_of_shape(BatchState& s) {
+    switch (s.shape.filter_states) {
+      case 0:
+        return control_mrhinf<0, kSteady>(s);
+      case 1:
+        return control_mrhinf<1, kSteady>(s);
+      case 2:
+        return control_mrhinf<2, kSteady>(s);
+      case 3:
+        return control_mrhinf<3, kSteady>(s);
+      case 4:
+        return control_mrhinf<4, kSteady>(s);
+      case 5:
+        return control_mrhinf<5, kSteady>(s);
+      case 6:
+        return control_mrhinf<6, kSteady>(s);
+      case 7:
+        return control_mrhinf<7, kSteady>(s);
+      default:
+        return control_mrhinf<8, kSteady>(s);
+    }
+  }
+
   static void sense_and_control(BatchState& s) {
     sense(s);
     safety(s);
+    const M tripped = is(ld(s.tripped));
     if (s.shape.law == BatchLaw::kPid) {
-      control_pid(s);
+      if (none(tripped | (ld(s.pid_have_prev) == 0.0)))
+        control_pid<true>(s);
+      else
+        control_pid<false>(s);
     } else {
-      switch (s.shape.filter_states) {
-        case 0:
-          control_mrhinf<0>(s);
-          break;
-        case 1:
-          control_mrhinf<1>(s);
-          break;
-        case 2:
-          control_mrhinf<2>(s);
-          break;
-        case 3:
-          control_mrhinf<3>(s);
-          break;
-        case 4:
-          control_mrhinf<4>(s);
-          break;
-        case 5:
-          control_mrhinf<5>(s);
-          break;
-        case 6:
-          control_mrhinf<6>(s);
-          break;
-        case 7:
-          control_mrhinf<7>(s);
-          break;
-        default:
-          control_mrhinf<8>(s);
-          break;
-      }
+      if (none(tripped | is(ld(s.init_pending)) | is(ld(s.est_pending))))
+        control_mrhinf_of_shape<true>(s);
+      else
+        control_mrhinf_of_shape<false>(s);
     }
     errors(s);
   }
