@@ -572,7 +572,8 @@ struct Kernels {
   }
 
   // --- StringDisturbance::generalised_force and add_acceleration.
-  static void strings(BatchState& s, V (&acc)[kAxes6], const V (&q)[kAxes6], const V (&qd)[kAxes6],
+  /// The strings' acceleration f·(1/m or 1/J) per axis into sa; `save`: f into string_force.
+  static void strings(BatchState& s, V (&sa)[kAxes6], const V (&q)[kAxes6], const V (&qd)[kAxes6],
                       bool save) {
     V f[kAxes6];
     for (auto& x : f) x = zero();
@@ -606,7 +607,7 @@ struct Kernels {
       f[5] = sel(take, f[5] + (a0 * F1 - a1 * F0), f[5]);
     }
     const V im = ld(s.inv_mass), ii = ld(s.inv_inertia);
-    for (int a = 0; a < kAxes6; ++a) acc[a] = acc[a] + f[a] * (a < 3 ? im : ii);
+    for (int a = 0; a < kAxes6; ++a) sa[a] = f[a] * (a < 3 ? im : ii);
     if (save)
       for (int a = 0; a < kAxes6; ++a) st(s.string_force[a], f[a]);
   }
@@ -642,6 +643,12 @@ struct Kernels {
     }
     const V alpha = ld(s.alpha);
     for (int sub = 0; sub < s.shape.substeps; ++sub) {
+      // The strings first: the gap force and G·i (independent of them) fill the time their square
+      // roots and divisions take.
+      V sa[kAxes6];
+      if (s.shape.strings > 0) strings(s, sa, q, qd, sub == 0);
+      V f0[kAxes6];
+      force_product(s, cur, f0);
       V acc[kAxes6];
       for (auto& x : acc) x = zero();
       if (s.shape.gap) {
@@ -653,9 +660,8 @@ struct Kernels {
           acc[a] += ld(s.force_gain[a]) * (g * d2) * cur[a];
         }
       }
-      if (s.shape.strings > 0) strings(s, acc, q, qd, sub == 0);
-      V f0[kAxes6];
-      force_product(s, cur, f0);
+      if (s.shape.strings > 0)
+        for (int a = 0; a < kAxes6; ++a) acc[a] = acc[a] + sa[a];
       for (int a = 0; a < kAxes6; ++a) {
         const V qa = q[a], va = qd[a];
         q[a] = ld(s.p00[a]) * qa + ld(s.p01[a]) * va + ld(s.psi0[a]) * f0[a] +
