@@ -6,6 +6,6 @@ maglev_layer(sim DEPS core realtime TEST_DEPS lti manipulator test_support)
 set_source_files_properties(batched_kernels_baseline.cpp PROPERTIES COMPILE_OPTIONS
                             "-ffp-contract=off;-fno-math-errno;-fno-trapping-math;-Wno-psabi")
 set_source_files_properties(batched_kernels_avx2.cpp PROPERTIES COMPILE_OPTIONS
-                            "-mavx2;-fschedule-insns;-fsched-pressure;-ffp-contract=off;-fno-math-errno;-fno-trapping-math;-Wno-psabi")
+                            "-mavx2;-ffp-contract=off;-fno-math-errno;-fno-trapping-math;-Wno-psabi")
 set_source_files_properties(batched_kernels_avx512.cpp PROPERTIES COMPILE_OPTIONS
                             "-mavx512f;-mprefer-vector-width=512;-ffp-contract=off;-fno-math-errno;-fno-trapping-math;-Wno-psabi")

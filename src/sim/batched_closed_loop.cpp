@@ -180,6 +180,7 @@ struct Slot {
   int strings = 0;
   double xi[StringDisturbance::kMaxStrings] = {}, eta[StringDisturbance::kMaxStrings] = {};
   double k0 = 0, l0 = 0, sig_k = 0, sig_l = 0, rho_k = 0, rho_l = 0;
+  double gain_k = 0, gain_l = 0;  ///< √(1 − ρ²) of each
   RunResult result;
 };
 
@@ -291,6 +292,8 @@ void Batch::load_strings(int l, const BatchedLane& lane) {
   sl.sig_l = c.rest_length_variation_m;
   sl.rho_k = std::exp(-Ts / c.stiffness_correlation_s);
   sl.rho_l = std::exp(-Ts / c.rest_length_correlation_s);
+  sl.gain_k = std::sqrt(1.0 - sl.rho_k * sl.rho_k);
+  sl.gain_l = std::sqrt(1.0 - sl.rho_l * sl.rho_l);
   s.inv_mass[l] = 1.0 / c.mass_kg;
   s.inv_inertia[l] = 1.0 / c.inertia_kgm2;
   // StringDisturbance::reset: ξ, η from their stationary law.
@@ -306,7 +309,7 @@ void Batch::advance_strings(int l) {
   // StringDisturbance::advance.
   BatchState& s = *st_;
   Slot& sl = slots_[l];
-  const double gk = std::sqrt(1.0 - sl.rho_k * sl.rho_k), gl = std::sqrt(1.0 - sl.rho_l * sl.rho_l);
+  const double gk = sl.gain_k, gl = sl.gain_l;
   for (int k = 0; k < sl.strings; ++k) {
     sl.xi[k] = sl.rho_k * sl.xi[k] + gk * sl.string_rng.normal();
     sl.eta[k] = sl.rho_l * sl.eta[k] + gl * sl.string_rng.normal();
@@ -609,9 +612,9 @@ void Batch::run(const BatchedOptions& options, std::vector<Slot*>& finished) {
     for (int j = 0; j < n; ++j) {
       const bool last = j == n - 1;
       k_->inputs(s, j);
-      k_->sense_and_control(s);
-      for (int l = 0; l < W; ++l)
-        if (s.new_trip[l] != 0.0 && slots_[l].active) trip(l, slots_[l].k + j);
+      if (k_->sense_and_control(s))
+        for (int l = 0; l < W; ++l)
+          if (s.new_trip[l] != 0.0 && slots_[l].active) trip(l, slots_[l].k + j);
       if (last)
         for (int l = 0; l < W; ++l) {
           Slot& sl = slots_[l];

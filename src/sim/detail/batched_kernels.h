@@ -351,8 +351,9 @@ struct Kernels {
     }
   }
 
-  // --- SafetyMonitor::check's fast path: |y_i| ≤ limit_i and a finite reference.
-  static void safety(BatchState& s) {
+  // --- SafetyMonitor::check's fast path: |y_i| ≤ limit_i and a finite reference; true if a lane
+  // trips in this sample.
+  static bool safety(BatchState& s) {
     M healthy = zero() == 0.0;
     const M check_ref = is(ld(s.check_reference));
     const V big = splat(kDoubleMax);
@@ -366,6 +367,7 @@ struct Kernels {
     const M trip = (tripped == 0.0) & ~healthy;
     st(s.new_trip, sel(trip, splat(1.0), zero()));
     st(s.tripped, sel(trip, splat(1.0), tripped));
+    return !none(trip);
   }
 
   // --- SixAxisPid::step with rt::Pid::step inline.
@@ -553,9 +555,9 @@ struct Kernels {
     }
   }
 
-  static void sense_and_control(BatchState& s) {
+  static bool sense_and_control(BatchState& s) {
     sense(s);
-    safety(s);
+    const bool new_trip = safety(s);
     const M tripped = is(ld(s.tripped));
     if (s.shape.law == BatchLaw::kPid) {
       if (none(tripped | (ld(s.pid_have_prev) == 0.0)))
@@ -569,6 +571,7 @@ struct Kernels {
         control_mrhinf_of_shape<false>(s);
     }
     errors(s);
+    return new_trip;
   }
 
   // --- StringDisturbance::generalised_force and add_acceleration.

@@ -143,8 +143,9 @@ struct BatchKernels {
   /// Sample j of the block: its deviates into noise, the circle's reference, the statistics
   /// window; then k advances.
   void (*inputs)(BatchState& s, int j);
-  /// Sensor and ADC, the safety check, the controller's step, the errors of the sample.
-  void (*sense_and_control)(BatchState& s);
+  /// Sensor and ADC, the safety check, the controller's step, the errors of the sample; true if
+  /// a lane tripped in this sample (its new_trip is 1).
+  bool (*sense_and_control)(BatchState& s);
   /// Command (finite, saturated, delayed), then the true plant's sub-steps with the gap force
   /// and the strings.
   void (*actuate_and_advance)(BatchState& s);
