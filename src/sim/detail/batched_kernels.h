@@ -14,9 +14,10 @@
 /// Every lane performs exactly the IEEE operations of the single-run code, in its order: the
 /// kernels are compiled with -ffp-contract=off and without -ffast-math (-fno-math-errno and
 /// -fno-trapping-math only drop errno and the assumption that a floating-point exception may
-/// trap; no result changes), a select replaces each branch (both sides are computed, one kept),
-/// and the sums run in the single-run code's order. The comments name the single-run function
-/// each block repeats.
+/// trap; no result changes), a select replaces each branch (both sides are computed, one kept;
+/// the selects on the trip and first-sample flags are left out of a sample in which no lane has
+/// either), and the sums run in the single-run code's order. The comments name the single-run
+/// function each block repeats.
 #include <immintrin.h>
 
 #include "sim/detail/batched_state.h"
