@@ -93,44 +93,82 @@ class GammaSearch {
     }
   }
 
-  // Next γ inside (lo, hi): a secant step in t = log γ on the indicator of lo's failing
-  // condition (hinf_gamma_feasibility.h `indicator`; nearly linear in t near the optimum, so the
-  // step converges superlinearly from either side), the geometric midpoint when that root falls
-  // outside the bracket or `bisect` is set (Brent's safeguard: after three steps that together
-  // did not halve the bracket). Kept at least `margin` inside either end: once the estimate is
-  // accurate the next test lands just across the root and the bracket closes.
+  // Next γ inside (lo, hi): a secant step on the indicator of lo's failing condition
+  // (hinf_gamma_feasibility.h `indicator`; in the variable where it is nearly linear,
+  // variable_of, so the step converges superlinearly from either side), the geometric midpoint
+  // when that root falls outside the bracket or `bisect` is set (Brent's safeguard: after three
+  // steps that together did not halve the bracket). Kept at least `margin` inside either end:
+  // once the estimate is accurate the next test lands just across the root and the bracket
+  // closes.
+  //
+  // While lo is an infeasibility bound of another kind (an X or Y condition, or the Parrott
+  // bound), the coupling condition's root, extrapolated from the feasible tests, is a second
+  // estimate, and the larger of the two is taken: γ_opt is the largest of the conditions'
+  // boundaries, and X growing without bound (X ⪰ 0 failing through infinity) drives ρ(XY) past γ²
+  // before X itself fails, so on most plants the X/Y boundary lies below the optimum (chain4:
+  // 0.4676 against 0.7328) and converging on it first costs tests that only raise lo. In γ² that
+  // extrapolation from far above lands a little below the optimum (ρ grows as γ falls), so the
+  // next test brackets the coupling root; in log γ the indicator is convex there and the
+  // secant's root stays above the optimum, one-sided.
   double next(const Bracket& b, bool bisect) const {
     const double tl = std::log(b.lo), th = std::log(b.hi->gamma);
     const double width = th - tl;
     double tc = 0.5 * (tl + th);
     const double margin = std::min(0.45 * std::log1p(opt_.tol), 0.5 * width);
     if (!bisect) {
-      // p1: the end with the smaller |indicator| (the best estimate so far); p2: the test
-      // nearest to it in t (Dekker's previous iterate when the search converges from one side,
-      // the other end when it alternates).
-      const GammaTest *p1 = nullptr, *p2 = nullptr;
-      double a1 = std::numeric_limits<double>::infinity();
-      for (const GammaTest& h : b.history) {
-        const double a = std::abs(indicator(h, b.lo_kind));
-        if ((h.gamma == b.lo || h.gamma == b.hi->gamma) && a < a1) p1 = &h, a1 = a;
+      std::optional<double> r = secant_root(b, b.lo_kind, tl, th, variable_of(b.lo_kind));
+      if (b.lo_kind != GammaFailure::kCoupling && b.lo <= b.infeasible) {
+        const std::optional<double> rc =
+            secant_root(b, GammaFailure::kCoupling, tl, th, Variable::kGammaSquared);
+        if (rc && (!r || *rc > *r)) r = rc;
       }
-      double d2 = std::numeric_limits<double>::infinity();
-      for (const GammaTest& h : b.history) {
-        if (!p1 || h.gamma == p1->gamma || !std::isfinite(indicator(h, b.lo_kind))) continue;
-        const double d = std::abs(std::log(h.gamma / p1->gamma));
-        if (d < d2) p2 = &h, d2 = d;
-      }
-      if (p2) {
-        const double t1 = std::log(p1->gamma), t2 = std::log(p2->gamma);
-        const double f1 = indicator(*p1, b.lo_kind), f2 = indicator(*p2, b.lo_kind);
-        const double r = f1 != f2 ? t1 - f1 * (t1 - t2) / (f1 - f2) : tc;
-        if (r > tl && r < th) tc = r;
-      }
+      if (r) tc = *r;
     }
     return std::exp(std::clamp(tc, tl + margin, th - margin));
   }
 
  private:
+  enum class Variable { kLogGamma, kGammaSquared };
+
+  // The coupling indicator γ²/ρ(XY) − 1 is nearly linear in γ² both far above the optimum (ρ
+  // varies slowly there) and next to it (where ρ grows like 1/(γ − γ_b) over a relative range
+  // of a few per cent), the others (signed axis distance², 1/λ of X or Y) in log γ.
+  static Variable variable_of(GammaFailure kind) {
+    return kind == GammaFailure::kCoupling ? Variable::kGammaSquared : Variable::kLogGamma;
+  }
+
+  // The root in (tl, th) (t = log γ) of the secant on `kind`'s indicator as a function of
+  // `variable`, through p1, the end of the bracket with the smaller finite |indicator| (the best
+  // estimate so far), and p2, the test nearest to it in t with a finite indicator (Dekker's
+  // previous iterate when the search converges from one side, the other end when it
+  // alternates); nullopt when there is no such pair or the root lies outside.
+  static std::optional<double> secant_root(const Bracket& b, GammaFailure kind, double tl,
+                                           double th, Variable variable) {
+    const GammaTest *p1 = nullptr, *p2 = nullptr;
+    double a1 = std::numeric_limits<double>::infinity();
+    for (const GammaTest& h : b.history) {
+      const double a = std::abs(indicator(h, kind));
+      if ((h.gamma == b.lo || h.gamma == b.hi->gamma) && a < a1) p1 = &h, a1 = a;
+    }
+    double d2 = std::numeric_limits<double>::infinity();
+    for (const GammaTest& h : b.history) {
+      if (!p1 || h.gamma == p1->gamma || !std::isfinite(indicator(h, kind))) continue;
+      const double d = std::abs(std::log(h.gamma / p1->gamma));
+      if (d < d2) p2 = &h, d2 = d;
+    }
+    if (!p2) return std::nullopt;
+    const bool squared = variable == Variable::kGammaSquared;
+    auto x_of = [squared](double g) { return squared ? g * g : std::log(g); };
+    const double x1 = x_of(p1->gamma), x2 = x_of(p2->gamma);
+    const double f1 = indicator(*p1, kind), f2 = indicator(*p2, kind);
+    if (f1 == f2) return std::nullopt;
+    const double x = x1 - f1 * (x1 - x2) / (f1 - f2);
+    if (squared && !(x > 0.0)) return std::nullopt;
+    const double r = squared ? 0.5 * std::log(x) : x;
+    if (!(r > tl && r < th)) return std::nullopt;
+    return r;
+  }
+
   const GeneralizedPlant& Pn_;
   const HinfOptions& opt_;
   int iterations_ = 0;
