@@ -1,6 +1,6 @@
 // The γ-iteration's root-finding indicator and the public helpers it relies on: the coupling
-// indicator γ²/ρ(XY) − 1 is nearly linear in log γ next to a coupling-bound optimum (so that
-// secant steps converge fast from either side), norms::eigenvalues, and
+// indicator γ²/ρ(XY) − 1 is nearly linear next to a coupling-bound optimum (so that secant steps
+// converge fast from either side) and, in γ², far above it, norms::eigenvalues, and
 // the batch σ̄ readings against their single-frequency versions.
 #include <gtest/gtest.h>
 
@@ -36,12 +36,41 @@ TEST(GammaSearch, CouplingIndicatorIsNearlyLinearNextToTheOptimum) {
   EXPECT_LT(fl, 0.0);
   EXPECT_GT(fh, 0.0);
   EXPECT_DOUBLE_EQ(fh, 1.0 / above.coupling - 1.0);
-  // One secant step in log γ across a bracket from 3 % below the optimum to 10 % above lands
-  // within 0.4 % of it (measured 0.21 %; with the indicator −log(ρ/γ²) used before, 1.0 %: that
-  // one is convex in log γ and kept regula falsi one-sided).
+  // One secant step across a bracket from 3 % below the optimum to 10 % above lands within
+  // 0.4 % of it, in log γ and in γ² (the search's variable) alike (measured 0.21 % and 0.08 %;
+  // with the indicator −log(ρ/γ²) in log γ, 1.0 %: that one is convex in log γ and kept regula
+  // falsi one-sided).
   const double tl = std::log(below.gamma), th = std::log(above.gamma);
-  const double root = std::exp(tl + (th - tl) * (-fl) / (fh - fl));
-  EXPECT_NEAR(root, r.gamma, 4e-3 * r.gamma);
+  const double root_log = std::exp(tl + (th - tl) * (-fl) / (fh - fl));
+  EXPECT_NEAR(root_log, r.gamma, 4e-3 * r.gamma);
+  const double sl = below.gamma * below.gamma, sh = above.gamma * above.gamma;
+  const double root_sq = std::sqrt(sl + (sh - sl) * (-fl) / (fh - fl));
+  EXPECT_NEAR(root_sq, r.gamma, 4e-3 * r.gamma);
+}
+
+TEST(GammaSearch, CouplingRootExtrapolatedInGammaSquaredFromFarAboveFallsJustBelow) {
+  // The search's second estimate while lo fails by an X or Y condition: the coupling root
+  // extrapolated from two feasible tests far above the optimum. ρ(XY) grows as γ falls
+  // (X and Y grow, Zhou–Doyle–Glover §16.9), so the secant in γ² of γ²/ρ − 1 (exact for a
+  // constant ρ) lands below the optimum, and close to it (random4s, from 5 and 1.7 times the
+  // optimum: measured 2.2 % below, so the next test brackets the root); the secant in log γ of
+  // the same indicator, convex there, lands above it (measured 55 %: one-sided steps from above).
+  const GeneralizedPlant P = test_support::random_plant(4, -0.5, 11).plant;
+  const HinfResult r = hinf_synthesis(P);
+  ASSERT_EQ(r.status, Status::kSolved) << r.message;
+  const NormalizedPlant N = normalize_plant(P);
+  const GammaTest far = test_gamma(N.plant, 5.0 * r.gamma);
+  const GammaTest near = test_gamma(N.plant, 1.7 * r.gamma);
+  ASSERT_TRUE(far.feasible() && near.feasible());
+  const double f1 = indicator(far, GammaFailure::kCoupling);
+  const double f2 = indicator(near, GammaFailure::kCoupling);
+  const double s1 = far.gamma * far.gamma, s2 = near.gamma * near.gamma;
+  const double root_sq = std::sqrt(s2 - f2 * (s2 - s1) / (f2 - f1));
+  EXPECT_LT(root_sq, r.gamma_infeasible);
+  EXPECT_GT(root_sq, 0.95 * r.gamma);
+  const double t1 = std::log(far.gamma), t2 = std::log(near.gamma);
+  const double root_log = std::exp(t2 - f2 * (t2 - t1) / (f2 - f1));
+  EXPECT_GT(root_log, 1.2 * r.gamma);
 }
 
 // The certified interval [gamma_infeasible, gamma] of a result, each end shown by what the result
