@@ -32,14 +32,17 @@ struct SymmetricFactor {
   Matrix S;
 };
 
-SymmetricFactor symmetric_factor(const Matrix& X) {
+// With `factor` false only the extreme eigenvalues (S left empty): Y's definiteness test needs
+// no factor.
+SymmetricFactor symmetric_factor(const Matrix& X, bool factor = true) {
   SymmetricFactor f;
   if (X.rows() == 0) return f;
-  Eigen::SelfAdjointEigenSolver<Matrix> es(0.5 * (X + X.transpose()));
+  Eigen::SelfAdjointEigenSolver<Matrix> es(
+      0.5 * (X + X.transpose()), factor ? Eigen::ComputeEigenvectors : Eigen::EigenvaluesOnly);
   const Vector& d = es.eigenvalues();
   f.lambda_min = d(0);
   f.lambda_max = d(d.size() - 1);
-  f.S = d.cwiseMax(0.0).cwiseSqrt().asDiagonal() * es.eigenvectors().transpose();
+  if (factor) f.S = d.cwiseMax(0.0).cwiseSqrt().asDiagonal() * es.eigenvectors().transpose();
   return f;
 }
 
@@ -136,6 +139,10 @@ double parrott_bound(const GeneralizedPlant& P) {
 }
 
 GammaTest test_gamma(const GeneralizedPlant& P, double gamma) {
+  return test_gamma(P, gamma, parrott_bound(P));
+}
+
+GammaTest test_gamma(const GeneralizedPlant& P, double gamma, double parrott) {
   const auto [n, nw, nu, nz, ny] = partition(P);
   GammaTest t;
   t.gamma = gamma;
@@ -145,7 +152,7 @@ GammaTest test_gamma(const GeneralizedPlant& P, double gamma) {
     t.message = std::string(to_string(f)) + (detail.empty() ? "" : ": " + detail);
     return t;
   };
-  if (!(gamma > parrott_bound(P))) return fail(GammaFailure::kParrott, "");
+  if (!(gamma > parrott)) return fail(GammaFailure::kParrott, "");
   const Matrix& A = P.A();
   const Matrix& B = P.system().B();
   const Matrix& C = P.system().C();
@@ -162,13 +169,13 @@ GammaTest test_gamma(const GeneralizedPlant& P, double gamma) {
   const Matrix RiBt = Rlu.solve(B.transpose());         // R⁻¹ Bᵀ
   const Matrix Ax = A - B * RiDC;
   const Matrix Gx = B * RiBt;
-  const Matrix Qx = C1.transpose() * C1 - (C1.transpose() * D1r) * RiDC;
+  const Matrix C1tC1 = C1.transpose() * C1;
+  const Matrix Qx = C1tC1 - (C1.transpose() * D1r) * RiDC;
   HamiltonianSolution xs =
       stabilizing_riccati(Ax, 0.5 * (Gx + Gx.transpose()), 0.5 * (Qx + Qx.transpose()));
   t.x_axis = xs.signed_axis_measure;
   if (!xs.ok) return fail(GammaFailure::kXHamiltonian, xs.why);
   const SymmetricFactor fx = symmetric_factor(xs.X);
-  const Matrix C1tC1 = C1.transpose() * C1;
   const bool x_psd =
       is_psd(fx, std::max(xs.noise_floor, kPsdRelative * natural_scale(C1tC1, Ax, Gx)));
   t.x_psd = reciprocal_extreme(fx, x_psd);
@@ -187,13 +194,13 @@ GammaTest test_gamma(const GeneralizedPlant& P, double gamma) {
   const Matrix RtiC = Rtlu.solve(C);                      // R̃⁻¹ C
   const Matrix Ay = A.transpose() - C.transpose() * RtiDB;
   const Matrix Gy = C.transpose() * RtiC;
-  const Matrix Qy = B1 * B1.transpose() - (B1 * Dc1.transpose()) * RtiDB;
+  const Matrix B1B1t = B1 * B1.transpose();
+  const Matrix Qy = B1B1t - (B1 * Dc1.transpose()) * RtiDB;
   HamiltonianSolution ys =
       stabilizing_riccati(Ay, 0.5 * (Gy + Gy.transpose()), 0.5 * (Qy + Qy.transpose()));
   t.y_axis = ys.signed_axis_measure;
   if (!ys.ok) return fail(GammaFailure::kYHamiltonian, ys.why);
-  const SymmetricFactor fy = symmetric_factor(ys.X);
-  const Matrix B1B1t = B1 * B1.transpose();
+  const SymmetricFactor fy = symmetric_factor(ys.X, false);
   const bool y_psd =
       is_psd(fy, std::max(ys.noise_floor, kPsdRelative * natural_scale(B1B1t, Ay, Gy)));
   t.y_psd = reciprocal_extreme(fy, y_psd);

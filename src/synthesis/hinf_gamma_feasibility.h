@@ -72,6 +72,10 @@ double parrott_bound(const GeneralizedPlant& normalized);
 /// Conditions (a)–(d) at γ on a normalised plant; stops at the first that fails.
 GammaTest test_gamma(const GeneralizedPlant& normalized, double gamma);
 
+/// The same with the plant's Parrott bound given (parrott_bound(normalized)): a γ-iteration
+/// computes it once for all its tests.
+GammaTest test_gamma(const GeneralizedPlant& normalized, double gamma, double parrott);
+
 /// The central controller (Q = 0) of Zhou, Doyle & Glover (1996) Theorem 17.1 at a γ that passed
 /// test_gamma. With Z = (I − γ⁻²YX)⁻¹, F = [F11; F12; F2], L = [L11 L12 L2] partitioned as
 /// (nw − ny, ny, nu) rows and (nz − nu, nu, ny) columns:

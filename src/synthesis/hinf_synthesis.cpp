@@ -66,11 +66,12 @@ GammaTest scalars_of(const GammaTest& t) {
 
 class GammaSearch {
  public:
-  GammaSearch(const GeneralizedPlant& Pn, const HinfOptions& o) : Pn_(Pn), opt_(o) {}
+  GammaSearch(const GeneralizedPlant& Pn, const HinfOptions& o)
+      : Pn_(Pn), opt_(o), parrott_(parrott_bound(Pn)) {}
 
   GammaTest test(double gamma) {
     ++iterations_;
-    GammaTest t = test_gamma(Pn_, gamma);
+    GammaTest t = test_gamma(Pn_, gamma, parrott_);
     if (opt_.on_test) opt_.on_test(t);
     return t;
   }
@@ -171,6 +172,7 @@ class GammaSearch {
 
   const GeneralizedPlant& Pn_;
   const HinfOptions& opt_;
+  const double parrott_;  // parrott_bound(Pn_), for every test
   int iterations_ = 0;
 };
 
