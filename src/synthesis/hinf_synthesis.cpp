@@ -37,9 +37,6 @@ constexpr double kReportedNormTol = 1e-6;
 // upper end (σ̄ evaluations differ by rounding amplified by the closed loop's conditioning: the
 // refined readings of chain60's closed loops next to the optimum agree to ~1e-7).
 constexpr double kOwnNormMargin = 1e-6;
-// Where the γ-iteration aims its secant steps, in units of log(1 + tol) above the root estimate
-// (GammaSearch::next).
-constexpr double kAboveRoot = 0.2;
 
 // The search state: the largest γ known infeasible (lo), with the condition it failed, and the
 // smallest known feasible (hi); the scalar indicators of every test so far (matrices dropped)
@@ -114,14 +111,6 @@ class GammaSearch {
   // extrapolation from far above lands a little below the optimum (ρ grows as γ falls), so the
   // next test brackets the coupling root; in log γ the indicator is convex there and the
   // secant's root stays above the optimum, one-sided.
-  //
-  // The secant's estimate is aimed at kAboveRoot·log(1 + tol) above its root: the bracket then
-  // tends to close with the upper end a little above the optimum rather than on it, where the
-  // central controllers are the least accurate (on the benchmark, controllers designed within
-  // about 3e-5 of the optimum of chain4 and chain40 fail the certificate by a closed-loop norm
-  // about 2e-6 above their γ, and their own norm must be proved as the bound; with the offset
-  // neither does, and the test counts stay the same or fall by one on all but two plants, mixsyn31
-  // and random8u, one more each).
   double next(const Bracket& b, bool bisect) const {
     const double tl = std::log(b.lo), th = std::log(b.hi->gamma);
     const double width = th - tl;
@@ -134,7 +123,7 @@ class GammaSearch {
             secant_root(b, GammaFailure::kCoupling, tl, th, Variable::kGammaSquared);
         if (rc && (!r || *rc > *r)) r = rc;
       }
-      if (r) tc = *r + kAboveRoot * std::log1p(opt_.tol);
+      if (r) tc = *r;
     }
     return std::exp(std::clamp(tc, tl + margin, th - margin));
   }
