@@ -1,8 +1,9 @@
 #pragma once
-/// @file Eigenvalues of a real square matrix through LAPACK (dgeev without vectors: balancing,
-/// blocked Hessenberg reduction, multishift QR with aggressive early deflation). At order 120
-/// about twice as fast as Eigen's EigenSolver (unblocked); used where a synthesis step needs the
-/// poles of a closed loop of twice the plant's order.
+/// @file Eigenvalues of a real square matrix: LAPACK's balancing and blocked Hessenberg
+/// reduction (dgeev's first steps), then the double-shift QR of detail::francis_qr below order 75
+/// (without LAPACK's per-step calls) and LAPACK's multishift QR with aggressive early deflation
+/// from there. Used where a synthesis step needs the poles of a closed loop of twice the plant's
+/// order.
 #include <optional>
 
 #include "core/types.h"

@@ -12,11 +12,15 @@
 namespace maglev::norms::detail {
 
 namespace {
-// sigma_max_refined: the Hessenberg refinement is accepted when its second correction is at
-// rounding level (relative to X), or when it contracts and the error it leaves, estimated as the
-// next correction c₂·(c₂/c₁) of a linearly converging iteration, is below kRefinedAccuracy.
+// sigma_max_refined: the Hessenberg refinement is accepted, from its second step on, when a
+// correction is at rounding level (relative to X), or when the corrections contract and the error
+// left, estimated as the next correction c_k·(c_k/c_{k−1}) of a linearly converging iteration,
+// is below kRefinedAccuracy. At most kMaxRefinementSteps steps (each O(n²·m), against the
+// dense refinement's O(n³)); a ratio c_k/c_{k−1} of kMaxContraction or more ends them early.
 constexpr double kRefinedLevel = 1e-14;
 constexpr double kRefinedAccuracy = 1e-12;
+constexpr int kMaxRefinementSteps = 8;
+constexpr double kMaxContraction = 0.5;
 // a / b by Smith's algorithm (Smith, CACM 5(8), 1962): scaled by the larger part of b, so no
 // overflow or underflow for any finite b ≠ 0, without libgcc's __divdc3 (which also sorts out
 // infinite and NaN operands, which a finite elimination never has; its cost was 3 % of a
@@ -86,6 +90,7 @@ void FrequencyEvaluator::reset(const Matrix& A, const Matrix& B, const Matrix& C
   discrete_ = discrete;
   refined_ = false;
   schur_ = false;
+  hessenberg_refinement_failed_ = false;
   Dr_ = D;
   A_ = A;
   B_ = B;
@@ -132,7 +137,10 @@ double dense_refined(const Matrix& A, const LongMatrix& Al, const LongMatrix& Bl
   ComplexMatrix M = -A.cast<Complex>();
   M.diagonal().array() += z;
   const Eigen::PartialPivLU<ComplexMatrix> lu(M);
-  if (!(lu.rcond() > 0.0)) return std::numeric_limits<double>::infinity();
+  // Exactly singular (z a pole): a zero pivot. (Not lu.rcond() > 0: its estimate of ‖(zI − A)⁻¹‖
+  // costs more than the factorisation; a pivot too small for a finite X shows as a non-finite G.)
+  if (!(lu.matrixLU().diagonal().cwiseAbs().minCoeff() > 0.0))
+    return std::numeric_limits<double>::infinity();
   const ComplexMatrix X = lu.solve(Bl.cast<double>().cast<Complex>());
   LongMatrix Xr = X.real().cast<long double>(), Xi = X.imag().cast<long double>(), Rr, Ri;
   const long double zr = z.real(), zi = z.imag();
@@ -169,6 +177,10 @@ double FrequencyEvaluator::sigma_max_refined(double w) {
   const auto n = H_.rows();
   if ((!discrete_ && std::isinf(w)) || n == 0) return detail::sigma_max(Dc_);
   const Complex z = discrete_ ? std::polar(1.0, w) : Complex(0.0, w);
+  // A's grading defeated the Hessenberg refinement at an earlier frequency: it does so at most
+  // others too (chain16's certificate: 93 of 98 readings in a row), so the dense refinement comes
+  // first instead of after two wasted steps.
+  if (hessenberg_refinement_failed_) return dense_refined(A_, Al_, Bl_, Cl_, Dc_, z);
   if (!factor(z)) return std::numeric_limits<double>::infinity();
   // Y ← (zI − A)⁻¹ Y for Y in the original coordinates: Q (zI − H)⁻¹ Qᵀ Y.
   auto solve = [&](ComplexMatrix& Y) {
@@ -202,8 +214,15 @@ double FrequencyEvaluator::sigma_max_refined(double w) {
     return (M.real().cwiseAbs() + M.imag().cwiseAbs()).maxCoeff();
   };
   const double xn = size(Xd_);
-  double correction[2] = {0.0, 0.0};  // ‖correction‖ / ‖X‖ (max norms) of each step
-  for (int step = 0; step < 2; ++step) {
+  // Refinement contracts by about cond·(the solver's relative backward error) a step. Through
+  // the Hessenberg form that error is ε‖A‖ in norm, which a graded A (entries over many orders,
+  // as the closed loop of a controller next to the H∞ optimum: ‖A‖ = 3.5e9) can make far worse
+  // than an LU's: the steps go on while the corrections contract fast enough to show
+  // convergence within kMaxRefinementSteps (kRefinedLevel, kRefinedAccuracy); otherwise the
+  // value comes from the dense LU refinement instead.
+  double previous = 0.0;  // ‖correction‖ / ‖X‖ (max norms) of the step before
+  bool converged = false;
+  for (int step = 0; step < kMaxRefinementSteps && !converged; ++step) {
     Rr_ = Bl_ - zr * Xr_ + zi * Xi_;
     Ri_ = -zr * Xi_ - zi * Xr_;
     for (Eigen::Index j = 0; j < Xr_.cols(); ++j) {
@@ -216,17 +235,30 @@ double FrequencyEvaluator::sigma_max_refined(double w) {
     solve(Rd_);
     Xr_ += Rd_.real().cast<long double>();
     Xi_ += Rd_.imag().cast<long double>();
-    correction[step] = xn > 0.0 ? size(Rd_) / xn : 0.0;
+    const double correction = xn > 0.0 ? size(Rd_) / xn : 0.0;
+    if (step > 0) {
+      if (correction <= kRefinedLevel) {
+        converged = true;
+        break;
+      }
+      const double ratio = correction / previous;
+      // The error left, estimated as the next correction of a linearly converging iteration.
+      if (ratio < 1.0 && correction * ratio <= kRefinedAccuracy) {
+        converged = true;
+        break;
+      }
+      if (!(ratio < kMaxContraction)) break;
+      // Steps still needed at this ratio: more than are left, and the dense refinement is
+      // cheaper than the steps it would waste.
+      const double needed = std::log(kRefinedAccuracy / correction) / std::log(ratio);
+      if (step + needed > kMaxRefinementSteps) break;
+    }
+    previous = correction;
   }
-  // Refinement contracts by about cond·(the solver's relative backward error) a step. Through
-  // the Hessenberg form that error is ε‖A‖ in norm, which a graded A (entries over many orders,
-  // as the closed loop of a controller next to the H∞ optimum: ‖A‖ = 3.5e9) can make far worse
-  // than an LU's: unless the corrections show convergence (kRefinedLevel, kRefinedAccuracy),
-  // the value comes from the dense LU refinement instead.
-  const bool converged = correction[1] <= kRefinedLevel ||
-                         (correction[1] < correction[0] &&
-                          correction[1] * (correction[1] / correction[0]) <= kRefinedAccuracy);
-  if (!converged) return dense_refined(A_, Al_, Bl_, Cl_, Dc_, z);
+  if (!converged) {
+    hessenberg_refinement_failed_ = true;
+    return dense_refined(A_, Al_, Bl_, Cl_, Dc_, z);
+  }
   G_.real() = (Cl_ * Xr_).cast<double>();
   G_.imag() = (Cl_ * Xi_).cast<double>();
   G_ += Dc_;

@@ -50,19 +50,21 @@ class FrequencyEvaluator {
   void set_refined(bool refined) { refined_ = refined; }
   bool refined() const { return refined_; }
   /// σ̄ at the same argument to (nearly) full accuracy, in O(n²·m): X = (zI − A)⁻¹B from the
-  /// Hessenberg factors, then two steps of iterative refinement whose residuals B − (zI − A)X are
+  /// Hessenberg factors, then steps of iterative refinement whose residuals B − (zI − A)X are
   /// accumulated in long double against the A given to reset() (mixed-precision refinement:
   /// Higham, "Accuracy and Stability of Numerical Algorithms", 2nd ed., §12.1; the reduction's
   /// rounding acts as a backward error of the solver, which refinement removes as it removes
   /// an LU's). Needed where that rounding (of the order of eps·‖A‖) moves poles that are small
   /// against ‖A‖ (a closed loop with poles from −2e-7 to −3e6 reads 1e-4 high at low frequency
-  /// in plain double). When the refinement does not show convergence to ~1e-12 (a graded A,
-  /// for which the reduction's backward error ε‖A‖ is too large), the dense LU refinement of
-  /// detail::sigma_max_refined is used instead (O(n³)).
+  /// in plain double). Two steps, and more (up to eight) while the corrections contract fast
+  /// enough to reach ~1e-12 within them; otherwise (a graded A, for which the reduction's
+  /// backward error ε‖A‖ is too large) the dense LU refinement of detail::sigma_max_refined is
+  /// used instead (O(n³)), and from then on (until the next reset) directly.
   double sigma_max_refined(double w);
 
  private:
   bool refined_ = false;
+  bool hessenberg_refinement_failed_ = false;
   bool schur_ = false;
   // The Schur form and the transformed B, C of use_schur_form; the back substitution's real and
   // imaginary parts.

@@ -22,8 +22,8 @@ ComplexVector hessenberg_eigenvalues(const Matrix& H);
 /// The same with caller-kept scratch (copy of H, LAPACK workspace), reused between calls.
 ComplexVector hessenberg_eigenvalues(const Matrix& H, Matrix& scratch, std::vector<double>& work);
 
-/// Eigenvalues of a real square matrix of a fixed order (LAPACK dgeev without vectors:
-/// balancing, Hessenberg reduction, Francis QR).
+/// Eigenvalues of a real square matrix of a fixed order: dgeev's steps without vectors (LAPACK's
+/// balancing and Hessenberg reduction, then hessenberg_eigenvalues_in_place).
 class RealEigenvalues {
  public:
   explicit RealEigenvalues(Eigen::Index n);
@@ -35,7 +35,7 @@ class RealEigenvalues {
  private:
   int n_;
   Matrix a_;
-  std::vector<double> wr_, wi_, work_;
+  std::vector<double> wr_, wi_, scale_, tau_, work_, hseqr_work_;
 };
 
 /// Generalised eigenvalues of a real pencil A − λB of a fixed order (LAPACK dggev without
