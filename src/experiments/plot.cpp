@@ -370,6 +370,85 @@ void draw_legend(plstream& p, const std::vector<Series>& series, const std::vect
   p.schr(0, text.chr);
 }
 
+/// The legend band's labels: kBandLabelSize times the panels' character height, at most.
+constexpr double kBandLabelSize = 1.15;
+/// A label's width in character heights per character: DejaVu Sans (cairo's sans face) averages
+/// about 0.55 of the height on the figures' labels; with a margin.
+constexpr double kCharacterWidth = 0.62;
+
+/// The factor (at most 1) on the band's label size, set with the current character height, so
+/// that the longest label fits `width` (a fraction of the current viewport's width) and `rows`
+/// lines fit its height.
+double band_label_fit(plstream& p, const std::vector<Series>& entries, double width, int rows) {
+  PLFLT x0 = 0, x1 = 0, y0 = 0, y1 = 0;
+  p.gvpd(x0, x1, y0, y1);  // the viewport, as fractions of the subpage
+  PLFLT sx0 = 0, sx1 = 0, sy0 = 0, sy1 = 0;
+  p.gspa(sx0, sx1, sy0, sy1);  // the subpage, in mm
+  const double width_mm = width * (x1 - x0) * (sx1 - sx0);
+  const double height_mm = (y1 - y0) * (sy1 - sy0);
+  PLFLT def = 0, ht = 0;
+  p.gchr(def, ht);  // the current character height, in mm
+  if (!(ht > 0.0)) return 1.0;
+  std::size_t longest = 0;  // in characters (UTF-8 lead bytes)
+  for (const Series& s : entries)
+    longest = std::max<std::size_t>(
+        longest, static_cast<std::size_t>(std::count_if(s.label.begin(), s.label.end(), [](char c) {
+          return (static_cast<unsigned char>(c) & 0xC0) != 0x80;
+        })));
+  double fit = 1.0;
+  if (longest > 0) fit = std::min(fit, width_mm / (kCharacterWidth * ht * longest));
+  // A line of text takes about twice the character height.
+  return std::min(fit, height_mm / (2.0 * ht * rows));
+}
+
+/// The figure's shared legend in the band of height `band` (page fraction) across the top: the
+/// entries in a grid of legend_columns equal columns, each a line sample with its glyph and the
+/// label after it, inside a frame. Laid out by hand rather than by pllegend, whose box and column
+/// widths come from its own estimate of the text's size and miss cairo's (the frame crossed the
+/// entries and neighbouring entries overlapped).
+void draw_legend_band(plstream& p, const Figure& f, double band, const TextSize& text) {
+  const int count = static_cast<int>(f.legend.size());
+  const int ncol = std::clamp(f.legend_columns > 0 ? f.legend_columns : count, 1, count);
+  const int nrow = (count + ncol - 1) / ncol;
+  const Cell top{0.02, 0.98, 1.0 - band, 0.995};
+  top.viewport(p, 0, 1, 0, 1);
+  p.wind(0, 1, 0, 1);
+  p.col0(9);
+  p.lsty(1);
+  p.width(1.0);
+  const PLFLT fx[5] = {0.0, 1.0, 1.0, 0.0, 0.0}, fy[5] = {0.08, 0.08, 0.92, 0.92, 0.08};
+  p.line(5, fx, fy);
+  // The line sample's length: kSampleFraction of a column, at most kSampleMax of the band.
+  constexpr double kSampleFraction = 0.12, kSampleMax = 0.05;
+  const double column = 1.0 / ncol, sample = std::min(kSampleMax, kSampleFraction * column);
+  // The labels a little larger than the panels' titles (the band is read first), unless the
+  // longest one would not fit its column or the rows the band's height; the glyphs the size
+  // they have on the curves.
+  p.schr(0, kBandLabelSize * text.chr);
+  const double label_size =
+      kBandLabelSize * text.chr * band_label_fit(p, f.legend, column - sample - 0.05, nrow);
+  for (int k = 0; k < count; ++k) {
+    const Series& s = f.legend[static_cast<std::size_t>(k)];
+    const int r = k / ncol, c = k % ncol;
+    const double y = 0.92 - 0.84 * (r + 0.5) / nrow;
+    const double x0 = c * column + 0.02 * column + 0.01;
+    p.col0(s.color);
+    p.lsty(static_cast<PLINT>(s.style));
+    p.width(1.6);
+    p.join(x0, y, x0 + sample, y);
+    p.lsty(1);
+    if (!s.marker.empty()) {
+      const PLFLT mx = x0 + 0.5 * sample, my = y;
+      p.schr(0, text.chr);
+      p.string(1, &mx, &my, s.marker.c_str());
+    }
+    p.schr(0, label_size);
+    p.ptex(x0 + sample + 0.008, y, 1.0, 0.0, 0.0, s.label.c_str());
+  }
+  p.width(1.0);
+  p.schr(0, text.chr);
+}
+
 /// Draws `f` on `device` into `file`, or (memcairo) into `rgb`: width·height 8-bit RGB
 /// pixels, row by row from the top, on the background they already hold.
 void render(const Figure& f, const char* device, const std::string& file,
@@ -403,13 +482,7 @@ void render(const Figure& f, const char* device, const std::string& file,
     draw_panel(*p, f.panels[i], text,
                {c * w, (c + 1) * w, 1.0 - band - (r + 1) * h, 1.0 - band - r * h}, f.width_px);
   }
-  if (!f.legend.empty()) {
-    const Cell top{0.02, 0.98, 1.0 - band, 0.99};
-    top.viewport(*p, 0, 1, 0, 1);
-    p->wind(0, 1, 0, 1);
-    draw_legend(*p, f.legend, {}, text, PL_POSITION_TOP | PL_POSITION_INSIDE, 0.8,
-                f.legend_columns > 0 ? f.legend_columns : static_cast<int>(f.legend.size()));
-  }
+  if (!f.legend.empty()) draw_legend_band(*p, f, band, text);
   p.reset();  // plend1: the file is flushed and closed here
 }
 
