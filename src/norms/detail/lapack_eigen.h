@@ -3,6 +3,8 @@
 /// (internal to the norms layer): the level-set iteration computes one such set per iteration.
 #include <vector>
 
+#include <Eigen/Eigenvalues>
+
 #include "core/types.h"
 
 namespace maglev::norms::detail {
@@ -23,7 +25,7 @@ ComplexVector hessenberg_eigenvalues(const Matrix& H);
 ComplexVector hessenberg_eigenvalues(const Matrix& H, Matrix& scratch, std::vector<double>& work);
 
 /// Eigenvalues of a real square matrix of a fixed order: dgeev's steps without vectors (LAPACK's
-/// balancing and Hessenberg reduction, then hessenberg_eigenvalues_in_place).
+/// balancing, a Hessenberg reduction, then hessenberg_eigenvalues_in_place).
 class RealEigenvalues {
  public:
   explicit RealEigenvalues(Eigen::Index n);
@@ -35,7 +37,8 @@ class RealEigenvalues {
  private:
   int n_;
   Matrix a_;
-  std::vector<double> wr_, wi_, scale_, tau_, work_, hseqr_work_;
+  std::vector<double> wr_, wi_, scale_, work_;
+  Eigen::HessenbergDecomposition<Matrix> hd_;
 };
 
 /// Generalised eigenvalues of a real pencil A − λB of a fixed order (LAPACK dggev without
