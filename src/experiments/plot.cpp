@@ -376,10 +376,17 @@ constexpr double kBandLabelSize = 1.15;
 /// about 0.55 of the height on the figures' labels; with a margin.
 constexpr double kCharacterWidth = 0.62;
 
-/// The factor (at most 1) on the band's label size, set with the current character height, so
-/// that the longest label fits `width` (a fraction of the current viewport's width) and `rows`
-/// lines fit its height.
-double band_label_fit(plstream& p, const std::vector<Series>& entries, double width, int rows) {
+/// Characters of a UTF-8 string (its lead bytes).
+std::size_t characters(const std::string& text) {
+  return static_cast<std::size_t>(std::count_if(text.begin(), text.end(), [](char c) {
+    return (static_cast<unsigned char>(c) & 0xC0) != 0x80;
+  }));
+}
+
+/// The factor (at most 1) on the current character height so that a line of `longest`
+/// characters fits `width` (a fraction of the current viewport's width) and `rows` lines fit its
+/// height.
+double text_fit(plstream& p, std::size_t longest, double width, int rows) {
   PLFLT x0 = 0, x1 = 0, y0 = 0, y1 = 0;
   p.gvpd(x0, x1, y0, y1);  // the viewport, as fractions of the subpage
   PLFLT sx0 = 0, sx1 = 0, sy0 = 0, sy1 = 0;
@@ -389,28 +396,28 @@ double band_label_fit(plstream& p, const std::vector<Series>& entries, double wi
   PLFLT def = 0, ht = 0;
   p.gchr(def, ht);  // the current character height, in mm
   if (!(ht > 0.0)) return 1.0;
-  std::size_t longest = 0;  // in characters (UTF-8 lead bytes)
-  for (const Series& s : entries)
-    longest = std::max<std::size_t>(
-        longest, static_cast<std::size_t>(std::count_if(s.label.begin(), s.label.end(), [](char c) {
-          return (static_cast<unsigned char>(c) & 0xC0) != 0x80;
-        })));
   double fit = 1.0;
-  if (longest > 0) fit = std::min(fit, width_mm / (kCharacterWidth * ht * longest));
+  if (longest > 0)
+    fit = std::min(fit, width_mm / (kCharacterWidth * ht * static_cast<double>(longest)));
   // A line of text takes about twice the character height.
   return std::min(fit, height_mm / (2.0 * ht * rows));
 }
 
-/// The figure's shared legend in the band of height `band` (page fraction) across the top: the
+/// The figure's title: a strip of kTitleBandPx across the top, its text kTitleSize times the
+/// panels' character height, or smaller to fit the strip.
+constexpr double kTitleBandPx = 44.0;
+constexpr double kTitleSize = 1.1;
+
+/// The figure's shared legend in the band from y0 to y1 (page fractions) across the top: the
 /// entries in a grid of legend_columns equal columns, each a line sample with its glyph and the
 /// label after it, inside a frame. Laid out by hand rather than by pllegend, whose box and column
 /// widths come from its own estimate of the text's size and miss cairo's (the frame crossed the
 /// entries and neighbouring entries overlapped).
-void draw_legend_band(plstream& p, const Figure& f, double band, const TextSize& text) {
+void draw_legend_band(plstream& p, const Figure& f, double y0, double y1, const TextSize& text) {
   const int count = static_cast<int>(f.legend.size());
   const int ncol = std::clamp(f.legend_columns > 0 ? f.legend_columns : count, 1, count);
   const int nrow = (count + ncol - 1) / ncol;
-  const Cell top{0.02, 0.98, 1.0 - band, 0.995};
+  const Cell top{0.02, 0.98, y0, y0 + 0.995 * (y1 - y0)};
   top.viewport(p, 0, 1, 0, 1);
   p.wind(0, 1, 0, 1);
   p.col0(9);
@@ -425,8 +432,10 @@ void draw_legend_band(plstream& p, const Figure& f, double band, const TextSize&
   // longest one would not fit its column or the rows the band's height; the glyphs the size
   // they have on the curves.
   p.schr(0, kBandLabelSize * text.chr);
+  std::size_t longest = 0;
+  for (const Series& e : f.legend) longest = std::max(longest, characters(e.label));
   const double label_size =
-      kBandLabelSize * text.chr * band_label_fit(p, f.legend, column - sample - 0.05, nrow);
+      kBandLabelSize * text.chr * text_fit(p, longest, column - sample - 0.05, nrow);
   for (int k = 0; k < count; ++k) {
     const Series& s = f.legend[static_cast<std::size_t>(k)];
     const int r = k / ncol, c = k % ncol;
@@ -474,15 +483,29 @@ void render(const Figure& f, const char* device, const std::string& file,
   p->smaj(0, text.scale);
   p->smin(0, text.scale);
   p->schr(0, text.chr);
+  // From the top: the figure's title, the legend band, the panels.
+  const double heading =
+      f.title.empty() ? 0.0 : std::min(0.1, kTitleBandPx / static_cast<double>(f.height_px));
   const double band =
       f.legend.empty() ? 0.0 : std::min(0.3, f.legend_band_px / static_cast<double>(f.height_px));
-  const double h = (1.0 - band) / f.rows, w = 1.0 / f.cols;
+  const double top = 1.0 - heading - band;
+  const double h = top / f.rows, w = 1.0 / f.cols;
   for (std::size_t i = 0; i < f.panels.size(); ++i) {
     const int r = static_cast<int>(i) / f.cols, c = static_cast<int>(i) % f.cols;
-    draw_panel(*p, f.panels[i], text,
-               {c * w, (c + 1) * w, 1.0 - band - (r + 1) * h, 1.0 - band - r * h}, f.width_px);
+    draw_panel(*p, f.panels[i], text, {c * w, (c + 1) * w, top - (r + 1) * h, top - r * h},
+               f.width_px);
   }
-  if (!f.legend.empty()) draw_legend_band(*p, f, band, text);
+  if (!f.legend.empty()) draw_legend_band(*p, f, 1.0 - heading - band, 1.0 - heading, text);
+  if (!f.title.empty()) {
+    const Cell strip{0.02, 0.98, 1.0 - heading, 1.0};
+    strip.viewport(*p, 0, 1, 0, 1);
+    p->wind(0, 1, 0, 1);
+    p->col0(1);
+    p->schr(0, kTitleSize * text.chr);
+    p->schr(0, kTitleSize * text.chr * text_fit(*p, characters(f.title), 0.96, 1));
+    p->ptex(0.5, 0.5, 1.0, 0.0, 0.5, f.title.c_str());
+    p->schr(0, text.chr);
+  }
   p.reset();  // plend1: the file is flushed and closed here
 }
 

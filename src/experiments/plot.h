@@ -96,7 +96,7 @@ struct Panel {
 };
 
 struct Figure {
-  std::string title;
+  std::string title;  ///< drawn across the top, above the legend band; empty: none
   int rows = 1, cols = 1;
   std::vector<Panel> panels;  ///< row-major, rows·cols
   int width_px = 1400, height_px = 1000;
