@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <optional>
+#include <string>
 #include <vector>
 
 #include "core/checks.h"
@@ -751,7 +753,125 @@ bool doubling_route(const Problem& p, const Problem& pb, const Vector& d, bool b
   return false;
 }
 
-// Shared driver: balance the state coordinates, solve, transform back, check on the original.
+// The route for `options.method` (kAuto resolved by R's conditioning); nullopt, with the
+// failure in r, when the method asked for needs an R⁻¹ that a singular R does not have.
+std::optional<RiccatiMethod> choose_method(bool discrete, double rcond_r,
+                                           const RiccatiOptions& options, RiccatiResult& r) {
+  auto needs_inverse = [&](const char* what) {
+    r.status = Status::kNumericalFailure;
+    r.message = "R is singular (rcond " + significant_text(rcond_r, 3) + "): " + what +
+                "; use the extended pencil";
+    return std::nullopt;
+  };
+  RiccatiMethod method = options.method;
+  if (discrete) {
+    demand(method != RiccatiMethod::kHamiltonian, "solve_dare",
+           "the Hamiltonian method is for CARE; DARE uses the symplectic pencil or matrix");
+    if (method == RiccatiMethod::kSymplectic) {
+      if (!(rcond_r > kEps)) return needs_inverse("the symplectic matrix needs R⁻¹");
+    } else if (method == RiccatiMethod::kAuto) {
+      method = rcond_r >= options.hamiltonian_min_rcond_r ? RiccatiMethod::kSymplectic
+                                                          : RiccatiMethod::kExtendedPencil;
+    }
+  } else if (method == RiccatiMethod::kAuto) {
+    method = rcond_r >= options.hamiltonian_min_rcond_r ? RiccatiMethod::kHamiltonian
+                                                        : RiccatiMethod::kExtendedPencil;
+  }
+  if (method == RiccatiMethod::kHamiltonian && !(rcond_r > kEps))
+    return needs_inverse("the Hamiltonian method needs R⁻¹");
+  if (options.method == RiccatiMethod::kDoubling && !(rcond_r > kEps))
+    return needs_inverse("the doubling needs R⁻¹");
+  return method;
+}
+
+// The problem in balanced state coordinates x̃ = D·x (structured_balancing; none at n = 1,
+// where the diagonal similarity only trades G against Q, g·d², q/d², which the cost scaling σ
+// of each route does already), with G = B R⁻¹Bᵀ scaled alike for the Hamiltonian, symplectic and
+// doubling routes (D·G·D: powers of 2, so the same numbers as forming it again from D·B).
+struct BalancedProblem {
+  Vector d;
+  bool balanced = false;
+  Matrix G;              // for the balancing: B R⁻¹Bᵀ, or B Bᵀ/‖R‖₁ for a singular R
+  bool exact_g = false;  // G is B R⁻¹Bᵀ (R invertible)
+  Problem storage;       // the transformed problem when balanced
+  const Problem& of(const Problem& p) const { return balanced ? storage : p; }
+  const Matrix* g_known() const { return exact_g ? &G : nullptr; }
+  // X = D·X̃·D, K = K̃·D.
+  void back_transform(RiccatiResult& r) const {
+    if (!balanced) return;
+    r.X = d.asDiagonal() * r.X * d.asDiagonal();
+    r.K = r.K * d.asDiagonal();
+  }
+};
+BalancedProblem balance_problem(const Problem& p, const Eigen::PartialPivLU<Matrix>& rlu,
+                                double rcond_r, const RiccatiOptions& options) {
+  const Eigen::Index n = p.A.rows();
+  BalancedProblem b;
+  b.d = Vector::Ones(n);
+  if (options.scale && n > 1) {
+    b.G = rcond_r > kEps ? Matrix(p.B * rlu.solve(p.B.transpose()))
+                         : Matrix(p.B * p.B.transpose() / norm1(p.R));
+    b.d = structured_balancing(p.A, b.G, p.Q);
+  }
+  b.balanced = (b.d.array() != 1.0).any();
+  if (b.balanced) {
+    b.G = b.d.asDiagonal() * b.G * b.d.asDiagonal();
+    b.storage = transformed(p, b.d);  // no copy of an unbalanced problem
+  }
+  b.exact_g = b.G.size() != 0 && rcond_r > kEps;
+  return b;
+}
+
+// The symplectic route of DARE. True when r is the result to return: solved (under kAuto with
+// a residual at rounding level), or asked for by name. False under kAuto otherwise (Ã
+// ill-conditioned, a failed check, a larger residual), for the pencil, which forms no inverse.
+bool symplectic_route(const Problem& p, const BalancedProblem& b, Eigen::Index m_user,
+                      const Eigen::PartialPivLU<Matrix>& rlu, double rcond_r,
+                      const RiccatiOptions& options, RiccatiResult& r) {
+  const bool fallback = options.method == RiccatiMethod::kAuto;
+  Residual known;  // the residual dare_symplectic leaves, reused when pb is p itself
+  const bool tried = dare_symplectic(b.of(p), rlu, b.g_known(), options, r, known);
+  if (!tried && !fallback) {
+    r.status = Status::kNumericalFailure;
+    r.message =
+        "Ã = A − BR⁻¹Sᵀ is too ill-conditioned to invert for the symplectic matrix; "
+        "use the extended pencil";
+    return true;
+  }
+  if (tried && r.status == Status::kSolved) {
+    b.back_transform(r);
+    finish(p, true, options, rlu, rcond_r > kEps, r, b.balanced ? nullptr : &known);
+    if (!fallback ||
+        (r.status == Status::kSolved && r.relative_residual <= kSymplecticAcceptResidual)) {
+      certify_margin(true, options, r);
+      if (m_user == 0) r.K = Matrix(0, p.A.rows());
+      return true;
+    }
+  } else if (!fallback) {
+    return true;
+  }
+  return false;
+}
+
+// The Hamiltonian (CARE) or extended-pencil route, finished and certified.
+void schur_route(const Problem& p, const BalancedProblem& b, bool discrete, RiccatiMethod method,
+                 Eigen::Index m_user, const Eigen::PartialPivLU<Matrix>& rlu, double rcond_r,
+                 const RiccatiOptions& options, RiccatiResult& r) {
+  Residual known;  // the residual care_hamiltonian leaves, reused when pb is p itself
+  if (method == RiccatiMethod::kHamiltonian)
+    care_hamiltonian(b.of(p), rlu, b.g_known(), options, r, known);
+  else
+    extended_pencil(b.of(p), discrete, options, r);
+  if (r.status != Status::kSolved) return;
+  b.back_transform(r);
+  finish(p, discrete, options, rlu, rcond_r > kEps, r, b.balanced ? nullptr : &known);
+  certify_margin(discrete, options, r);
+  if (m_user == 0) r.K = Matrix(0, p.A.rows());
+}
+
+// Shared driver: balance the state coordinates, solve (the doubling first under kAuto with an
+// invertible R, kept when it is certified stable and accurate; else the reason is recorded and
+// a Schur route solves), transform back, check on the original.
 RiccatiResult solve_riccati(const Problem& p, bool discrete, Eigen::Index m_user,
                             const RiccatiOptions& options) {
   RiccatiResult r;
@@ -765,57 +885,13 @@ RiccatiResult solve_riccati(const Problem& p, bool discrete, Eigen::Index m_user
   }
   Eigen::PartialPivLU<Matrix> rlu(p.R);
   const double rcond_r = detail::rcond_1(rlu, norm1(p.R));
-  RiccatiMethod method = options.method;
-  if (discrete) {
-    demand(method != RiccatiMethod::kHamiltonian, "solve_dare",
-           "the Hamiltonian method is for CARE; DARE uses the symplectic pencil or matrix");
-    if (method == RiccatiMethod::kSymplectic) {
-      if (!(rcond_r > kEps)) {
-        r.status = Status::kNumericalFailure;
-        r.message = "R is singular (rcond " + significant_text(rcond_r, 3) +
-                    "): the symplectic matrix needs R⁻¹; use the extended pencil";
-        return r;
-      }
-    } else if (method == RiccatiMethod::kAuto) {
-      method = rcond_r >= options.hamiltonian_min_rcond_r ? RiccatiMethod::kSymplectic
-                                                          : RiccatiMethod::kExtendedPencil;
-    }
-  } else if (method == RiccatiMethod::kAuto) {
-    method = rcond_r >= options.hamiltonian_min_rcond_r ? RiccatiMethod::kHamiltonian
-                                                        : RiccatiMethod::kExtendedPencil;
-  }
-  if (method == RiccatiMethod::kHamiltonian && !(rcond_r > kEps)) {
-    r.status = Status::kNumericalFailure;
-    r.message = "R is singular (rcond " + significant_text(rcond_r, 3) +
-                "): the Hamiltonian method needs R⁻¹; use the extended pencil";
-    return r;
-  }
-  Vector d = Vector::Ones(n);
-  // At n = 1 the diagonal similarity only trades G against Q (g·d², q/d²), which the cost scaling
-  // σ of each route does already: no balancing.
-  // G = B R⁻¹Bᵀ (or its estimate B Bᵀ/‖R‖₁ for a singular R) for the balancing; the exact one
-  // is handed on to the Hamiltonian / symplectic route, scaled as the problem is (D·G·D: powers
-  // of 2, so the same numbers as forming it again from D·B).
-  Matrix G;
-  if (options.scale && n > 1) {
-    G = rcond_r > kEps ? Matrix(p.B * rlu.solve(p.B.transpose()))
-                       : Matrix(p.B * p.B.transpose() / norm1(p.R));
-    d = structured_balancing(p.A, G, p.Q);
-  }
-  const bool balanced = (d.array() != 1.0).any();
-  if (balanced) G = d.asDiagonal() * G * d.asDiagonal();
-  const Matrix* g_known = G.size() != 0 && rcond_r > kEps ? &G : nullptr;
-  const Problem pb_storage = balanced ? transformed(p, d) : Problem{};
-  const Problem& pb = balanced ? pb_storage : p;  // no copy of an unbalanced problem
-  auto back_transform = [&] {
-    if (balanced) {
-      // x̃ = D·x: X = D·X̃·D, K = K̃·D.
-      r.X = d.asDiagonal() * r.X * d.asDiagonal();
-      r.K = r.K * d.asDiagonal();
-    }
+  std::optional<RiccatiMethod> method = choose_method(discrete, rcond_r, options, r);
+  if (!method) return r;
+  const BalancedProblem b = balance_problem(p, rlu, rcond_r, options);
+  // A solved problem without inputs of the user's has a K of no rows.
+  auto no_user_inputs = [&] {
+    if (m_user == 0 && has_solution(r.status)) r.K = Matrix(0, n);
   };
-  // Under kAuto with an invertible R the doubling route goes first; its solution is kept when
-  // it is certified stable and accurate, else the reason is recorded and a Schur route solves.
   std::string reason;
   int doubling_steps = 0;
   auto done = [&]() -> RiccatiResult& {
@@ -823,61 +899,23 @@ RiccatiResult solve_riccati(const Problem& p, bool discrete, Eigen::Index m_user
     if (r.method_used != RiccatiMethod::kDoubling) r.doubling_steps = doubling_steps;
     return r;
   };
-  const bool explicit_doubling = options.method == RiccatiMethod::kDoubling;
-  if (explicit_doubling && !(rcond_r > kEps)) {
-    r.status = Status::kNumericalFailure;
-    r.message = "R is singular (rcond " + significant_text(rcond_r, 3) +
-                "): the doubling needs R⁻¹; use the extended pencil";
-    return r;
-  }
-  if (explicit_doubling || (options.method == RiccatiMethod::kAuto && options.try_doubling &&
-                            method != RiccatiMethod::kExtendedPencil)) {
-    if (doubling_route(p, pb, d, balanced, discrete, rlu, g_known, options, r, reason)) {
-      if (m_user == 0 && has_solution(r.status)) r.K = Matrix(0, n);
+  if (options.method == RiccatiMethod::kDoubling ||
+      (options.method == RiccatiMethod::kAuto && options.try_doubling &&
+       *method != RiccatiMethod::kExtendedPencil)) {
+    if (doubling_route(p, b.of(p), b.d, b.balanced, discrete, rlu, b.g_known(), options, r,
+                       reason)) {
+      no_user_inputs();
       return r;
     }
     doubling_steps = r.doubling_steps;
     r = RiccatiResult{};
   }
-  if (method == RiccatiMethod::kSymplectic) {
-    // Under kAuto the result must earn its place: solved, with a residual at rounding level;
-    // anything else (Ã ill-conditioned, a failed check, a larger residual) is solved again by
-    // the pencil, which forms no inverse.
-    const bool fallback = options.method == RiccatiMethod::kAuto;
-    Residual known;  // the residual dare_symplectic leaves, reused when pb is p itself
-    const bool tried = dare_symplectic(pb, rlu, g_known, options, r, known);
-    if (!tried && !fallback) {
-      r.status = Status::kNumericalFailure;
-      r.message =
-          "Ã = A − BR⁻¹Sᵀ is too ill-conditioned to invert for the symplectic matrix; "
-          "use the extended pencil";
-      return done();
-    }
-    if (tried && r.status == Status::kSolved) {
-      back_transform();
-      finish(p, discrete, options, rlu, rcond_r > kEps, r, balanced ? nullptr : &known);
-      if (!fallback ||
-          (r.status == Status::kSolved && r.relative_residual <= kSymplecticAcceptResidual)) {
-        certify_margin(discrete, options, r);
-        if (m_user == 0) r.K = Matrix(0, n);
-        return done();
-      }
-    } else if (!fallback) {
-      return done();
-    }
+  if (*method == RiccatiMethod::kSymplectic) {
+    if (symplectic_route(p, b, m_user, rlu, rcond_r, options, r)) return done();
     r = RiccatiResult{};
     method = RiccatiMethod::kExtendedPencil;
   }
-  Residual known;  // the residual care_hamiltonian leaves, reused when pb is p itself
-  if (method == RiccatiMethod::kHamiltonian)
-    care_hamiltonian(pb, rlu, g_known, options, r, known);
-  else
-    extended_pencil(pb, discrete, options, r);
-  if (r.status != Status::kSolved) return done();
-  back_transform();
-  finish(p, discrete, options, rlu, rcond_r > kEps, r, balanced ? nullptr : &known);
-  certify_margin(discrete, options, r);
-  if (m_user == 0) r.K = Matrix(0, n);
+  schur_route(p, b, discrete, *method, m_user, rlu, rcond_r, options, r);
   return done();
 }
 
