@@ -148,8 +148,9 @@ struct TextSize {
   double chr = 1;    ///< of characters
 };
 
+/// A panel's legend (one column, pllegend) at `position`, its text `size` times the panels'.
 void draw_legend(plstream& p, const std::vector<Series>& series, const std::vector<Band>& bands,
-                 const TextSize& text, PLINT position, double size, int columns);
+                 const TextSize& text, PLINT position, double size);
 
 /// `page_px`: the page's width in pixels (the panel's line is thinned to what its width shows).
 void draw_panel(plstream& p, const Panel& panel, const TextSize& text, const Cell& cell,
@@ -157,7 +158,7 @@ void draw_panel(plstream& p, const Panel& panel, const TextSize& text, const Cel
   if (panel.legend_only) {
     cell.viewport(p, 0.05, 0.95, 0.05, 0.95);
     p.wind(0, 1, 0, 1);
-    draw_legend(p, panel.series, panel.bands, text, PL_POSITION_TOP | PL_POSITION_INSIDE, 1.3, 1);
+    draw_legend(p, panel.series, panel.bands, text, PL_POSITION_TOP | PL_POSITION_INSIDE, 1.3);
     return;
   }
   Range xr, yr;
@@ -328,12 +329,12 @@ void draw_panel(plstream& p, const Panel& panel, const TextSize& text, const Cel
         place = PL_POSITION_RIGHT | PL_POSITION_OUTSIDE;
         break;
     }
-    draw_legend(p, panel.series, panel.bands, text, place, 0.55, 1);
+    draw_legend(p, panel.series, panel.bands, text, place, 0.55);
   }
 }
 
 void draw_legend(plstream& p, const std::vector<Series>& series, const std::vector<Band>& bands,
-                 const TextSize& text, PLINT position, double size, int columns) {
+                 const TextSize& text, PLINT position, double size) {
   const std::size_t n = series.size() + bands.size();
   if (n == 0) return;
   std::vector<PLINT> opt(n), colors(n), styles(n), sym_colors(n), sym_numbers(n, 1), box_colors(n),
@@ -357,16 +358,13 @@ void draw_legend(plstream& p, const std::vector<Series>& series, const std::vect
     labels[k] = bands[j].label.c_str();
   }
   const auto count = static_cast<PLINT>(n);
-  const PLINT ncol = std::clamp<PLINT>(columns, 1, count);
-  const PLINT nrow = (count + ncol - 1) / ncol;
   PLFLT w = 0, h = 0;
   p.schr(0, size * text.chr);
-  p.legend(&w, &h,
-           PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX | (ncol > 1 ? PL_LEGEND_ROW_MAJOR : 0),
-           position, 0.02, columns > 1 ? 0.25 : 0.02, 0.05, 0, 1, 1, nrow, ncol, count, opt.data(),
-           0.6, 0.5, 1.5, 0.0, colors.data(), labels.data(), box_colors.data(), box_patterns.data(),
-           box_scales.data(), box_widths.data(), colors.data(), styles.data(), widths.data(),
-           sym_colors.data(), sym_scales.data(), sym_numbers.data(), symbols.data());
+  p.legend(&w, &h, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX, position, 0.02, 0.02, 0.05, 0, 1,
+           1, count, 1, count, opt.data(), 0.6, 0.5, 1.5, 0.0, colors.data(), labels.data(),
+           box_colors.data(), box_patterns.data(), box_scales.data(), box_widths.data(),
+           colors.data(), styles.data(), widths.data(), sym_colors.data(), sym_scales.data(),
+           sym_numbers.data(), symbols.data());
   p.schr(0, text.chr);
 }
 
@@ -411,8 +409,8 @@ constexpr double kTitleSize = 1.1;
 /// The figure's shared legend in the band from y0 to y1 (page fractions) across the top: the
 /// entries in a grid of legend_columns equal columns, each a line sample with its glyph and the
 /// label after it, inside a frame. Laid out by hand rather than by pllegend, whose box and column
-/// widths come from its own estimate of the text's size and miss cairo's (the frame crossed the
-/// entries and neighbouring entries overlapped).
+/// widths come from its own estimate of the text's size, which misses cairo's rendering of
+/// several columns of long labels (text_fit sizes them here).
 void draw_legend_band(plstream& p, const Figure& f, double y0, double y1, const TextSize& text) {
   const int count = static_cast<int>(f.legend.size());
   const int ncol = std::clamp(f.legend_columns > 0 ? f.legend_columns : count, 1, count);
@@ -458,6 +456,18 @@ void draw_legend_band(plstream& p, const Figure& f, double y0, double y1, const 
   p.schr(0, text.chr);
 }
 
+/// The figure's title, centred in the strip from y0 (a page fraction) to the top.
+void draw_title(plstream& p, const std::string& title, double y0, const TextSize& text) {
+  const Cell strip{0.02, 0.98, y0, 1.0};
+  strip.viewport(p, 0, 1, 0, 1);
+  p.wind(0, 1, 0, 1);
+  p.col0(1);
+  p.schr(0, kTitleSize * text.chr);  // the size text_fit measures against
+  p.schr(0, kTitleSize * text.chr * text_fit(p, characters(title), 0.96, 1));
+  p.ptex(0.5, 0.5, 1.0, 0.0, 0.5, title.c_str());
+  p.schr(0, text.chr);
+}
+
 /// Draws `f` on `device` into `file`, or (memcairo) into `rgb`: width·height 8-bit RGB
 /// pixels, row by row from the top, on the background they already hold.
 void render(const Figure& f, const char* device, const std::string& file,
@@ -496,16 +506,7 @@ void render(const Figure& f, const char* device, const std::string& file,
                f.width_px);
   }
   if (!f.legend.empty()) draw_legend_band(*p, f, 1.0 - heading - band, 1.0 - heading, text);
-  if (!f.title.empty()) {
-    const Cell strip{0.02, 0.98, 1.0 - heading, 1.0};
-    strip.viewport(*p, 0, 1, 0, 1);
-    p->wind(0, 1, 0, 1);
-    p->col0(1);
-    p->schr(0, kTitleSize * text.chr);
-    p->schr(0, kTitleSize * text.chr * text_fit(*p, characters(f.title), 0.96, 1));
-    p->ptex(0.5, 0.5, 1.0, 0.0, 0.5, f.title.c_str());
-    p->schr(0, text.chr);
-  }
+  if (!f.title.empty()) draw_title(*p, f.title, 1.0 - heading, text);
   p.reset();  // plend1: the file is flushed and closed here
 }
 
