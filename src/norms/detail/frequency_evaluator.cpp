@@ -178,8 +178,8 @@ double FrequencyEvaluator::sigma_max_refined(double w) {
   if ((!discrete_ && std::isinf(w)) || n == 0) return detail::sigma_max(Dc_);
   const Complex z = discrete_ ? std::polar(1.0, w) : Complex(0.0, w);
   // A's grading defeated the Hessenberg refinement at an earlier frequency: it does so at most
-  // others too (chain16's certificate: 93 of 98 readings in a row), so the dense refinement comes
-  // first instead of after two wasted steps.
+  // others too (chain16's certificate: 93 readings in a row on one closed loop), so the dense
+  // refinement comes first instead of after the Hessenberg steps it would waste.
   if (hessenberg_refinement_failed_) return dense_refined(A_, Al_, Bl_, Cl_, Dc_, z);
   if (!factor(z)) return std::numeric_limits<double>::infinity();
   // Y ← (zI − A)⁻¹ Y for Y in the original coordinates: Q (zI − H)⁻¹ Qᵀ Y.
@@ -222,7 +222,7 @@ double FrequencyEvaluator::sigma_max_refined(double w) {
   // value comes from the dense LU refinement instead.
   double previous = 0.0;  // ‖correction‖ / ‖X‖ (max norms) of the step before
   bool converged = false;
-  for (int step = 0; step < kMaxRefinementSteps && !converged; ++step) {
+  for (int step = 0; step < kMaxRefinementSteps; ++step) {
     Rr_ = Bl_ - zr * Xr_ + zi * Xi_;
     Ri_ = -zr * Xi_ - zi * Xr_;
     for (Eigen::Index j = 0; j < Xr_.cols(); ++j) {

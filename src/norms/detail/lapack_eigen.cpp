@@ -14,9 +14,6 @@ void dlahqr_(const int* wantt, const int* wantz, const int* n, const int* ilo, c
              double* z, const int* ldz, int* info);
 void dgebal_(const char* job, const int* n, double* a, const int* lda, int* ilo, int* ihi,
              double* scale, int* info);
-void dgeev_(const char* jobvl, const char* jobvr, const int* n, double* a, const int* lda,
-            double* wr, double* wi, double* vl, const int* ldvl, double* vr, const int* ldvr,
-            double* work, const int* lwork, int* info);
 void dggev_(const char* jobvl, const char* jobvr, const int* n, double* a, const int* lda,
             double* b, const int* ldb, double* alphar, double* alphai, double* beta, double* vl,
             const int* ldvl, double* vr, const int* ldvr, double* work, const int* lwork,
