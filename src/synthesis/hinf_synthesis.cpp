@@ -69,6 +69,9 @@ class GammaSearch {
   GammaSearch(const GeneralizedPlant& Pn, const HinfOptions& o)
       : Pn_(Pn), opt_(o), parrott_(parrott_bound(Pn)) {}
 
+  /// parrott_bound of the normalised plant, computed once for every test.
+  double parrott() const { return parrott_; }
+
   GammaTest test(double gamma) {
     ++iterations_;
     GammaTest t = test_gamma(Pn_, gamma, parrott_);
@@ -307,7 +310,8 @@ class GammaIteration {
   GammaIteration(const GeneralizedPlant& P, const NormalizedPlant& N, const HinfOptions& opt)
       : P_(P), N_(N), opt_(opt), search_(N.plant, opt) {}
 
-  HinfResult run(double parrott) {
+  HinfResult run() {
+    const double parrott = search_.parrott();
     if (std::optional<HinfResult> r = find_upper_end(parrott)) return std::move(*r);
     if (std::optional<HinfResult> r = find_lower_end(parrott)) return std::move(*r);
     for (;;) {
@@ -600,7 +604,7 @@ HinfResult hinf_synthesis(const GeneralizedPlant& P, const HinfOptions& opt) {
   if (const AssumptionReport a = check_hinf_assumptions(N.plant); !a.ok()) return refuse(a);
 
   // 4–6. γ-iteration, controllers and their certificates.
-  return GammaIteration(P, N, opt).run(parrott_bound(N.plant));
+  return GammaIteration(P, N, opt).run();
 }
 
 }  // namespace maglev::synthesis
