@@ -720,28 +720,62 @@ void extended_pencil(const Problem& p, bool discrete, const RiccatiOptions& opti
   }
 }
 
-// The doubling route in the driver (p the caller's problem, pb = p balanced by d when
-// `balanced`): solve, transform back, finish (residual, Newton steps, condition estimate) and
-// certify the margin. True when r is the result to return: the doubling was asked for by name
-// (its failure then named in r), or under kAuto it is solved with a residual at rounding level.
-// False with the reason otherwise, for the Schur routes to solve.
-bool doubling_route(const Problem& p, const Problem& pb, const Vector& d, bool balanced,
-                    bool discrete, const Eigen::PartialPivLU<Matrix>& rlu, const Matrix* g_known,
-                    const RiccatiOptions& options, RiccatiResult& r, std::string& reason) {
+// The problem in balanced state coordinates x̃ = D·x (structured_balancing; none at n = 1,
+// where the diagonal similarity only trades G against Q, g·d², q/d², which the cost scaling σ
+// of each route does already), with G = B R⁻¹Bᵀ scaled alike for the Hamiltonian, symplectic and
+// doubling routes (D·G·D: powers of 2, so the same numbers as forming it again from D·B).
+struct BalancedProblem {
+  Vector d;
+  bool balanced = false;
+  Matrix G;              // for the balancing: B R⁻¹Bᵀ, or B Bᵀ/‖R‖₁ for a singular R
+  bool exact_g = false;  // G is B R⁻¹Bᵀ (R invertible)
+  Problem storage;       // the transformed problem when balanced
+  const Problem& of(const Problem& p) const { return balanced ? storage : p; }
+  const Matrix* g_known() const { return exact_g ? &G : nullptr; }
+  // X = D·X̃·D, K = K̃·D.
+  void back_transform(RiccatiResult& r) const {
+    if (!balanced) return;
+    r.X = d.asDiagonal() * r.X * d.asDiagonal();
+    r.K = r.K * d.asDiagonal();
+  }
+};
+BalancedProblem balance_problem(const Problem& p, const Eigen::PartialPivLU<Matrix>& rlu,
+                                double rcond_r, const RiccatiOptions& options) {
+  const Eigen::Index n = p.A.rows();
+  BalancedProblem b;
+  b.d = Vector::Ones(n);
+  if (options.scale && n > 1) {
+    b.G = rcond_r > kEps ? Matrix(p.B * rlu.solve(p.B.transpose()))
+                         : Matrix(p.B * p.B.transpose() / norm1(p.R));
+    b.d = structured_balancing(p.A, b.G, p.Q);
+  }
+  b.balanced = (b.d.array() != 1.0).any();
+  if (b.balanced) {
+    b.G = b.d.asDiagonal() * b.G * b.d.asDiagonal();
+    b.storage = transformed(p, b.d);  // no copy of an unbalanced problem
+  }
+  b.exact_g = b.G.size() != 0 && rcond_r > kEps;
+  return b;
+}
+
+// The doubling route in the driver: solve b's problem, transform back, finish (residual, Newton
+// steps, condition estimate) and certify the margin. True when r is the result to return: the
+// doubling was asked for by name (its failure then named in r), or under kAuto it is solved
+// with a residual at rounding level. False with the reason otherwise, for the Schur routes to
+// solve.
+bool doubling_route(const Problem& p, const BalancedProblem& b, bool discrete,
+                    const Eigen::PartialPivLU<Matrix>& rlu, const RiccatiOptions& options,
+                    RiccatiResult& r, std::string& reason) {
   const bool explicit_doubling = options.method == RiccatiMethod::kDoubling;
-  Residual known;  // the residual riccati_by_doubling leaves, reused when pb is p itself
-  if (!riccati_by_doubling(pb, discrete, rlu, g_known, options, r, reason, known)) {
+  Residual known;  // the residual riccati_by_doubling leaves, reused when b leaves p unbalanced
+  if (!riccati_by_doubling(b.of(p), discrete, rlu, b.g_known(), options, r, reason, known)) {
     if (!explicit_doubling) return false;
     r.status = Status::kNumericalFailure;
     r.message = reason;
     return true;
   }
-  if (balanced) {
-    // x̃ = D·x: X = D·X̃·D, K = K̃·D.
-    r.X = d.asDiagonal() * r.X * d.asDiagonal();
-    r.K = r.K * d.asDiagonal();
-  }
-  finish(p, discrete, options, rlu, true, r, balanced ? nullptr : &known);
+  b.back_transform(r);
+  finish(p, discrete, options, rlu, true, r, b.balanced ? nullptr : &known);
   certify_margin(discrete, options, r);
   if (explicit_doubling ||
       (r.status == Status::kSolved && r.relative_residual <= kDoublingAcceptResidual))
@@ -784,44 +818,6 @@ std::optional<RiccatiMethod> choose_method(bool discrete, double rcond_r,
   return method;
 }
 
-// The problem in balanced state coordinates x̃ = D·x (structured_balancing; none at n = 1,
-// where the diagonal similarity only trades G against Q, g·d², q/d², which the cost scaling σ
-// of each route does already), with G = B R⁻¹Bᵀ scaled alike for the Hamiltonian, symplectic and
-// doubling routes (D·G·D: powers of 2, so the same numbers as forming it again from D·B).
-struct BalancedProblem {
-  Vector d;
-  bool balanced = false;
-  Matrix G;              // for the balancing: B R⁻¹Bᵀ, or B Bᵀ/‖R‖₁ for a singular R
-  bool exact_g = false;  // G is B R⁻¹Bᵀ (R invertible)
-  Problem storage;       // the transformed problem when balanced
-  const Problem& of(const Problem& p) const { return balanced ? storage : p; }
-  const Matrix* g_known() const { return exact_g ? &G : nullptr; }
-  // X = D·X̃·D, K = K̃·D.
-  void back_transform(RiccatiResult& r) const {
-    if (!balanced) return;
-    r.X = d.asDiagonal() * r.X * d.asDiagonal();
-    r.K = r.K * d.asDiagonal();
-  }
-};
-BalancedProblem balance_problem(const Problem& p, const Eigen::PartialPivLU<Matrix>& rlu,
-                                double rcond_r, const RiccatiOptions& options) {
-  const Eigen::Index n = p.A.rows();
-  BalancedProblem b;
-  b.d = Vector::Ones(n);
-  if (options.scale && n > 1) {
-    b.G = rcond_r > kEps ? Matrix(p.B * rlu.solve(p.B.transpose()))
-                         : Matrix(p.B * p.B.transpose() / norm1(p.R));
-    b.d = structured_balancing(p.A, b.G, p.Q);
-  }
-  b.balanced = (b.d.array() != 1.0).any();
-  if (b.balanced) {
-    b.G = b.d.asDiagonal() * b.G * b.d.asDiagonal();
-    b.storage = transformed(p, b.d);  // no copy of an unbalanced problem
-  }
-  b.exact_g = b.G.size() != 0 && rcond_r > kEps;
-  return b;
-}
-
 // The symplectic route of DARE. True when r is the result to return: solved (under kAuto with
 // a residual at rounding level), or asked for by name. False under kAuto otherwise (Ã
 // ill-conditioned, a failed check, a larger residual), for the pencil, which forms no inverse.
@@ -829,7 +825,7 @@ bool symplectic_route(const Problem& p, const BalancedProblem& b, Eigen::Index m
                       const Eigen::PartialPivLU<Matrix>& rlu, double rcond_r,
                       const RiccatiOptions& options, RiccatiResult& r) {
   const bool fallback = options.method == RiccatiMethod::kAuto;
-  Residual known;  // the residual dare_symplectic leaves, reused when pb is p itself
+  Residual known;  // the residual dare_symplectic leaves, reused when b leaves p unbalanced
   const bool tried = dare_symplectic(b.of(p), rlu, b.g_known(), options, r, known);
   if (!tried && !fallback) {
     r.status = Status::kNumericalFailure;
@@ -857,7 +853,7 @@ bool symplectic_route(const Problem& p, const BalancedProblem& b, Eigen::Index m
 void schur_route(const Problem& p, const BalancedProblem& b, bool discrete, RiccatiMethod method,
                  Eigen::Index m_user, const Eigen::PartialPivLU<Matrix>& rlu, double rcond_r,
                  const RiccatiOptions& options, RiccatiResult& r) {
-  Residual known;  // the residual care_hamiltonian leaves, reused when pb is p itself
+  Residual known;  // the residual care_hamiltonian leaves, reused when b leaves p unbalanced
   if (method == RiccatiMethod::kHamiltonian)
     care_hamiltonian(b.of(p), rlu, b.g_known(), options, r, known);
   else
@@ -888,10 +884,6 @@ RiccatiResult solve_riccati(const Problem& p, bool discrete, Eigen::Index m_user
   std::optional<RiccatiMethod> method = choose_method(discrete, rcond_r, options, r);
   if (!method) return r;
   const BalancedProblem b = balance_problem(p, rlu, rcond_r, options);
-  // A solved problem without inputs of the user's has a K of no rows.
-  auto no_user_inputs = [&] {
-    if (m_user == 0 && has_solution(r.status)) r.K = Matrix(0, n);
-  };
   std::string reason;
   int doubling_steps = 0;
   auto done = [&]() -> RiccatiResult& {
@@ -902,9 +894,9 @@ RiccatiResult solve_riccati(const Problem& p, bool discrete, Eigen::Index m_user
   if (options.method == RiccatiMethod::kDoubling ||
       (options.method == RiccatiMethod::kAuto && options.try_doubling &&
        *method != RiccatiMethod::kExtendedPencil)) {
-    if (doubling_route(p, b.of(p), b.d, b.balanced, discrete, rlu, b.g_known(), options, r,
-                       reason)) {
-      no_user_inputs();
+    if (doubling_route(p, b, discrete, rlu, options, r, reason)) {
+      // A solved problem without inputs of the user's has a K of no rows.
+      if (m_user == 0 && has_solution(r.status)) r.K = Matrix(0, n);
       return r;
     }
     doubling_steps = r.doubling_steps;
