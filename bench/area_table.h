@@ -12,13 +12,16 @@ namespace maglev::bench {
 
 class AreaTable {
  public:
-  /// `area` heads the table (e.g. "H∞ norm"); `peer` names the SLICOT routine; `unit` the
-  /// times' unit ("µs", "ms"); `timing` how the times were taken.
-  AreaTable(std::string area, std::string peer, std::string unit, std::string timing)
+  /// `area` heads the table (e.g. "H∞ norm"); `peer` names the peer's routine in `library`
+  /// (SLICOT unless named); `unit` the times' unit ("µs", "ms"); `timing` how the times were
+  /// taken.
+  AreaTable(std::string area, std::string peer, std::string unit, std::string timing,
+            std::string library = "SLICOT")
       : area_(std::move(area)),
         peer_(std::move(peer)),
         unit_(std::move(unit)),
-        timing_(std::move(timing)) {}
+        timing_(std::move(timing)),
+        library_(std::move(library)) {}
 
   /// One plant: its state count, maglev's and the peer's time (in the unit) and the ratio
   /// maglev/peer (a paired ratio need not equal the quotient of the two medians).
@@ -27,10 +30,10 @@ class AreaTable {
   }
 
   void print() const {
-    std::printf("\n### %s: maglev vs SLICOT %s (%s)\n\n", area_.c_str(), peer_.c_str(),
-                timing_.c_str());
-    std::printf("| plant | states | maglev %s | SLICOT %s | ratio |\n", unit_.c_str(),
-                unit_.c_str());
+    std::printf("\n### %s: maglev vs %s %s (%s)\n\n", area_.c_str(), library_.c_str(),
+                peer_.c_str(), timing_.c_str());
+    std::printf("| plant | states | maglev %s | %s %s | ratio |\n", unit_.c_str(),
+                library_.c_str(), unit_.c_str());
     std::printf("| --- | ---: | ---: | ---: | ---: |\n");
     double log_sum = 0.0;
     for (const Row& r : rows_) {
@@ -49,7 +52,7 @@ class AreaTable {
     long states;
     double maglev, peer, ratio;
   };
-  std::string area_, peer_, unit_, timing_;
+  std::string area_, peer_, unit_, timing_, library_;
   std::vector<Row> rows_;
 };
 

@@ -16,6 +16,10 @@
 // Two maglev configurations: "full" (defaults: balancing, scaling, K, closed-loop poles,
 // residual and the sep-based condition estimate) and "lean" (condition estimate off; SB02OD
 // returns X, the closed-loop spectrum and rcond(U11), not K, a residual or a condition number).
+//
+// --paired=schur adds the ordered real Schur form under the Schur routes and the H∞ γ test
+// (mateq::ordered_schur) beside LAPACK's dgees + dtrsen, on each plant's CARE Hamiltonian
+// [A, −BBᵀ; −Q, −Aᵀ] (order 2n), the stable eigenvalues leading.
 #include <benchmark/benchmark.h>
 
 #include <malloc.h>
@@ -31,10 +35,22 @@
 #include "mateq/blas_threads.h"
 #include "mateq/riccati.h"
 #include "mateq/riccati_problem.h"
+#include "mateq/schur.h"
 #include "paired_timing.h"
 #include "test_support/chain_plant.h"
 #include "test_support/random_matrix.h"
 #include "test_support/slicot_sb02od.h"
+
+extern "C" {
+void dgees_(const char* jobvs, const char* sort, int (*select)(const double*, const double*),
+            const int* n, double* a, const int* lda, int* sdim, double* wr, double* wi, double* vs,
+            const int* ldvs, double* work, const int* lwork, int* bwork, int* info, std::size_t,
+            std::size_t);
+void dtrsen_(const char* job, const char* compq, const int* select, const int* n, double* t,
+             const int* ldt, double* q, const int* ldq, double* wr, double* wi, int* m, double* s,
+             double* sep, double* work, const int* lwork, int* iwork, const int* liwork, int* info,
+             std::size_t, std::size_t);
+}
 
 namespace {
 
@@ -141,6 +157,57 @@ std::string name(const char* eq, const char* impl, const std::string& kind, int 
 }
 
 }  // namespace
+
+// The ordered Schur form of each plant's CARE Hamiltonian: mateq::ordered_schur against LAPACK's
+// dgees (Schur vectors, no sorting) then dtrsen (the stable eigenvalues first, no condition
+// numbers), with the workspace allocated once outside the timed calls; paired as above.
+void schur_table(int max_states) {
+  std::printf("\nordered Schur form of the CARE Hamiltonian (paired, median of %d rounds)\n",
+              kPairedRounds);
+  maglev::bench::AreaTable table(
+      "ordered real Schur form of the CARE Hamiltonian (order 2n)", "dgees + dtrsen", "µs",
+      "paired CPU time, median of " + std::to_string(kPairedRounds) + " alternated rounds",
+      "LAPACK");
+  double log_sum = 0.0;
+  int count = 0;
+  for (const auto& kind : kKinds)
+    for (int n : kSizes) {
+      if (!exists(kind, n) || n > max_states) continue;
+      const Plant p = make_plant(kind, n, false);
+      Matrix H(2 * n, 2 * n);
+      H << p.A, -p.B * p.R.inverse() * p.B.transpose(), -p.Q, -p.A.transpose();
+      const int m = 2 * n;
+      Matrix T(m, m), U(m, m);
+      std::vector<double> wr(m), wi(m), work(66 * m);
+      std::vector<int> sel(m);
+      const int lwork = static_cast<int>(work.size());
+      auto mine = [&H] {
+        const auto s = maglev::mateq::ordered_schur(H, maglev::mateq::TimeDomain::kContinuous);
+        benchmark::DoNotOptimize(s.U.data());
+      };
+      auto theirs = [&] {
+        T = H;
+        int sdim = 0, info = 0, k = 0, liwork = 1, iwork = 0;
+        double s = 0.0, sep = 0.0;
+        dgees_("V", "N", nullptr, &m, T.data(), &m, &sdim, wr.data(), wi.data(), U.data(), &m,
+               work.data(), &lwork, nullptr, &info, 1, 1);
+        for (int j = 0; j < m; ++j) sel[j] = wr[j] < 0.0 ? 1 : 0;
+        dtrsen_("N", "V", sel.data(), &m, T.data(), &m, U.data(), &m, wr.data(), wi.data(), &k,
+                &s, &sep, work.data(), &lwork, &iwork, &liwork, &info, 1, 1);
+        benchmark::DoNotOptimize(U.data());
+      };
+      const auto r = maglev::bench::paired_ratio(mine, theirs, kPairedRounds);
+      std::printf("schur %-7s %4d %12.1f %12.1f %9.3f\n", kind.c_str(), n, r.a_us, r.b_us,
+                  r.ratio);
+      log_sum += std::log(r.ratio);
+      ++count;
+      table.add(kind, n, r.a_us, r.b_us, r.ratio);
+    }
+  if (count > 0)
+    std::printf("schur paired geometric mean ordered_schur/(dgees + dtrsen): %.3f (%d)\n",
+                std::exp(log_sum / count), count);
+  table.print();
+}
 
 int main(int argc, char** argv) {
   // One BLAS thread for both sides (mateq/blas_threads.h: a threaded OpenBLAS spins on these
@@ -277,6 +344,7 @@ int main(int argc, char** argv) {
                 std::exp(pf / pc), std::exp(pl / pc), pc);
     table.print();
   }
+  if (paired.find("schur") != std::string::npos) schur_table(max_states);
   benchmark::Shutdown();
   return 0;
 }

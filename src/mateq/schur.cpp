@@ -7,6 +7,7 @@
 
 #include "core/checks.h"
 #include "mateq/detail/lapack.h"
+#include "mateq/francis_qr.h"
 
 namespace maglev::mateq {
 
@@ -74,6 +75,51 @@ OrderedSchur ordered_schur(const Eigen::Ref<const Matrix>& A, TimeDomain domain)
   return ordered_schur(A, [domain](Complex l) { return is_stable_eigenvalue(l, domain); });
 }
 
+namespace {
+
+// The real Schur form T = Uᵀ A U and its eigenvalues (wr, wi) below kFrancisMaxOrder (measured
+// there against dgees: francis_qr.h): Eigen's Householder Hessenberg reduction and the
+// double-shift QR of mateq/francis_qr.h with the reflectors accumulated into U, its 2×2 blocks
+// then standardised (standardise_blocks); LAPACK's dgees from that order, or when the iteration
+// does not converge.
+
+// dtrsen, like every LAPACK routine after dhseqr, takes T in Schur canonical form: each 2×2
+// diagonal block a complex pair with equal diagonal entries and off-diagonal entries of opposite
+// sign, a real pair split. francis_qr leaves its 2×2 blocks as they converged; each is
+// standardised by LAPACK's dlanv2, its rotation applied to the rest of rows and columns k, k+1
+// of T and to the columns of U (as dlahqr does when a 2×2 block deflates).
+void standardise_blocks(int n, Matrix& T, Matrix& U, double* wr, double* wi) {
+  for (int k = 0; k + 1 < n; ++k) {
+    if (T(k + 1, k) == 0.0) continue;
+    double cs = 1.0, sn = 0.0;
+    lapack::dlanv2_(&T(k, k), &T(k, k + 1), &T(k + 1, k), &T(k + 1, k + 1), &wr[k], &wi[k],
+                    &wr[k + 1], &wi[k + 1], &cs, &sn);
+    // drot(x, y, c, s): x ← c·x + s·y, y ← c·y − s·x.
+    auto rotate = [cs, sn](double& x, double& y) {
+      const double t = cs * x + sn * y;
+      y = cs * y - sn * x;
+      x = t;
+    };
+    for (int j = k + 2; j < n; ++j) rotate(T(k, j), T(k + 1, j));
+    for (int i = 0; i < k; ++i) rotate(T(i, k), T(i, k + 1));
+    for (int i = 0; i < n; ++i) rotate(U(i, k), U(i, k + 1));
+    ++k;  // the block's second row
+  }
+}
+
+// T (in: A; out: its Schur form), U and the eigenvalues by the own route; false when the QR
+// iteration does not converge (T and U are then to be recomputed).
+bool own_real_schur(int n, Matrix& T, Matrix& U, double* wr, double* wi) {
+  Eigen::HessenbergDecomposition<Matrix> hd(T);
+  U = hd.matrixQ();
+  T = hd.matrixH();
+  if (!francis_qr(n, T.data(), wr, wi, true, nullptr, &U)) return false;
+  standardise_blocks(n, T, U, wr, wi);
+  return true;
+}
+
+}  // namespace
+
 OrderedSchur ordered_schur(const Eigen::Ref<const Matrix>& A, const EigenvalueSelector& select) {
   constexpr const char* kWhere = "ordered_schur";
   demand_square(A, kWhere, "A");
@@ -98,12 +144,16 @@ OrderedSchur ordered_schur(const Eigen::Ref<const Matrix>& A, const EigenvalueSe
   double* wi = sc.wi.data();
   double* work = sc.work.data();
   lapack::Logical* sel = sc.sel.data();
-  lapack::dgees_("V", "N", nullptr, &n, r.T.data(), &ld, &sdim, wr, wi, r.U.data(), &ld, work,
-                 &lwork, nullptr, &info, 1, 1);
-  if (info != 0) {
-    r.message =
-        "ordered_schur: QR algorithm (dgees) did not converge, info " + std::to_string(info);
-    return r;
+  if (n >= kFrancisMaxOrder || !own_real_schur(n, r.T, r.U, wr, wi)) {
+    r.T = A;
+    r.U.resize(n, n);
+    lapack::dgees_("V", "N", nullptr, &n, r.T.data(), &ld, &sdim, wr, wi, r.U.data(), &ld, work,
+                   &lwork, nullptr, &info, 1, 1);
+    if (info != 0) {
+      r.message =
+          "ordered_schur: QR algorithm (dgees) did not converge, info " + std::to_string(info);
+      return r;
+    }
   }
   for (int j = 0; j < n; ++j) sel[j] = select(Complex(wr[j], wi[j])) ? 1 : 0;
   // A complex pair moves as one 2×2 block: select both members when either is chosen.

@@ -1,8 +1,7 @@
 #pragma once
 /// @file Eigenvalues of a real square matrix: LAPACK's balancing (dgeev's first step), Eigen's
-/// Hessenberg reduction, then the double-shift QR of detail::francis_qr below order 75
-/// (without LAPACK's per-step calls) and LAPACK's multishift QR with aggressive early deflation
-/// from there. Used where a synthesis step needs the poles of a closed loop of twice the plant's
+/// Hessenberg reduction, then the double-shift QR of mateq::francis_qr below
+/// mateq::kFrancisMaxOrder (without LAPACK's per-step calls) and LAPACK's dhseqr from there. Used where a synthesis step needs the poles of a closed loop of twice the plant's
 /// order.
 #include <optional>
 

@@ -11,7 +11,7 @@
 #include "core/checks.h"
 #include "core/number_text.h"
 #include "lti/analysis.h"
-#include "norms/detail/francis_qr.h"
+#include "mateq/francis_qr.h"
 #include "norms/detail/frequency_evaluator.h"
 #include "norms/detail/lapack_eigen.h"
 #include "norms/level_set.h"
@@ -310,7 +310,7 @@ class LevelSetPass {
     // The poles from a real Schur form, which the fast σ̄ readings then use (O(n²·m) back
     // substitutions); above the order where LAPACK's multishift QR is faster, or if the
     // iteration fails, from LAPACK with the Hessenberg readings.
-    if (n_ >= detail::kFrancisMaxOrder || !eval_.use_schur_form(poles_))
+    if (n_ >= mateq::kFrancisMaxOrder || !eval_.use_schur_form(poles_))
       poles_ = detail::hessenberg_eigenvalues(eval_.hessenberg(), ws_.hess_scratch, ws_.hess_work);
     if (poles_.size() != n_) {
       r_.status = Status::kNumericalFailure;

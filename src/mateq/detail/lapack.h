@@ -28,6 +28,8 @@ void dtgsen_(const int* ijob, const Logical* wantq, const Logical* wantz, const 
              double* alphai, double* beta, double* q, const int* ldq, double* z, const int* ldz,
              int* m, double* pl, double* pr, double* dif, double* work, const int* lwork,
              int* iwork, const int* liwork, int* info);
+void dlanv2_(double* a, double* b, double* c, double* d, double* rt1r, double* rt1i, double* rt2r,
+             double* rt2i, double* cs, double* sn);
 void dgetrf_(const int* m, const int* n, double* a, const int* lda, int* ipiv, int* info);
 void dgecon_(const char* norm, const int* n, const double* a, const int* lda, const double* anorm,
              double* rcond, double* work, int* iwork, int* info, std::size_t len_norm);

@@ -7,7 +7,7 @@
 #include <Eigen/LU>
 
 #include "core/power_of_two_scaling.h"
-#include "norms/detail/francis_qr.h"
+#include "mateq/francis_qr.h"
 
 namespace maglev::norms::detail {
 
@@ -302,7 +302,7 @@ bool FrequencyEvaluator::use_schur_form(ComplexVector& poles) {
   Cs_ = Cq_;
   wr_.resize(n);
   wi_.resize(n);
-  if (!francis_qr(static_cast<int>(n), T_.data(), wr_.data(), wi_.data(), true, &Bs_, &Cs_))
+  if (!mateq::francis_qr(static_cast<int>(n), T_.data(), wr_.data(), wi_.data(), true, &Bs_, &Cs_))
     return false;
   poles.resize(n);
   for (Eigen::Index i = 0; i < n; ++i) poles(i) = Complex(wr_(i), wi_(i));

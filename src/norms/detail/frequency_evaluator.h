@@ -33,7 +33,7 @@ class FrequencyEvaluator {
   /// The upper Hessenberg H (exact zeros below the subdiagonal).
   const Matrix& hessenberg() const { return H_; }
 
-  /// Reduces H further to a real Schur form T = Zᵀ H Z by detail::francis_qr, with QᵀB and CQ
+  /// Reduces H further to a real Schur form T = Zᵀ H Z by mateq::francis_qr, with QᵀB and CQ
   /// transformed alongside (Z is not formed), and returns the eigenvalues of A (the poles) in
   /// `poles`; from then on (until the next reset) sigma_max() solves (zI − T)X = ZᵀQᵀB by back
   /// substitution (real T: n²·m real-by-complex products, no elimination, against about four

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <limits>
 
-#include "norms/detail/francis_qr.h"
+#include "mateq/francis_qr.h"
 
 extern "C" {
 void dhseqr_(const char* job, const char* compz, const int* n, const int* ilo, const int* ihi,
@@ -33,7 +33,7 @@ bool hessenberg_eigenvalues_in_place(int n, double* h, double* wr, double* wi,
   if (n == 0) return true;
   // Below kFrancisMaxOrder the same double-shift iteration without LAPACK's per-step calls;
   // LAPACK's on the (similar, still Hessenberg) matrix it leaves if it does not converge.
-  if (n < kFrancisMaxOrder && francis_qr(n, h, wr, wi, false)) return true;
+  if (n < mateq::kFrancisMaxOrder && mateq::francis_qr(n, h, wr, wi, false)) return true;
   // dhseqr's NL: below it dhseqr takes dlahqr's result as final, failure included.
   constexpr int kDhseqrNl = 49;
   const int one = 1, no = 0;
@@ -80,7 +80,7 @@ bool RealEigenvalues::compute(const Matrix& A) {
   // dgeev's steps without its vectors: LAPACK's balancing (permutation and scaling), a
   // Hessenberg reduction (Eigen's: Householder as dgehrd, 1.5–2.5 times faster than the reference
   // LAPACK's at orders 8 to 120), then hessenberg_eigenvalues_in_place (below kFrancisMaxOrder
-  // detail::francis_qr, without dhseqr's per-call parameter queries).
+  // mateq::francis_qr, without dhseqr's per-call parameter queries).
   int ilo = 1, ihi = n_, info = 0;
   dgebal_("B", &n_, a_.data(), &n_, &ilo, &ihi, scale_.data(), &info);
   if (info != 0) return false;

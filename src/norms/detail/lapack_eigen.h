@@ -1,5 +1,5 @@
 #pragma once
-/// @file Eigenvalues only, through detail::francis_qr or LAPACK with preallocated workspace
+/// @file Eigenvalues only, through mateq::francis_qr or LAPACK with preallocated workspace
 /// (internal to the norms layer): the level-set iteration computes one such set per iteration.
 #include <vector>
 
@@ -10,7 +10,7 @@
 namespace maglev::norms::detail {
 
 /// Eigenvalues (wr, wi: n each) of the upper Hessenberg n×n matrix h (column-major, leading
-/// dimension n; overwritten). Below kFrancisMaxOrder by detail::francis_qr (the double-shift QR
+/// dimension n; overwritten). Below kFrancisMaxOrder by mateq::francis_qr (the double-shift QR
 /// of LAPACK's dlahqr, without its per-step LAPACK calls); from that order, or if it does not
 /// converge, by LAPACK: below order 49 dlahqr directly (dhseqr's NL, below which dhseqr takes
 /// dlahqr's result as final; called directly, which skips dhseqr's ilaenv parameter queries),

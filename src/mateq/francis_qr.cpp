@@ -1,10 +1,10 @@
-#include "norms/detail/francis_qr.h"
+#include "mateq/francis_qr.h"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
-namespace maglev::norms::detail {
+namespace maglev::mateq {
 namespace {
 
 constexpr double kUlp = std::numeric_limits<double>::epsilon();
@@ -319,4 +319,4 @@ bool francis_qr(int n, double* h, double* wr, double* wi, bool schur, Matrix* ro
   return FrancisIteration(n, h, schur, rows, cols).run(wr, wi);
 }
 
-}  // namespace maglev::norms::detail
+}  // namespace maglev::mateq

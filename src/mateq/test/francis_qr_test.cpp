@@ -1,8 +1,8 @@
-// Tests of the double-shift QR iteration (norms/detail/francis_qr.h): its eigenvalues against
+// Tests of the double-shift QR iteration (mateq/francis_qr.h): its eigenvalues against
 // Eigen's EigenSolver (an independent real Schur implementation) and against matrices of known
 // spectrum; in Schur mode the invariants of the form (quasi-triangular, a similarity: the
 // transfer function C(zI − H)⁻¹B unchanged through the transformed B and C).
-#include "norms/detail/francis_qr.h"
+#include "mateq/francis_qr.h"
 
 #include <gtest/gtest.h>
 
@@ -15,7 +15,7 @@
 
 #include "test_support/random_matrix.h"
 
-namespace maglev::norms::detail {
+namespace maglev::mateq {
 namespace {
 
 constexpr double kEps = std::numeric_limits<double>::epsilon();
@@ -62,7 +62,7 @@ TEST(FrancisQr, RandomHessenbergMatchesEigenSolver) {
   // Backward stable: each eigenvalue moves by O(ε‖H‖·κ); the random matrices have κ ≲ 1e3, so
   // 1e4·ε·‖H‖ (order · ε · ‖H‖ · a margin) separates rounding from a wrong eigenvalue.
   std::mt19937_64 g(7);
-  for (int n : {1, 2, 3, 4, 5, 8, 13, 30, 60, 74}) {
+  for (int n : {1, 2, 3, 4, 5, 8, 13, 30, 60, 74, 150, 199}) {
     for (int trial = 0; trial < 3; ++trial) {
       const Matrix H = random_hessenberg(n, g);
       const Eigen::VectorXcd ref = Eigen::EigenSolver<Matrix>(H, false).eigenvalues();
@@ -159,4 +159,4 @@ TEST(FrancisQr, ZeroAndTriangularMatrices) {
 }
 
 }  // namespace
-}  // namespace maglev::norms::detail
+}  // namespace maglev::mateq

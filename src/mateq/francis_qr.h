@@ -1,16 +1,21 @@
 #pragma once
 /// @file The implicit double-shift (Francis) QR iteration on an upper Hessenberg matrix, for
-/// eigenvalues only or for a real Schur form whose transformations are applied to the input and
-/// output matrices of a system (internal to the norms layer).
+/// eigenvalues only or for a real Schur form whose transformations are applied to other matrices
+/// alongside: the input and output matrices of a system (norms' σ̄ readings on the Schur form), or
+/// the Schur vectors (mateq::ordered_schur).
 #include "core/types.h"
 
-namespace maglev::norms::detail {
+namespace maglev::mateq {
 
-/// Orders below which francis_qr is used instead of LAPACK's dhseqr: from ilaenv's NMIN = 75
-/// dhseqr switches to its multishift iteration with aggressive early deflation, faster there;
-/// below, it runs the same double-shift iteration as francis_qr (dlahqr), whose per-step calls
-/// (dlarfg, dnrm2, dlapy2, dlamch) cost about a third of its time at these orders.
-inline constexpr int kFrancisMaxOrder = 75;
+/// Orders below which francis_qr is used instead of LAPACK's dhseqr (eigenvalues, the H∞ norm's
+/// Schur form) and dgees (mateq::ordered_schur). Against the reference LAPACK these machines link,
+/// measured on random matrices and Hamiltonians (docs/mateq.md): eigenvalues only in 0.3–0.6 of
+/// dhseqr's time at every order from 40 to 400 (its multishift iteration from order 75 runs its
+/// BLAS-3 updates on the reference BLAS), the ordered Schur form with its vectors in 0.35–0.8 of
+/// dgees + dtrsen up to order 200 and slower at 256, where the full-width reflector updates of
+/// T and the Schur vectors leave the cache. dlahqr, the same double-shift iteration, spends about
+/// a third of its time in per-step calls (dlarfg, dnrm2, dlapy2, dlamch).
+inline constexpr int kFrancisMaxOrder = 200;
 
 /// Eigenvalues (wr, wi: n each) of the n×n upper Hessenberg matrix h (column-major, leading
 /// dimension n) by the implicit double-shift QR iteration (Francis 1961; Golub & Van Loan,
@@ -32,4 +37,4 @@ inline constexpr int kFrancisMaxOrder = 75;
 bool francis_qr(int n, double* h, double* wr, double* wi, bool schur, Matrix* rows = nullptr,
                 Matrix* cols = nullptr);
 
-}  // namespace maglev::norms::detail
+}  // namespace maglev::mateq
