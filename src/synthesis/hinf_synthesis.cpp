@@ -113,7 +113,11 @@ class GammaSearch {
   // 0.4676 against 0.7328) and converging on it first costs tests that only raise lo. In γ² that
   // extrapolation from far above lands a little below the optimum (ρ grows as γ falls), so the
   // next test brackets the coupling root; in log γ the indicator is convex there and the
-  // secant's root stays above the optimum, one-sided.
+  // secant's root stays above the optimum, one-sided. The definiteness indicators of X and Y
+  // (1/λ_max, falling to zero as X or Y grows without bound at its boundary) are extrapolated
+  // from the feasible tests the same way, in log γ: while lo is the Parrott bound, which has no
+  // indicator, the search would otherwise bisect towards it (mixsyn9 of the benchmark: five
+  // bisections from γ = 1 to 0.511, its optimum 0.518 just above the Parrott bound 0.5).
   double next(const Bracket& b, bool bisect) const {
     const double tl = std::log(b.lo), th = std::log(b.hi->gamma);
     const double width = th - tl;
@@ -122,9 +126,12 @@ class GammaSearch {
     if (!bisect) {
       std::optional<double> r = secant_root(b, b.lo_kind, tl, th, variable_of(b.lo_kind));
       if (b.lo_kind != GammaFailure::kCoupling && b.lo <= b.infeasible) {
-        const std::optional<double> rc =
-            secant_root(b, GammaFailure::kCoupling, tl, th, Variable::kGammaSquared);
-        if (rc && (!r || *rc > *r)) r = rc;
+        for (const GammaFailure kind :
+             {GammaFailure::kCoupling, GammaFailure::kXIndefinite, GammaFailure::kYIndefinite}) {
+          if (kind == b.lo_kind) continue;
+          const std::optional<double> rc = secant_root(b, kind, tl, th, variable_of(kind));
+          if (rc && (!r || *rc > *r)) r = rc;
+        }
       }
       if (r) tc = *r;
     }
