@@ -8,13 +8,14 @@
 namespace maglev::mateq {
 
 /// Orders below which francis_qr is used instead of LAPACK's dhseqr (eigenvalues, the H∞ norm's
-/// Schur form) and dgees (mateq::ordered_schur). Against the reference LAPACK these machines link,
-/// measured on random matrices and Hamiltonians (docs/mateq.md): eigenvalues only in 0.3–0.6 of
-/// dhseqr's time at every order from 40 to 400 (its multishift iteration from order 75 runs its
-/// BLAS-3 updates on the reference BLAS), the ordered Schur form with its vectors in 0.35–0.8 of
-/// dgees + dtrsen up to order 200 and slower at 256, where the full-width reflector updates of
-/// T and the Schur vectors leave the cache. dlahqr, the same double-shift iteration, spends about
-/// a third of its time in per-step calls (dlarfg, dnrm2, dlapy2, dlamch).
+/// Schur form) and dgees (mateq::ordered_schur). Against the reference LAPACK these machines
+/// link it is the faster of the two at these orders: `bench_riccati --paired=schur` times the
+/// ordered Schur form against dgees + dtrsen up to order 120 (docs/mateq.md); on random
+/// Hamiltonians it stays faster to order 200 and is slower at 256, where the full-width
+/// reflector updates of T and the Schur vectors leave the cache; eigenvalues alone it computes
+/// faster than dhseqr up to order 400, whose multishift iteration (from order 75) runs its BLAS-3
+/// updates on the reference BLAS. dlahqr, the same double-shift iteration, spends about a third
+/// of its time in per-step calls (dlarfg, dnrm2, dlapy2, dlamch).
 inline constexpr int kFrancisMaxOrder = 200;
 
 /// Eigenvalues (wr, wi: n each) of the n×n upper Hessenberg matrix h (column-major, leading

@@ -77,13 +77,7 @@ OrderedSchur ordered_schur(const Eigen::Ref<const Matrix>& A, TimeDomain domain)
 
 namespace {
 
-// The real Schur form T = Uᵀ A U and its eigenvalues (wr, wi) below kFrancisMaxOrder (measured
-// there against dgees: francis_qr.h): Eigen's Householder Hessenberg reduction and the
-// double-shift QR of mateq/francis_qr.h with the reflectors accumulated into U, its 2×2 blocks
-// then standardised (standardise_blocks); LAPACK's dgees from that order, or when the iteration
-// does not converge.
-
-// dtrsen, like every LAPACK routine after dhseqr, takes T in Schur canonical form: each 2×2
+// dtrsen (through dtrexc) takes T in Schur canonical form, as dhseqr leaves it: each 2×2
 // diagonal block a complex pair with equal diagonal entries and off-diagonal entries of opposite
 // sign, a real pair split. francis_qr leaves its 2×2 blocks as they converged; each is
 // standardised by LAPACK's dlanv2, its rotation applied to the rest of rows and columns k, k+1
@@ -107,8 +101,11 @@ void standardise_blocks(int n, Matrix& T, Matrix& U, double* wr, double* wi) {
   }
 }
 
-// T (in: A; out: its Schur form), U and the eigenvalues by the own route; false when the QR
-// iteration does not converge (T and U are then to be recomputed).
+// The real Schur form T = Uᵀ A U and its eigenvalues (wr, wi) below kFrancisMaxOrder, where it
+// is measured faster than dgees (mateq/francis_qr.h): Eigen's Householder Hessenberg reduction,
+// then the double-shift QR of mateq/francis_qr.h with its reflectors accumulated into U, its
+// 2×2 blocks standardised. T: in A, out its Schur form. False when the QR iteration does not
+// converge (ordered_schur then takes LAPACK's dgees, as from kFrancisMaxOrder on).
 bool own_real_schur(int n, Matrix& T, Matrix& U, double* wr, double* wi) {
   Eigen::HessenbergDecomposition<Matrix> hd(T);
   U = hd.matrixQ();
