@@ -308,8 +308,8 @@ class LevelSetPass {
     eval_.reset(ws_.bal.A, ws_.bal.B, ws_.bal.C, sys_.D(), discrete_);
     eval_.set_refined(refined);
     // The poles from a real Schur form, which the fast σ̄ readings then use (O(n²·m) back
-    // substitutions); above the order where LAPACK's multishift QR is faster, or if the
-    // iteration fails, from LAPACK with the Hessenberg readings.
+    // substitutions); from mateq::kFrancisMaxOrder (where that iteration stops being the faster,
+    // mateq/francis_qr.h), or if it fails, from LAPACK with the Hessenberg readings.
     if (n_ >= mateq::kFrancisMaxOrder || !eval_.use_schur_form(poles_))
       poles_ = detail::hessenberg_eigenvalues(eval_.hessenberg(), ws_.hess_scratch, ws_.hess_work);
     if (poles_.size() != n_) {
