@@ -23,21 +23,6 @@ int count_stable(const Eigen::VectorXcd& ev, TimeDomain domain) {
       ev.begin(), ev.end(), [&](const Complex& l) { return is_stable_eigenvalue(l, domain); }));
 }
 
-TEST(OrderedSchur, ContinuousStableEigenvaluesLead) {
-  const Matrix A = random_normal_matrix(9, 9, 1);
-  const OrderedSchur s = ordered_schur(A, TimeDomain::kContinuous);
-  ASSERT_EQ(s.status, Status::kSolved) << s.message;
-  const Eigen::Index n = A.rows();
-  EXPECT_LT((s.U.transpose() * s.U - Matrix::Identity(n, n)).norm(), kReconstructionTol);
-  EXPECT_LT((s.U * s.T * s.U.transpose() - A).norm(), kReconstructionTol * A.norm());
-  for (Eigen::Index i = 0; i < n; ++i)
-    for (Eigen::Index j = 0; j + 1 < i; ++j) EXPECT_EQ(s.T(i, j), 0.0);
-  const Eigen::VectorXcd ev = Eigen::EigenSolver<Matrix>(A).eigenvalues();
-  EXPECT_EQ(s.selected, count_stable(ev, TimeDomain::kContinuous));
-  for (Eigen::Index j = 0; j < n; ++j)
-    EXPECT_EQ(s.eigenvalues[j].real() < 0.0, j < s.selected) << "eigenvalue " << j;
-}
-
 // Every invariant of an ordered real Schur form in Schur canonical form (what dtrsen and the
 // Riccati routes take): orthogonal U, U T Uᵀ = A, T quasi-triangular with each 2×2 block a complex
 // pair of equal diagonal entries and off-diagonal entries of opposite sign (a real pair split), the
@@ -61,6 +46,10 @@ void expect_canonical_ordered(const Matrix& A) {
   EXPECT_EQ(s.selected, count_stable(ev, TimeDomain::kContinuous));
   for (Eigen::Index j = 0; j < n; ++j)
     EXPECT_EQ(s.eigenvalues[j].real() < 0.0, j < s.selected) << "eigenvalue " << j;
+}
+
+TEST(OrderedSchur, ContinuousStableEigenvaluesLead) {
+  expect_canonical_ordered(random_normal_matrix(9, 9, 1));
 }
 
 // A Hamiltonian [A, −G; −Q, −Aᵀ] with G, Q ⪰ 0 of random data: eigenvalues in ±λ pairs, half of
