@@ -20,6 +20,8 @@
 /// function each block repeats.
 #include <immintrin.h>
 
+#include <utility>
+
 #include "sim/detail/batched_state.h"
 
 namespace maglev::sim::detail {
@@ -531,29 +533,17 @@ struct Kernels {
     add(in_model, s.msy, s.mmy, emy);
   }
 
-  /// The MR-H∞ step with the bank width of the batch's shape.
+  /// The MR-H∞ step with the bank width of the batch's shape, each width 0 … kMaxFilterStates
+  /// its own instantiation (BatchShape::filter_states).
   template <bool kSteady>
   static void control_mrhinf_of_shape(BatchState& s) {
-    switch (s.shape.filter_states) {
-      case 0:
-        return control_mrhinf<0, kSteady>(s);
-      case 1:
-        return control_mrhinf<1, kSteady>(s);
-      case 2:
-        return control_mrhinf<2, kSteady>(s);
-      case 3:
-        return control_mrhinf<3, kSteady>(s);
-      case 4:
-        return control_mrhinf<4, kSteady>(s);
-      case 5:
-        return control_mrhinf<5, kSteady>(s);
-      case 6:
-        return control_mrhinf<6, kSteady>(s);
-      case 7:
-        return control_mrhinf<7, kSteady>(s);
-      default:
-        return control_mrhinf<8, kSteady>(s);
-    }
+    control_mrhinf_of_width<kSteady>(s, std::make_integer_sequence<int, kMaxFilterStates + 1>{});
+  }
+  template <bool kSteady, int... W>
+  static void control_mrhinf_of_width(BatchState& s, std::integer_sequence<int, W...>) {
+    const int width = s.shape.filter_states < kMaxFilterStates ? s.shape.filter_states
+                                                               : kMaxFilterStates;
+    ((width == W ? control_mrhinf<W, kSteady>(s) : void()), ...);
   }
 
   static bool sense_and_control(BatchState& s) {
