@@ -124,12 +124,12 @@ class GammaSearch {
     double tc = 0.5 * (tl + th);
     const double margin = std::min(0.45 * std::log1p(opt_.tol), 0.5 * width);
     if (!bisect) {
-      std::optional<double> r = secant_root(b, b.lo_kind, tl, th, variable_of(b.lo_kind));
+      std::optional<double> r = secant_root(b, b.lo_kind, tl, th);
       if (b.lo_kind != GammaFailure::kCoupling && b.lo <= b.infeasible) {
         for (const GammaFailure kind :
              {GammaFailure::kCoupling, GammaFailure::kXIndefinite, GammaFailure::kYIndefinite}) {
           if (kind == b.lo_kind) continue;
-          const std::optional<double> rc = secant_root(b, kind, tl, th, variable_of(kind));
+          const std::optional<double> rc = secant_root(b, kind, tl, th);
           if (rc && (!r || *rc > *r)) r = rc;
         }
       }
@@ -149,12 +149,12 @@ class GammaSearch {
   }
 
   // The root in (tl, th) (t = log γ) of the secant on `kind`'s indicator as a function of
-  // `variable`, through p1, the end of the bracket with the smaller finite |indicator| (the best
-  // estimate so far), and p2, the test nearest to it in t with a finite indicator (Dekker's
-  // previous iterate when the search converges from one side, the other end when it
+  // variable_of(kind), through p1, the end of the bracket with the smaller finite |indicator|
+  // (the best estimate so far), and p2, the test nearest to it in t with a finite indicator
+  // (Dekker's previous iterate when the search converges from one side, the other end when it
   // alternates); nullopt when there is no such pair or the root lies outside.
   static std::optional<double> secant_root(const Bracket& b, GammaFailure kind, double tl,
-                                           double th, Variable variable) {
+                                           double th) {
     const GammaTest *p1 = nullptr, *p2 = nullptr;
     double a1 = std::numeric_limits<double>::infinity();
     for (const GammaTest& h : b.history) {
@@ -168,7 +168,7 @@ class GammaSearch {
       if (d < d2) p2 = &h, d2 = d;
     }
     if (!p2) return std::nullopt;
-    const bool squared = variable == Variable::kGammaSquared;
+    const bool squared = variable_of(kind) == Variable::kGammaSquared;
     auto x_of = [squared](double g) { return squared ? g * g : std::log(g); };
     const double x1 = x_of(p1->gamma), x2 = x_of(p2->gamma);
     const double f1 = indicator(*p1, kind), f2 = indicator(*p2, kind);
